@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.22)
+project(tabv VERSION 0.1.0 LANGUAGES C CXX)  # C: idlc generates C99 sources
+
+# ---- global settings (targets-only below this block) -------------------------------------------
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Executables in build/bin, component libraries (dlopen'ed MODULEs and shared libs) in build/lib.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_BUILD_RPATH ${PROJECT_BINARY_DIR}/lib)
+
+option(TABV_BUILD_TESTS "Build the gtest suites" ON)
+option(TABV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+include(CTest)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(TabvHelpers)
+
+# ---- dependencies (Debian 12 packages; tools/setup.sh installs them) ----------------------------
+find_package(CycloneDDS REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+if(TABV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(TABV_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# ---- warnings through one INTERFACE target ------------------------------------------------------
+add_library(tabv_warnings INTERFACE)
+add_library(tabv::warnings ALIAS tabv_warnings)
+target_compile_options(tabv_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+                            -Wcast-align -Woverloaded-virtual -Wnull-dereference>)
+
+# ---- the parts ----------------------------------------------------------------------------------
+add_custom_target(tabv_components)  # every component module; tests of the graph depend on it
+add_subdirectory(idl)
+add_subdirectory(runtime)
+# Components are added when their folder has a CMakeLists.txt, in dependency order.
+foreach(component model examples sim mapping planner nmpc indi baseline mission)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/components/${component}/CMakeLists.txt)
+    add_subdirectory(components/${component})
+  endif()
+endforeach()
+add_subdirectory(tools)
+if(TABV_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()

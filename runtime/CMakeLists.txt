@@ -1,0 +1,14 @@
+# libtabv_runtime: component API, DDS wrappers, executor, clock, params, graph loader.
+add_library(tabv_runtime SHARED
+  src/error.cpp
+  src/dds.cpp
+)
+add_library(tabv::runtime ALIAS tabv_runtime)
+target_include_directories(tabv_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tabv_runtime
+  PUBLIC tabv::msgs CycloneDDS::ddsc yaml-cpp Threads::Threads
+  PRIVATE tabv::warnings ${CMAKE_DL_LIBS})
+
+if(TABV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,46 @@
+#pragma once
+/// DDS set-up shared by the runtime and the `tabv` tools: domain selection and the default
+/// Cyclone DDS configuration (loopback only, multicast on lo, shared memory off).
+///
+/// Configuration precedence for a domain:
+///  1. an explicit XML snippet (graph file `dds.config`), else
+///  2. the CYCLONEDDS_URI environment variable if it is set (Cyclone reads it itself), else
+///  3. the default below.
+/// In every case the discovery tag from TABV_DDS_TAG is added when that variable is set, so that
+/// tests running concurrently on one machine never see each other.
+#include <dds/dds.h>
+
+#include <optional>
+#include <string>
+
+namespace tabv::dds {
+
+/// The default configuration: loopback with multicast enabled on lo (plain `lo` switches to unicast
+/// discovery and fails at the 11th process), shared memory off (no RouDi here), and larger
+/// messages and socket buffers so that 230 kB point clouds pass without loss.
+std::string default_config_xml();
+
+/// The domain id to use: `cli` if given, else `graph` if given, else $TABV_DOMAIN_ID, else 0.
+/// Throws tabv::Error for an id outside 0..232 or an unparsable environment value.
+dds_domainid_t resolve_domain_id(std::optional<int> cli, std::optional<int> graph);
+
+/// Creates the domain `id` with the configuration chosen as described above. Idempotent within a
+/// process: a second call for the same id is a no-op. Returns the domain entity or 0 when the
+/// domain is configured from CYCLONEDDS_URI.
+dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override = "");
+
+/// Participant QoS user data that marks what a participant is: "tabv:component" for a component
+/// (its entity name is the component's full name), "tabv:runtime", "tabv:tool".
+constexpr const char* kUserDataComponent = "tabv:component";
+constexpr const char* kUserDataRuntime = "tabv:runtime";
+constexpr const char* kUserDataTool = "tabv:tool";
+
+/// Creates a participant with entity name `name` and the given user-data marker.
+dds_entity_t create_participant(dds_domainid_t id, const std::string& name, const char* userdata);
+
+/// DDS topic name for a resolved tabv topic name: "/odom" -> "rt/odom" (the ROS 2 convention, so a
+/// ROS 2 tool on the same domain could see the topic), and back.
+std::string to_dds_topic_name(const std::string& tabv_name);
+std::string from_dds_topic_name(const std::string& dds_name);
+
+}  // namespace tabv::dds

@@ -1,0 +1,84 @@
+#include "tabv/runtime/dds.hpp"
+
+#include <cstdlib>
+#include <mutex>
+#include <set>
+
+#include "tabv/runtime/error.hpp"
+
+namespace tabv::dds {
+
+std::string default_config_xml() {
+  return "<General>"
+         "<Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces>"
+         "<MaxMessageSize>65500B</MaxMessageSize>"
+         "<FragmentSize>62000B</FragmentSize>"
+         "</General>"
+         "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/></Internal>"
+         "<SharedMemory><Enable>false</Enable></SharedMemory>";
+}
+
+namespace {
+int parse_domain(const std::string& text, const std::string& source) {
+  char* end = nullptr;
+  long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0') {
+    throw Error(source + ": domain id '" + text + "' is not an integer");
+  }
+  if (v < 0 || v > 232) {
+    throw Error(source + ": domain id " + text +
+                " is out of range 0..232 (Cyclone DDS maps it to port 7400 + 250 * id)");
+  }
+  return static_cast<int>(v);
+}
+}  // namespace
+
+dds_domainid_t resolve_domain_id(std::optional<int> cli, std::optional<int> graph) {
+  if (cli) return parse_domain(std::to_string(*cli), "--domain");
+  if (graph) return parse_domain(std::to_string(*graph), "graph domain_id");
+  if (const char* env = std::getenv("TABV_DOMAIN_ID"); env != nullptr && *env != '\0') {
+    return parse_domain(env, "TABV_DOMAIN_ID");
+  }
+  return 0;
+}
+
+dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override) {
+  static std::mutex mutex;
+  static std::set<dds_domainid_t> created;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (created.count(id) != 0) return 0;
+  std::string xml = xml_override;
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (xml.empty() && (uri == nullptr || *uri == '\0')) xml = default_config_xml();
+  if (const char* tag = std::getenv("TABV_DDS_TAG"); tag != nullptr && *tag != '\0') {
+    xml += std::string("<Discovery><Tag>") + tag + "</Tag></Discovery>";
+  }
+  created.insert(id);
+  if (xml.empty()) return 0;
+  dds_entity_t dom = dds_create_domain(id, xml.c_str());
+  if (dom == DDS_RETCODE_PRECONDITION_NOT_MET) return 0;  // already exists (created elsewhere)
+  dds_check(dom, "create DDS domain " + std::to_string(id) + " with configuration " + xml);
+  return dom;
+}
+
+dds_entity_t create_participant(dds_domainid_t id, const std::string& name, const char* userdata) {
+  ensure_domain(id);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_entity_name(qos, name.c_str());
+  dds_qset_userdata(qos, userdata, std::char_traits<char>::length(userdata));
+  dds_entity_t pp = dds_create_participant(id, qos, nullptr);
+  dds_delete_qos(qos);
+  return dds_check(pp, "create participant '" + name + "' on domain " + std::to_string(id));
+}
+
+std::string to_dds_topic_name(const std::string& tabv_name) {
+  if (!tabv_name.empty() && tabv_name[0] == '/') return "rt" + tabv_name;
+  return tabv_name;
+}
+
+std::string from_dds_topic_name(const std::string& dds_name) {
+  if (dds_name.rfind("rt/", 0) == 0) return dds_name.substr(2);
+  return dds_name;
+}
+
+}  // namespace tabv::dds

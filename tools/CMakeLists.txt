@@ -1,0 +1,7 @@
+# The `tabv` command line (CLI11): run, topic/node introspection, bench.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/introspect/CMakeLists.txt)
+  add_subdirectory(introspect)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tabv/CMakeLists.txt)
+  add_subdirectory(tabv)
+endif()

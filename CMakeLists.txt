@@ -51,8 +51,11 @@ add_custom_target(tabv_components)  # every component module; tests of the graph
 add_subdirectory(idl)
 add_subdirectory(runtime)
 # Components are added when their folder has a CMakeLists.txt, in dependency order.
-foreach(component model examples sim mapping planner nmpc indi baseline mission)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/components/${component}/CMakeLists.txt)
+# TABV_PARTS restricts the build to some of them (for working on one part alone).
+set(TABV_ALL_COMPONENTS model examples sim mapping planner nmpc indi baseline mission)
+set(TABV_PARTS "${TABV_ALL_COMPONENTS};introspect" CACHE STRING "Components (and 'introspect') to build")
+foreach(component ${TABV_ALL_COMPONENTS})
+  if(component IN_LIST TABV_PARTS AND EXISTS ${PROJECT_SOURCE_DIR}/components/${component}/CMakeLists.txt)
     add_subdirectory(components/${component})
   endif()
 endforeach()

@@ -2,6 +2,13 @@
 add_library(tabv_runtime SHARED
   src/error.cpp
   src/dds.cpp
+  src/qos.cpp
+  src/names.cpp
+  src/clock.cpp
+  src/logger.cpp
+  src/params.cpp
+  src/component_runtime.cpp
+  src/graph.cpp
 )
 add_library(tabv::runtime ALIAS tabv_runtime)
 target_include_directories(tabv_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

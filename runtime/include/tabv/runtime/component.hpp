@@ -1,0 +1,198 @@
+#pragma once
+/// The component API.
+///
+/// A component is a class constructed from one Context. In its constructor it reads its params and
+/// declares its ports (publishers, subscriptions) and timers; the runtime then runs its callbacks on
+/// the component's own executor thread, so callbacks of one component never run concurrently.
+/// One macro in the component's component.cpp registers it:
+///
+///     class Talker final : public tabv::Component {
+///      public:
+///       explicit Talker(tabv::Context& ctx)
+///           : pub_(ctx.advertise<tabv_msgs_Ping>("ping", tabv::QosProfile::reliable())) {
+///         ctx.add_timer(0.1, [this] { pub_.publish(...); });
+///       }
+///      private:
+///       tabv::Publisher<tabv_msgs_Ping> pub_;
+///     };
+///     TABV_REGISTER_COMPONENT(Talker, "tabv::examples::Talker")
+///
+/// Port names are resolved like ROS names (names.hpp) and remapped by the graph file.
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tabv/msgs.hpp"
+#include "tabv/runtime/clock.hpp"
+#include "tabv/runtime/logger.hpp"
+#include "tabv/runtime/params.hpp"
+#include "tabv/runtime/qos.hpp"
+
+/// Bumped whenever Context, Component or the registration entry change layout or meaning. The loader
+/// refuses a library built against another version.
+#define TABV_COMPONENT_ABI_VERSION 1u
+
+namespace tabv {
+
+class Context;
+
+/// Base class of every component.
+class Component {
+ public:
+  virtual ~Component();
+};
+
+/// A typed publisher. A cheap handle: copyable, valid while the component lives.
+template <class T>
+class Publisher {
+ public:
+  Publisher() = default;
+  /// Writes one sample. Returns false (and the reason in *error) on a DDS error; never throws.
+  bool publish(const T& msg, std::string* error = nullptr) const {
+    dds_return_t rc = dds_write(writer_, &msg);
+    if (rc < 0 && error != nullptr) *error = dds_strretcode(rc);
+    return rc >= 0;
+  }
+  /// Number of matched subscriptions (local and remote).
+  int matched() const {
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(writer_, &st) < 0) return 0;
+    return static_cast<int>(st.current_count);
+  }
+  const std::string& topic() const { return topic_; }
+  dds_entity_t writer() const { return writer_; }
+
+ private:
+  friend class Context;
+  Publisher(dds_entity_t writer, std::string topic) : writer_(writer), topic_(std::move(topic)) {}
+  dds_entity_t writer_ = 0;
+  std::string topic_;
+};
+
+/// Where a port is (for the graph's wiring checks and tools).
+struct PortInfo {
+  enum class Direction { kPublisher, kSubscription };
+  Direction direction;
+  std::string port;       ///< as written by the component ("ping", "~/status")
+  std::string topic;      ///< resolved and remapped ("/ping")
+  std::string type_name;  ///< DDS type name ("tabv::msgs::Ping")
+  QosProfile qos;
+  bool required = true;   ///< subscriptions: an unconnected required input is a graph error
+};
+
+struct SubscribeOptions {
+  /// When true, running a whole graph in which no component publishes this input is an error.
+  bool required = true;
+  /// Maximum samples taken per wake-up (the rest are taken on the next round).
+  int max_batch = 16;
+};
+
+namespace detail {
+class ComponentRuntime;
+struct SubscriptionBase {
+  virtual ~SubscriptionBase() = default;
+  /// Takes available samples and runs the callback on each. Returns the number delivered.
+  virtual int take_and_dispatch() = 0;
+  dds_entity_t reader = 0;
+  dds_entity_t condition = 0;
+  std::string topic;
+};
+}  // namespace detail
+
+/// Everything a component gets from the runtime. Valid for the component's whole life.
+class Context {
+ public:
+  /// Full name, "/namespace/name".
+  const std::string& name() const;
+  ParamSet& params();
+  const Clock& clock() const;
+  const Logger& log() const;
+  /// Seed for the component's random numbers (from `tabv run --seed`, combined with its name).
+  uint64_t seed() const;
+
+  /// Declares a publisher on port `port` (resolved and remapped into a topic).
+  template <class T>
+  Publisher<T> advertise(const std::string& port, const QosProfile& qos = QosProfile::reliable()) {
+    std::string topic;
+    dds_entity_t writer = create_writer(port, MsgTraits<T>::descriptor(), qos, &topic);
+    return Publisher<T>(writer, topic);
+  }
+
+  /// Declares a subscription; `callback` runs on the component's executor thread with a sample that
+  /// is valid only during the call.
+  template <class T>
+  void subscribe(const std::string& port, const QosProfile& qos, std::function<void(const T&)> callback,
+                 const SubscribeOptions& options = {}) {
+    auto sub = std::make_unique<TypedSubscription<T>>();
+    sub->callback = std::move(callback);
+    sub->max_batch = options.max_batch > 0 ? options.max_batch : 1;
+    add_subscription(port, MsgTraits<T>::descriptor(), qos, options, std::move(sub));
+  }
+
+  /// A periodic timer on the component's clock (sim or wall time). The first call comes one period
+  /// after the executor starts. A timer that falls behind skips missed periods.
+  void add_timer(double period_s, std::function<void()> callback);
+
+  /// Ports declared so far.
+  const std::vector<PortInfo>& ports() const;
+
+  explicit Context(detail::ComponentRuntime* runtime) : runtime_(runtime) {}
+
+ private:
+  template <class T>
+  struct TypedSubscription final : detail::SubscriptionBase {
+    std::function<void(const T&)> callback;
+    int max_batch = 16;
+    int take_and_dispatch() override {
+      constexpr int kMax = 64;
+      void* samples[kMax] = {nullptr};
+      dds_sample_info_t infos[kMax];
+      int n = dds_take(condition, samples, infos, static_cast<size_t>(std::min(kMax, max_batch)),
+                       static_cast<uint32_t>(std::min(kMax, max_batch)));
+      if (n <= 0) return 0;
+      int delivered = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        callback(*static_cast<const T*>(samples[i]));
+        ++delivered;
+      }
+      dds_return_loan(reader, samples, n);
+      return delivered;
+    }
+  };
+
+  dds_entity_t create_writer(const std::string& port, const dds_topic_descriptor_t* desc,
+                             const QosProfile& qos, std::string* topic_out);
+  void add_subscription(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
+                        const SubscribeOptions& options, std::unique_ptr<detail::SubscriptionBase> sub);
+
+  detail::ComponentRuntime* runtime_;
+};
+
+}  // namespace tabv
+
+/// The C entry point every component library exports (see TABV_REGISTER_COMPONENT).
+extern "C" {
+struct tabv_component_info {
+  uint32_t abi_version;                          ///< TABV_COMPONENT_ABI_VERSION at build time
+  const char* plugin;                            ///< registered class name, "ns::Class"
+  tabv::Component* (*create)(tabv::Context* context);  ///< may throw tabv::Error
+  void (*destroy)(tabv::Component* component);
+};
+}
+
+/// Registers `Class` (constructible from tabv::Context&) under the name `PluginName`. Use once per
+/// component library, in component.cpp.
+#define TABV_REGISTER_COMPONENT(Class, PluginName)                                              \
+  extern "C" __attribute__((visibility("default"))) const tabv_component_info*                \
+  tabv_component_v1() {                                                                        \
+    static const tabv_component_info info{                                                     \
+        TABV_COMPONENT_ABI_VERSION, PluginName,                                                \
+        [](::tabv::Context* context) -> ::tabv::Component* { return new Class(*context); },   \
+        [](::tabv::Component* component) { delete component; }};                               \
+    return &info;                                                                              \
+  }

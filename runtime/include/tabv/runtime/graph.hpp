@@ -1,0 +1,139 @@
+#pragma once
+/// Graph files and the graph runtime.
+///
+/// A graph file lists components and how they connect, read top to bottom:
+///
+///     graph: ping                       # name (optional)
+///     domain_id: 0                      # optional; `--domain` overrides, else TABV_DOMAIN_ID, else 0
+///     clock: wall                       # wall | sim (sim: time from the /clock topic)
+///     dds: {config: "<General>...</General>"}   # optional Cyclone XML, replaces the loopback default
+///     libraries: [../../build/lib]      # optional extra search paths, relative to this file
+///     qos_profiles:                     # optional named profiles besides sensor/reliable/latched
+///       fast: {reliability: best_effort, durability: volatile, depth: 1}
+///     components:
+///       - name: talker                  # unique within its namespace
+///         namespace: /demo              # optional, default "/"
+///         library: tabv_examples        # lib<name>.so in the search path, or a path to a .so
+///         plugin: tabv::examples::Talker   # optional; must match the library's registered class
+///         params: {rate_hz: 100}        # and/or params_file: talker.yaml (inline wins)
+///         remap: {ping: /chatter}       # port or resolved name -> topic
+///         qos: {ping: fast}             # port -> profile name or inline profile
+///     processes:                        # optional split for `tabv run --only <process>`
+///       - {name: pub_side, components: [talker]}
+///
+/// Loading is strict: an unknown key, a wrong type, a duplicate name, a bad name or a missing file is
+/// an error naming the file and the line.
+#include <dds/dds.h>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "tabv/runtime/clock.hpp"
+#include "tabv/runtime/component.hpp"
+#include "tabv/runtime/qos.hpp"
+
+namespace tabv {
+
+struct ComponentSpec {
+  std::string name;
+  std::string ns = "/";
+  std::string library;
+  std::string plugin;                        ///< empty: accept what the library registers
+  YAML::Node params;                         ///< merged map (params_file, then inline params)
+  std::string params_source;                 ///< file the params came from, for messages
+  std::map<std::string, std::string> remap;  ///< as written (from -> to)
+  std::map<std::string, QosProfile> qos;     ///< port -> profile
+  int line = 0;                              ///< line of the entry in the graph file
+  std::string full_name() const;
+};
+
+struct ProcessSpec {
+  std::string name;
+  std::vector<std::string> components;
+};
+
+struct GraphSpec {
+  std::string path;  ///< the graph file ("" when parsed from a string)
+  std::string name;
+  std::optional<int> domain_id;
+  ClockType clock = ClockType::kWall;
+  std::string dds_config;
+  std::vector<std::string> library_dirs;  ///< absolute
+  std::vector<ComponentSpec> components;
+  std::vector<ProcessSpec> processes;
+  /// "file:line" of a component, for messages.
+  std::string where(const ComponentSpec& c) const;
+};
+
+/// Reads and validates a graph file. Throws tabv::Error ("file:line: ...").
+GraphSpec load_graph_file(const std::string& path);
+/// Parses graph text; `path` is used for messages and to resolve relative paths.
+GraphSpec parse_graph(const std::string& text, const std::string& path);
+
+struct RunOptions {
+  std::optional<int> domain;                ///< `--domain`
+  std::vector<std::string> only;            ///< component or process names; empty: the whole graph
+  uint64_t seed = 0;
+  std::vector<std::string> library_dirs;    ///< searched after the graph's own
+  /// Fail when a required input has no publisher in the graph (only checked for a whole graph).
+  bool check_unconnected = true;
+};
+
+namespace detail {
+class ComponentRuntime;
+struct LoadedLibrary;
+}  // namespace detail
+
+/// The components of one process: loaded, constructed, wired and checked in the constructor; run
+/// between start() and stop(). Destruction stops executors, destroys components, deletes their
+/// DDS entities and unloads the libraries, in that order.
+class Graph {
+ public:
+  Graph(GraphSpec spec, RunOptions options);
+  ~Graph();
+  Graph(const Graph&) = delete;
+  Graph& operator=(const Graph&) = delete;
+
+  void start();
+  void stop();
+
+  dds_domainid_t domain() const { return domain_; }
+  Clock& clock() { return *clock_; }
+  /// Null unless the graph runs on sim time.
+  SimClock* sim_clock();
+  /// Full names of the components running in this process, in file order.
+  std::vector<std::string> component_names() const;
+  /// Ports of a running component (by full name); throws if unknown.
+  const std::vector<PortInfo>& ports(const std::string& full_name) const;
+  /// The component object (for in-process tests), by full name; null if unknown.
+  Component* component(const std::string& full_name) const;
+  const GraphSpec& spec() const { return spec_; }
+
+ private:
+  struct Instance;
+  void check_wiring(bool whole_graph) const;
+  void start_clock_source();
+
+  GraphSpec spec_;
+  RunOptions options_;
+  dds_domainid_t domain_ = 0;
+  std::unique_ptr<Clock> clock_;
+  std::vector<std::unique_ptr<detail::LoadedLibrary>> libraries_;
+  std::vector<std::unique_ptr<Instance>> instances_;
+  struct ClockSource;
+  std::unique_ptr<ClockSource> clock_source_;
+  bool started_ = false;
+};
+
+/// Finds a component library: a path (absolute, or relative to `base_dir`), or a name looked up as
+/// lib<name>.so in `dirs`, then $TABV_LIBRARY_PATH, then <directory of the running program>/../lib.
+/// Throws tabv::Error listing the places searched.
+std::string find_component_library(const std::string& library, const std::string& base_dir,
+                                   const std::vector<std::string>& dirs);
+
+}  // namespace tabv

@@ -1,0 +1,230 @@
+#include "component_runtime.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/error.hpp"
+
+namespace tabv {
+
+Component::~Component() = default;
+
+// ---- Context: forwards to the runtime ------------------------------------------------------------
+const std::string& Context::name() const { return runtime_->full_name(); }
+ParamSet& Context::params() { return runtime_->params; }
+const Clock& Context::clock() const { return runtime_->clock; }
+const Logger& Context::log() const { return runtime_->logger; }
+uint64_t Context::seed() const { return runtime_->config().seed; }
+const std::vector<PortInfo>& Context::ports() const { return runtime_->ports(); }
+void Context::add_timer(double period_s, std::function<void()> callback) {
+  runtime_->add_timer(period_s, std::move(callback));
+}
+dds_entity_t Context::create_writer(const std::string& port, const dds_topic_descriptor_t* desc,
+                                    const QosProfile& qos, std::string* topic_out) {
+  return runtime_->create_writer(port, desc, qos, topic_out);
+}
+void Context::add_subscription(const std::string& port, const dds_topic_descriptor_t* desc,
+                               const QosProfile& qos, const SubscribeOptions& options,
+                               std::unique_ptr<detail::SubscriptionBase> sub) {
+  runtime_->add_subscription(port, desc, qos, options, std::move(sub));
+}
+
+namespace detail {
+
+namespace {
+int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+std::string type_name_of(const dds_topic_descriptor_t* desc) { return desc->m_typename; }
+}  // namespace
+
+ComponentRuntime::ComponentRuntime(ComponentConfig config, dds_domainid_t domain, Clock& clk)
+    : logger(full_component_name(config.ns, config.name), &clk),
+      params(config.params),
+      clock(clk),
+      config_(std::move(config)),
+      full_name_(full_component_name(config_.ns, config_.name)),
+      context_(this) {
+  participant_ = dds::create_participant(domain, full_name_, dds::kUserDataComponent);
+  waitset_ = dds_check(dds_create_waitset(participant_), "create waitset for " + full_name_);
+  guard_ = dds_check(dds_create_guardcondition(participant_), "create guard condition for " + full_name_);
+  dds_check(dds_waitset_attach(waitset_, guard_, 0), "attach guard condition for " + full_name_);
+  if (clock.type() == ClockType::kSim) {
+    auto* sim = static_cast<SimClock*>(&clock);
+    dds_entity_t guard = guard_;
+    clock_observer_ = sim->add_observer([guard] { dds_set_guardcondition(guard, true); });
+  }
+}
+
+ComponentRuntime::~ComponentRuntime() {
+  stop();
+  delete_entities();
+}
+
+void ComponentRuntime::delete_entities() {
+  if (clock_observer_ >= 0) {
+    static_cast<SimClock*>(&clock)->remove_observer(clock_observer_);
+    clock_observer_ = -1;
+  }
+  if (participant_ > 0) {
+    dds_delete(participant_);
+    participant_ = 0;
+  }
+}
+
+dds_entity_t ComponentRuntime::create_topic(const std::string& topic, const dds_topic_descriptor_t* desc) {
+  return dds_check(dds_create_topic(participant_, desc, dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr),
+                   "create topic '" + topic + "' of type " + type_name_of(desc) + " for component " +
+                       full_name_);
+}
+
+QosProfile ComponentRuntime::effective_qos(const std::string& port, const std::string& resolved,
+                                           const QosProfile& qos) const {
+  if (auto it = config_.qos.find(port); it != config_.qos.end()) return it->second;
+  if (auto it = config_.qos.find(resolved); it != config_.qos.end()) return it->second;
+  return qos;
+}
+
+namespace {
+dds_qos_t* endpoint_qos(const QosProfile& profile, const std::string& entity_name,
+                        const std::string& component) {
+  dds_qos_t* q = profile.to_dds();
+  dds_qset_entity_name(q, entity_name.c_str());
+  std::string userdata = "node=" + component + ";";
+  dds_qset_userdata(q, userdata.data(), userdata.size());
+  return q;
+}
+}  // namespace
+
+dds_entity_t ComponentRuntime::create_writer(const std::string& port, const dds_topic_descriptor_t* desc,
+                                             const QosProfile& qos, std::string* topic_out) {
+  const std::string resolved = resolve_topic_name(port, config_.ns, config_.name);
+  const std::string topic = remap_topic(resolved, config_.remaps);
+  const QosProfile profile = effective_qos(port, resolved, qos);
+  dds_entity_t tp = create_topic(topic, desc);
+  dds_qos_t* q = endpoint_qos(profile, full_name_ + "/" + port, full_name_);
+  dds_entity_t writer = dds_create_writer(participant_, tp, q, nullptr);
+  dds_delete_qos(q);
+  dds_check(writer, "create writer on '" + topic + "' for component " + full_name_);
+  ports_.push_back({PortInfo::Direction::kPublisher, port, topic, type_name_of(desc), profile, false});
+  if (topic_out != nullptr) *topic_out = topic;
+  return writer;
+}
+
+void ComponentRuntime::add_subscription(const std::string& port, const dds_topic_descriptor_t* desc,
+                                        const QosProfile& qos, const SubscribeOptions& options,
+                                        std::unique_ptr<SubscriptionBase> sub) {
+  TABV_CHECK(!running_, "subscriptions are declared in the constructor, before the executor starts");
+  const std::string resolved = resolve_topic_name(port, config_.ns, config_.name);
+  const std::string topic = remap_topic(resolved, config_.remaps);
+  const QosProfile profile = effective_qos(port, resolved, qos);
+  dds_entity_t tp = create_topic(topic, desc);
+  dds_qos_t* q = endpoint_qos(profile, full_name_ + "/" + port, full_name_);
+  dds_entity_t reader = dds_create_reader(participant_, tp, q, nullptr);
+  dds_delete_qos(q);
+  dds_check(reader, "create reader on '" + topic + "' for component " + full_name_);
+  sub->reader = reader;
+  sub->condition = dds_check(dds_create_readcondition(reader, DDS_ANY_STATE),
+                             "create read condition on '" + topic + "'");
+  sub->topic = topic;
+  dds_check(dds_waitset_attach(waitset_, sub->condition,
+                               static_cast<dds_attach_t>(subscriptions_.size() + 1)),
+            "attach reader of '" + topic + "' to the executor of " + full_name_);
+  subscriptions_.push_back(std::move(sub));
+  ports_.push_back({PortInfo::Direction::kSubscription, port, topic, type_name_of(desc), profile,
+                    options.required});
+}
+
+void ComponentRuntime::add_timer(double period_s, std::function<void()> callback) {
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    throw Error("component " + full_name_ + ": timer period must be positive and finite, got " +
+                std::to_string(period_s) + " s");
+  }
+  TABV_CHECK(!running_, "timers are declared in the constructor, before the executor starts");
+  timers_.push_back({static_cast<int64_t>(std::llround(period_s * 1e9)), -1, std::move(callback)});
+}
+
+int64_t ComponentRuntime::timer_now() const {
+  if (clock.type() == ClockType::kSim) {
+    const auto& sim = static_cast<const SimClock&>(clock);
+    return sim.started() ? sim.now_ns() : -1;
+  }
+  return steady_now_ns();
+}
+
+void ComponentRuntime::run_due_timers() {
+  const int64_t now = timer_now();
+  if (now < 0) return;  // sim time has not started
+  for (auto& t : timers_) {
+    if (t.next_ns < 0) {
+      t.next_ns = now + t.period_ns;
+      continue;
+    }
+    if (now < t.next_ns) continue;
+    try {
+      t.callback();
+    } catch (const std::exception& e) {
+      logger.error("timer callback failed: %s", e.what());
+    }
+    t.next_ns += t.period_ns;
+    if (t.next_ns <= now) t.next_ns = now + t.period_ns;  // fell behind: skip missed periods
+  }
+}
+
+int64_t ComponentRuntime::wait_timeout_ns() const {
+  constexpr int64_t kIdle = 200'000'000;  // nothing to do: still wake now and then
+  if (timers_.empty() || clock.type() == ClockType::kSim) return kIdle;  // sim: clock wakes us
+  const int64_t now = steady_now_ns();
+  int64_t best = kIdle;
+  for (const auto& t : timers_) {
+    if (t.next_ns < 0) return 0;
+    best = std::min(best, t.next_ns - now);
+  }
+  return std::max<int64_t>(best, 0);
+}
+
+void ComponentRuntime::spin_once(int64_t timeout_ns) {
+  run_due_timers();
+  dds_attach_t triggered[64];
+  const int64_t timeout = std::min(timeout_ns, wait_timeout_ns());
+  dds_return_t n = dds_waitset_wait(waitset_, triggered, 64, timeout);
+  if (n < 0) {
+    logger.error("waitset wait failed: %s", dds_strretcode(n));
+    return;
+  }
+  for (int i = 0; i < std::min<int>(n, 64); ++i) {
+    if (triggered[i] == 0) {
+      bool was = false;
+      dds_take_guardcondition(guard_, &was);
+      continue;
+    }
+    auto& sub = subscriptions_[static_cast<size_t>(triggered[i] - 1)];
+    try {
+      sub->take_and_dispatch();
+    } catch (const std::exception& e) {
+      logger.error("callback for '%s' failed: %s", sub->topic.c_str(), e.what());
+    }
+  }
+  run_due_timers();
+}
+
+void ComponentRuntime::loop() {
+  while (running_.load(std::memory_order_acquire)) spin_once(200'000'000);
+}
+
+void ComponentRuntime::start() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this] { loop(); });
+}
+
+void ComponentRuntime::stop() {
+  if (!running_.exchange(false)) return;
+  dds_set_guardcondition(guard_, true);
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace detail
+}  // namespace tabv

@@ -1,0 +1,617 @@
+#include "tabv/runtime/graph.hpp"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "component_runtime.hpp"
+#include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/names.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tabv {
+
+// ==== parsing ======================================================================================
+namespace {
+
+struct Parser {
+  std::string path;  // for messages
+
+  std::string at(const YAML::Node& node) const {
+    return path + ":" + std::to_string(node.Mark().line + 1);
+  }
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
+    throw Error(at(node) + ": " + what);
+  }
+
+  void check_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& what) const {
+    if (!map.IsMap()) fail(map, what + " must be a map");
+    for (const auto& kv : map) {
+      const std::string key = kv.first.Scalar();
+      if (allowed.count(key) == 0) {
+        std::string known;
+        for (const auto& k : allowed) known += (known.empty() ? "" : ", ") + k;
+        fail(kv.first, "unknown key '" + key + "' in " + what + " (allowed: " + known + ")");
+      }
+    }
+  }
+
+  std::string scalar(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) fail(node, what + " must be a string");
+    return node.Scalar();
+  }
+
+  int integer(const YAML::Node& node, const std::string& what) const {
+    const std::string s = scalar(node, what);
+    char* end = nullptr;
+    long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0') fail(node, what + " must be an integer, got '" + s + "'");
+    return static_cast<int>(v);
+  }
+
+  QosProfile qos_profile(const YAML::Node& node, const std::map<std::string, QosProfile>& named,
+                         const std::string& what) const {
+    if (node.IsScalar()) {
+      const std::string name = node.Scalar();
+      if (auto it = named.find(name); it != named.end()) return it->second;
+      try {
+        return QosProfile::by_name(name);
+      } catch (const Error& e) {
+        std::string known = "sensor, reliable, latched";
+        for (const auto& [k, v] : named) known += ", " + k;
+        fail(node, what + ": unknown QoS profile '" + name + "' (known: " + known + ")");
+      }
+    }
+    check_keys(node, {"reliability", "durability", "depth"}, what);
+    QosProfile q = QosProfile::reliable();
+    if (node["reliability"]) {
+      const std::string r = scalar(node["reliability"], what + ".reliability");
+      if (r == "reliable") {
+        q.reliability = Reliability::kReliable;
+      } else if (r == "best_effort") {
+        q.reliability = Reliability::kBestEffort;
+      } else {
+        fail(node["reliability"], what + ".reliability must be reliable or best_effort, got '" + r + "'");
+      }
+    }
+    if (node["durability"]) {
+      const std::string d = scalar(node["durability"], what + ".durability");
+      if (d == "volatile") {
+        q.durability = Durability::kVolatile;
+      } else if (d == "transient_local") {
+        q.durability = Durability::kTransientLocal;
+      } else {
+        fail(node["durability"], what + ".durability must be volatile or transient_local, got '" + d + "'");
+      }
+    }
+    if (node["depth"]) {
+      q.depth = integer(node["depth"], what + ".depth");
+      if (q.depth < 1 || q.depth > 10000) fail(node["depth"], what + ".depth must be in 1..10000");
+    }
+    return q;
+  }
+
+  static bool valid_component_name(const std::string& name) {
+    if (name.empty()) return false;
+    for (char c : name) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+    }
+    return true;
+  }
+};
+
+YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw Error(what + " '" + path + "' cannot be opened");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return YAML::Load(ss.str());
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                ": YAML syntax error: " + e.msg);
+  }
+}
+
+}  // namespace
+
+std::string ComponentSpec::full_name() const { return full_component_name(ns, name); }
+
+std::string GraphSpec::where(const ComponentSpec& c) const {
+  return (path.empty() ? std::string("<graph>") : path) + ":" + std::to_string(c.line);
+}
+
+GraphSpec parse_graph(const std::string& text, const std::string& path) {
+  Parser p{path.empty() ? "<graph>" : path};
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(p.path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                ": YAML syntax error: " + e.msg);
+  }
+  if (!root || root.IsNull()) throw Error(p.path + ": the graph file is empty");
+  p.check_keys(root, {"graph", "domain_id", "clock", "dds", "libraries", "qos_profiles", "components", "processes"},
+               "the graph file");
+  const fs::path base = path.empty() ? fs::current_path() : fs::absolute(fs::path(path)).parent_path();
+
+  GraphSpec g;
+  g.path = path;
+  if (root["graph"]) g.name = p.scalar(root["graph"], "graph");
+  if (root["domain_id"]) {
+    int id = p.integer(root["domain_id"], "domain_id");
+    if (id < 0 || id > 232) p.fail(root["domain_id"], "domain_id must be in 0..232, got " + std::to_string(id));
+    g.domain_id = id;
+  }
+  if (root["clock"]) {
+    const std::string c = p.scalar(root["clock"], "clock");
+    if (c == "wall") {
+      g.clock = ClockType::kWall;
+    } else if (c == "sim") {
+      g.clock = ClockType::kSim;
+    } else {
+      p.fail(root["clock"], "clock must be wall or sim, got '" + c + "'");
+    }
+  }
+  if (root["dds"]) {
+    p.check_keys(root["dds"], {"config"}, "dds");
+    if (root["dds"]["config"]) g.dds_config = p.scalar(root["dds"]["config"], "dds.config");
+  }
+  if (root["libraries"]) {
+    if (!root["libraries"].IsSequence()) p.fail(root["libraries"], "libraries must be a list of directories");
+    for (const auto& d : root["libraries"]) {
+      fs::path dir = p.scalar(d, "libraries entry");
+      g.library_dirs.push_back((dir.is_absolute() ? dir : base / dir).lexically_normal().string());
+    }
+  }
+  std::map<std::string, QosProfile> named;
+  if (root["qos_profiles"]) {
+    const YAML::Node& profiles = root["qos_profiles"];
+    if (!profiles.IsMap()) p.fail(profiles, "qos_profiles must be a map of name: profile");
+    for (const auto& kv : profiles) {
+      const std::string name = kv.first.Scalar();
+      if (kv.second.IsScalar()) p.fail(kv.second, "qos_profiles." + name + " must be a map");
+      named[name] = p.qos_profile(kv.second, named, "qos_profiles." + name);
+    }
+  }
+
+  const YAML::Node& comps = root["components"];
+  if (!comps) p.fail(root, "the graph file has no 'components' list");
+  if (!comps.IsSequence()) p.fail(comps, "components must be a list");
+  std::set<std::string> full_names;
+  for (const auto& node : comps) {
+    p.check_keys(node, {"name", "namespace", "library", "plugin", "params", "params_file", "remap", "qos"},
+                 "a component entry");
+    ComponentSpec c;
+    c.line = node.Mark().line + 1;
+    if (!node["name"]) p.fail(node, "a component entry has no 'name'");
+    c.name = p.scalar(node["name"], "name");
+    if (!Parser::valid_component_name(c.name)) {
+      p.fail(node["name"], "component name '" + c.name + "' must be letters, digits and '_' (no '/')");
+    }
+    if (node["namespace"]) {
+      c.ns = p.scalar(node["namespace"], "namespace");
+      std::string why;
+      if (!is_valid_namespace(c.ns, &why)) p.fail(node["namespace"], "namespace '" + c.ns + "': " + why);
+    }
+    if (!node["library"]) p.fail(node, "component '" + c.name + "' has no 'library'");
+    c.library = p.scalar(node["library"], "library");
+    if (node["plugin"]) c.plugin = p.scalar(node["plugin"], "plugin");
+    if (!full_names.insert(c.full_name()).second) {
+      p.fail(node["name"], "duplicate component name '" + c.full_name() + "'");
+    }
+    // params_file first, inline params override it.
+    YAML::Node merged(YAML::NodeType::Map);
+    c.params_source = p.path;
+    if (node["params_file"]) {
+      fs::path file = p.scalar(node["params_file"], "params_file");
+      if (!file.is_absolute()) file = base / file;
+      YAML::Node loaded = load_yaml_file(file.string(), "component '" + c.name + "': params_file");
+      Parser fp{file.string()};
+      if (loaded && !loaded.IsNull()) {
+        if (!loaded.IsMap()) fp.fail(loaded, "a params file must be a map of name: value");
+        for (const auto& kv : loaded) merged[kv.first] = kv.second;
+      }
+      c.params_source = file.string();
+    }
+    if (node["params"]) {
+      const YAML::Node& inline_params = node["params"];
+      if (!inline_params.IsMap() && !inline_params.IsNull()) p.fail(inline_params, "params must be a map");
+      if (inline_params.IsMap()) {
+        for (const auto& kv : inline_params) merged[kv.first] = kv.second;
+        c.params_source = p.path;
+      }
+    }
+    c.params = merged;
+    if (node["remap"]) {
+      const YAML::Node& r = node["remap"];
+      auto add = [&](const YAML::Node& from, const YAML::Node& to) {
+        const std::string f = p.scalar(from, "remap from");
+        const std::string t = p.scalar(to, "remap to");
+        std::string why;
+        if (!is_valid_topic_name(f, &why)) p.fail(from, "remap of '" + f + "': " + why);
+        if (!is_valid_topic_name(t, &why)) p.fail(to, "remap to '" + t + "': " + why);
+        c.remap[f] = t;
+      };
+      if (r.IsMap()) {
+        for (const auto& kv : r) add(kv.first, kv.second);
+      } else if (r.IsSequence()) {
+        for (const auto& item : r) {
+          p.check_keys(item, {"from", "to"}, "a remap entry");
+          if (!item["from"] || !item["to"]) p.fail(item, "a remap entry needs 'from' and 'to'");
+          add(item["from"], item["to"]);
+        }
+      } else {
+        p.fail(r, "remap must be a map (port: topic) or a list of {from, to}");
+      }
+    }
+    if (node["qos"]) {
+      const YAML::Node& q = node["qos"];
+      if (!q.IsMap()) p.fail(q, "qos must be a map of port: profile");
+      for (const auto& kv : q) {
+        c.qos[kv.first.Scalar()] = p.qos_profile(kv.second, named, "qos of port '" + kv.first.Scalar() + "'");
+      }
+    }
+    g.components.push_back(std::move(c));
+  }
+
+  if (root["processes"]) {
+    const YAML::Node& procs = root["processes"];
+    if (!procs.IsSequence()) p.fail(procs, "processes must be a list");
+    std::set<std::string> assigned, names;
+    for (const auto& node : procs) {
+      p.check_keys(node, {"name", "components"}, "a process entry");
+      ProcessSpec proc;
+      if (!node["name"]) p.fail(node, "a process entry has no 'name'");
+      proc.name = p.scalar(node["name"], "process name");
+      if (!names.insert(proc.name).second) p.fail(node["name"], "duplicate process name '" + proc.name + "'");
+      if (!node["components"] || !node["components"].IsSequence()) {
+        p.fail(node, "process '" + proc.name + "' needs a 'components' list");
+      }
+      for (const auto& cn : node["components"]) {
+        const std::string name = p.scalar(cn, "component name");
+        bool known = false;
+        for (const auto& c : g.components) known = known || c.name == name || c.full_name() == name;
+        if (!known) p.fail(cn, "process '" + proc.name + "' lists unknown component '" + name + "'");
+        if (!assigned.insert(name).second) {
+          p.fail(cn, "component '" + name + "' is listed in more than one process");
+        }
+        proc.components.push_back(name);
+      }
+      g.processes.push_back(std::move(proc));
+    }
+  }
+  return g;
+}
+
+GraphSpec load_graph_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("graph file '" + path + "' cannot be opened");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_graph(ss.str(), path);
+}
+
+// ==== libraries ====================================================================================
+namespace detail {
+struct LoadedLibrary {
+  std::string path;
+  void* handle = nullptr;
+  const tabv_component_info* info = nullptr;
+  ~LoadedLibrary() {
+    if (handle != nullptr) dlclose(handle);
+  }
+};
+}  // namespace detail
+
+namespace {
+std::string program_dir() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+std::unique_ptr<detail::LoadedLibrary> open_library(const std::string& path, const std::string& where) {
+  auto lib = std::make_unique<detail::LoadedLibrary>();
+  lib->path = path;
+  dlerror();
+  lib->handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (lib->handle == nullptr) {
+    const char* err = dlerror();
+    throw Error(where + ": cannot load library '" + path + "': " + (err ? err : "unknown dlopen error"));
+  }
+  using EntryFn = const tabv_component_info* (*)();
+  void* sym = dlsym(lib->handle, "tabv_component_v1");
+  if (sym == nullptr) {
+    throw Error(where + ": library '" + path +
+                "' is not a tabv component library: it has no symbol tabv_component_v1 "
+                "(register the class with TABV_REGISTER_COMPONENT)");
+  }
+  lib->info = reinterpret_cast<EntryFn>(sym)();
+  if (lib->info == nullptr) throw Error(where + ": library '" + path + "' returned no component info");
+  if (lib->info->abi_version != TABV_COMPONENT_ABI_VERSION) {
+    throw Error(where + ": library '" + path + "' was built for component ABI version " +
+                std::to_string(lib->info->abi_version) + ", this runtime has version " +
+                std::to_string(TABV_COMPONENT_ABI_VERSION) + ": rebuild the library");
+  }
+  return lib;
+}
+}  // namespace
+
+std::string find_component_library(const std::string& library, const std::string& base_dir,
+                                   const std::vector<std::string>& dirs) {
+  std::vector<std::string> tried;
+  auto exists = [&](const fs::path& candidate) {
+    tried.push_back(candidate.string());
+    std::error_code ec;
+    return fs::is_regular_file(candidate, ec);
+  };
+  if (library.find('/') != std::string::npos) {
+    fs::path p = library;
+    if (!p.is_absolute()) p = fs::path(base_dir) / p;
+    p = p.lexically_normal();
+    if (exists(p)) return p.string();
+  } else {
+    std::vector<std::string> search = dirs;
+    if (const char* env = std::getenv("TABV_LIBRARY_PATH"); env != nullptr) {
+      std::stringstream ss(env);
+      std::string item;
+      while (std::getline(ss, item, ':')) {
+        if (!item.empty()) search.push_back(item);
+      }
+    }
+    if (std::string exe = program_dir(); !exe.empty()) search.push_back((fs::path(exe) / ".." / "lib").string());
+    const bool has_suffix = library.size() > 3 && library.compare(library.size() - 3, 3, ".so") == 0;
+    for (const auto& dir : search) {
+      fs::path d = fs::path(dir).lexically_normal();
+      if (has_suffix && exists(d / library)) return (d / library).string();
+      if (!has_suffix && exists(d / ("lib" + library + ".so"))) return (d / ("lib" + library + ".so")).string();
+    }
+  }
+  std::string list;
+  for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
+  throw Error("library '" + library + "' not found (searched: " + (list.empty() ? "nothing" : list) + ")");
+}
+
+// ==== the graph runtime ============================================================================
+struct Graph::Instance {
+  ComponentSpec spec;
+  std::unique_ptr<detail::ComponentRuntime> runtime;
+  detail::LoadedLibrary* library = nullptr;
+  Component* object = nullptr;
+  ~Instance() {
+    if (runtime) runtime->stop();
+    if (object != nullptr) library->info->destroy(object);
+    if (runtime) runtime->delete_entities();
+  }
+};
+
+// Receives /clock in sim mode and advances the SimClock.
+struct Graph::ClockSource {
+  dds_entity_t participant = 0;
+  dds_entity_t reader = 0;
+  dds_entity_t waitset = 0;
+  dds_entity_t guard = 0;
+  std::atomic<bool> running{true};
+  std::thread thread;
+  ~ClockSource() {
+    running = false;
+    if (guard > 0) dds_set_guardcondition(guard, true);
+    if (thread.joinable()) thread.join();
+    if (participant > 0) dds_delete(participant);
+  }
+};
+
+SimClock* Graph::sim_clock() {
+  return clock_->type() == ClockType::kSim ? static_cast<SimClock*>(clock_.get()) : nullptr;
+}
+
+Graph::Graph(GraphSpec spec, RunOptions options) : spec_(std::move(spec)), options_(std::move(options)) {
+  domain_ = dds::resolve_domain_id(options_.domain, spec_.domain_id);
+  dds::ensure_domain(domain_, spec_.dds_config);
+  if (spec_.clock == ClockType::kSim) {
+    clock_ = std::make_unique<SimClock>();
+  } else {
+    clock_ = std::make_unique<WallClock>();
+  }
+
+  // Which components run here.
+  std::set<std::string> selected;
+  for (const auto& name : options_.only) {
+    bool found = false;
+    for (const auto& proc : spec_.processes) {
+      if (proc.name == name) {
+        selected.insert(proc.components.begin(), proc.components.end());
+        found = true;
+      }
+    }
+    for (const auto& c : spec_.components) {
+      if (c.name == name || c.full_name() == name) {
+        selected.insert(name);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string known;
+      for (const auto& c : spec_.components) known += (known.empty() ? "" : ", ") + c.name;
+      for (const auto& proc : spec_.processes) known += ", " + proc.name + " (process)";
+      throw Error((spec_.path.empty() ? "<graph>" : spec_.path) + ": --only names '" + name +
+                  "', which is neither a component nor a process of the graph (known: " + known + ")");
+    }
+  }
+  const bool whole_graph = options_.only.empty();
+  const std::string base_dir =
+      spec_.path.empty() ? fs::current_path().string() : fs::absolute(spec_.path).parent_path().string();
+  std::vector<std::string> dirs = spec_.library_dirs;
+  dirs.insert(dirs.end(), options_.library_dirs.begin(), options_.library_dirs.end());
+
+  for (const auto& c : spec_.components) {
+    if (!whole_graph && selected.count(c.name) == 0 && selected.count(c.full_name()) == 0) continue;
+    const std::string where = spec_.where(c) + ": component '" + c.full_name() + "'";
+    std::string path;
+    try {
+      path = find_component_library(c.library, base_dir, dirs);
+    } catch (const Error& e) {
+      throw Error(where + ": " + e.what());
+    }
+    detail::LoadedLibrary* lib = nullptr;
+    for (auto& l : libraries_) {
+      if (l->path == path) lib = l.get();
+    }
+    if (lib == nullptr) {
+      libraries_.push_back(open_library(path, where));
+      lib = libraries_.back().get();
+    }
+    if (!c.plugin.empty() && c.plugin != lib->info->plugin) {
+      throw Error(where + ": plugin '" + c.plugin + "' is not in library '" + path + "' (it registers '" +
+                  lib->info->plugin + "')");
+    }
+
+    detail::ComponentConfig config;
+    config.name = c.name;
+    config.ns = c.ns;
+    config.params = ParamSet(c.params, c.full_name(), c.params_source);
+    for (const auto& [from, to] : c.remap) {
+      config.remaps[resolve_topic_name(from, c.ns, c.name)] = resolve_topic_name(to, c.ns, c.name);
+    }
+    config.qos = c.qos;
+    // The component's seed: the run seed mixed with its name (FNV-1a), so components differ.
+    uint64_t h = 1469598103934665603ull ^ options_.seed;
+    for (char ch : c.full_name()) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+    config.seed = h;
+    config.origin = spec_.where(c);
+
+    auto inst = std::make_unique<Instance>();
+    inst->spec = c;
+    inst->library = lib;
+    inst->runtime = std::make_unique<detail::ComponentRuntime>(std::move(config), domain_, *clock_);
+    try {
+      inst->object = lib->info->create(&inst->runtime->context());
+      inst->runtime->params.check_all_declared();
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      // Param errors already name the file, line and component.
+      if (what.find("component '" + c.full_name() + "'") != std::string::npos) throw Error(what);
+      throw Error(where + ": " + what);
+    }
+    instances_.push_back(std::move(inst));
+  }
+  check_wiring(whole_graph && options_.check_unconnected);
+  if (spec_.clock == ClockType::kSim) start_clock_source();
+}
+
+Graph::~Graph() { stop(); }
+
+void Graph::check_wiring(bool check_unconnected) const {
+  struct End {
+    const Instance* inst;
+    const PortInfo* port;
+  };
+  std::map<std::string, std::vector<End>> by_topic;
+  for (const auto& inst : instances_) {
+    for (const auto& port : inst->runtime->ports()) by_topic[port.topic].push_back({inst.get(), &port});
+  }
+  auto describe = [this](const End& e) {
+    return "component '" + e.inst->spec.full_name() + "' (" + spec_.where(e.inst->spec) + ") " +
+           (e.port->direction == PortInfo::Direction::kPublisher ? "publishes " : "subscribes ") +
+           e.port->type_name + " (port '" + e.port->port + "')";
+  };
+  for (const auto& [topic, ends] : by_topic) {
+    for (const auto& e : ends) {
+      if (e.port->type_name != ends.front().port->type_name) {
+        throw Error("graph " + (spec_.path.empty() ? std::string("<graph>") : spec_.path) + ": topic '" + topic +
+                    "' has two types: " + describe(ends.front()) + ", but " + describe(e));
+      }
+    }
+    if (!check_unconnected) continue;
+    bool has_publisher = false;
+    for (const auto& e : ends) has_publisher = has_publisher || e.port->direction == PortInfo::Direction::kPublisher;
+    if (has_publisher) continue;
+    for (const auto& e : ends) {
+      if (e.port->direction == PortInfo::Direction::kSubscription && e.port->required) {
+        throw Error(spec_.where(e.inst->spec) + ": component '" + e.inst->spec.full_name() + "': input '" +
+                    e.port->port + "' (topic '" + topic + "', " + e.port->type_name +
+                    ") is not connected: no component of the graph publishes it (add a remap)");
+      }
+    }
+  }
+}
+
+void Graph::start_clock_source() {
+  auto src = std::make_unique<ClockSource>();
+  src->participant = dds::create_participant(domain_, "/_tabv_clock", dds::kUserDataRuntime);
+  dds_entity_t tp = dds_check(dds_create_topic(src->participant, &tabv_msgs_Clock_desc,
+                                               dds::to_dds_topic_name("/clock").c_str(), nullptr, nullptr),
+                              "create the /clock topic");
+  dds_qos_t* q = QosProfile::reliable().to_dds();
+  src->reader = dds_check(dds_create_reader(src->participant, tp, q, nullptr), "create the /clock reader");
+  dds_delete_qos(q);
+  src->waitset = dds_check(dds_create_waitset(src->participant), "create the clock waitset");
+  src->guard = dds_check(dds_create_guardcondition(src->participant), "create the clock guard");
+  dds_entity_t rc = dds_check(dds_create_readcondition(src->reader, DDS_ANY_STATE), "create clock condition");
+  dds_waitset_attach(src->waitset, src->guard, 0);
+  dds_waitset_attach(src->waitset, rc, 1);
+  SimClock* sim = sim_clock();
+  ClockSource* raw = src.get();
+  src->thread = std::thread([raw, sim, rc] {
+    while (raw->running.load()) {
+      dds_attach_t xs[2];
+      dds_waitset_wait(raw->waitset, xs, 2, DDS_MSECS(200));
+      void* samples[16] = {nullptr};
+      dds_sample_info_t infos[16];
+      int n = dds_take(rc, samples, infos, 16, 16);
+      if (n <= 0) continue;
+      int64_t latest = -1;
+      for (int i = 0; i < n; ++i) {
+        if (infos[i].valid_data) latest = std::max(latest, static_cast<const tabv_msgs_Clock*>(samples[i])->now_ns);
+      }
+      dds_return_loan(raw->reader, samples, n);
+      if (latest >= 0) sim->set(latest);
+    }
+  });
+  clock_source_ = std::move(src);
+}
+
+void Graph::start() {
+  if (started_) return;
+  for (auto& inst : instances_) inst->runtime->start();
+  started_ = true;
+}
+
+void Graph::stop() {
+  if (!started_) return;
+  for (auto& inst : instances_) inst->runtime->stop();
+  started_ = false;
+}
+
+std::vector<std::string> Graph::component_names() const {
+  std::vector<std::string> names;
+  for (const auto& inst : instances_) names.push_back(inst->spec.full_name());
+  return names;
+}
+
+const std::vector<PortInfo>& Graph::ports(const std::string& full_name) const {
+  for (const auto& inst : instances_) {
+    if (inst->spec.full_name() == full_name) return inst->runtime->ports();
+  }
+  throw Error("no component '" + full_name + "' runs in this graph");
+}
+
+Component* Graph::component(const std::string& full_name) const {
+  for (const auto& inst : instances_) {
+    if (inst->spec.full_name() == full_name) return inst->object;
+  }
+  return nullptr;
+}
+
+}  // namespace tabv

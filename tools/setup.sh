@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine for tabv and builds it; then optionally runs the demo or the tests.
+#
+#   bash tools/setup.sh          install what is missing, configure, build
+#   bash tools/setup.sh demo     ... then run the demo graph
+#   bash tools/setup.sh test     ... then run the whole test suite (what CI runs)
+#
+# Idempotent: packages are installed (and `apt-get update` run) only when one is missing; the build is
+# incremental, so a second run does no needless work.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${TABV_BUILD_DIR:-$ROOT/build}"
+JOBS="${TABV_JOBS:-2}"
+ACTION="${1:-build}"
+
+# The Debian packages of ../shared/design/ARCHITECTURE.md (the toolchain included).
+PACKAGES=(
+  build-essential cmake git pkg-config
+  cyclonedds-dev cyclonedds-tools
+  libeigen3-dev libpcl-dev liboctomap-dev libdynamicedt3d-dev
+  libceres-dev libmujoco-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+)
+
+case "$ACTION" in
+  build|demo|test) ;;
+  *) echo "usage: $0 [build|demo|test]" >&2; exit 2 ;;
+esac
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"
+fi
+
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
+fi
+cmake --build "$BUILD" -j"$JOBS"
+
+case "$ACTION" in
+  demo)
+    # Today's demo: the example graph for 5 s. Later issues replace it with the navigation demo.
+    exec "$BUILD/bin/tabv" run "$ROOT/config/examples/ping.yaml" --duration 5
+    ;;
+  test)
+    exec ctest --test-dir "$BUILD" -j"$JOBS" --output-on-failure
+    ;;
+esac

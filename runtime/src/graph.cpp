@@ -213,6 +213,11 @@ GraphSpec parse_graph(const std::string& text, const std::string& path) {
     // params_file first, inline params override it.
     YAML::Node merged(YAML::NodeType::Map);
     c.params_source = p.path;
+    // Keys are inserted as their original nodes so that messages keep their line numbers.
+    auto put = [&merged](const YAML::Node& key, const YAML::Node& value) {
+      merged.remove(key.Scalar());
+      merged[key] = value;
+    };
     if (node["params_file"]) {
       fs::path file = p.scalar(node["params_file"], "params_file");
       if (!file.is_absolute()) file = base / file;
@@ -220,16 +225,20 @@ GraphSpec parse_graph(const std::string& text, const std::string& path) {
       Parser fp{file.string()};
       if (loaded && !loaded.IsNull()) {
         if (!loaded.IsMap()) fp.fail(loaded, "a params file must be a map of name: value");
-        for (const auto& kv : loaded) merged[kv.first] = kv.second;
+        for (const auto& kv : loaded) {
+          put(kv.first, kv.second);
+          c.param_files[kv.first.Scalar()] = file.string();
+        }
       }
-      c.params_source = file.string();
     }
     if (node["params"]) {
       const YAML::Node& inline_params = node["params"];
       if (!inline_params.IsMap() && !inline_params.IsNull()) p.fail(inline_params, "params must be a map");
       if (inline_params.IsMap()) {
-        for (const auto& kv : inline_params) merged[kv.first] = kv.second;
-        c.params_source = p.path;
+        for (const auto& kv : inline_params) {
+          put(kv.first, kv.second);
+          c.param_files.erase(kv.first.Scalar());
+        }
       }
     }
     c.params = merged;
@@ -480,7 +489,7 @@ Graph::Graph(GraphSpec spec, RunOptions options) : spec_(std::move(spec)), optio
     detail::ComponentConfig config;
     config.name = c.name;
     config.ns = c.ns;
-    config.params = ParamSet(c.params, c.full_name(), c.params_source);
+    config.params = ParamSet(c.params, c.full_name(), c.params_source, c.param_files);
     for (const auto& [from, to] : c.remap) {
       config.remaps[resolve_topic_name(from, c.ns, c.name)] = resolve_topic_name(to, c.ns, c.name);
     }

@@ -9,6 +9,25 @@
 namespace tabv {
 
 namespace {
+// strtod plus YAML's spellings of the special values (.nan, .inf, -.inf).
+bool parse_double(const std::string& s, double* out) {
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") {
+    *out = std::nan("");
+    return true;
+  }
+  if (s == ".inf" || s == "+.inf" || s == ".Inf") {
+    *out = HUGE_VAL;
+    return true;
+  }
+  if (s == "-.inf" || s == "-.Inf") {
+    *out = -HUGE_VAL;
+    return true;
+  }
+  char* end = nullptr;
+  *out = std::strtod(s.c_str(), &end);
+  return !s.empty() && *end == '\0';
+}
+
 std::string describe(const YAML::Node& node) {
   if (node.IsScalar()) return "'" + node.Scalar() + "'";
   if (node.IsSequence()) return "a list";
@@ -18,14 +37,18 @@ std::string describe(const YAML::Node& node) {
 
 std::string number_text(double v) {
   std::ostringstream os;
-  os.precision(17);
+  os.precision(15);
   os << v;
   return os.str();
 }
 }  // namespace
 
-ParamSet::ParamSet(YAML::Node values, std::string owner, std::string source)
-    : values_(std::move(values)), owner_(std::move(owner)), source_(std::move(source)) {
+ParamSet::ParamSet(YAML::Node values, std::string owner, std::string source,
+                   std::map<std::string, std::string> key_sources)
+    : values_(std::move(values)),
+      owner_(std::move(owner)),
+      source_(std::move(source)),
+      key_sources_(std::move(key_sources)) {
   if (values_ && !values_.IsNull() && !values_.IsMap()) {
     throw Error(source_ + ":" + std::to_string(values_.Mark().line + 1) + ": component '" + owner_ +
                 "': params must be a map of name: value, got " + describe(values_));
@@ -39,7 +62,9 @@ std::string ParamSet::where(const std::string& key) const {
       if (kv.first.Scalar() == key) line = ":" + std::to_string(kv.first.Mark().line + 1);
     }
   }
-  return source_ + line + ": component '" + owner_ + "': param '" + key + "'";
+  auto it = key_sources_.find(key);
+  const std::string& source = it == key_sources_.end() ? source_ : it->second;
+  return source + line + ": component '" + owner_ + "': param '" + key + "'";
 }
 
 std::optional<YAML::Node> ParamSet::find(const std::string& key) {
@@ -121,13 +146,9 @@ double ParamSet::get(const std::string& key, double default_value, const ParamSp
   double value = default_value;
   if (found) {
     if (!node.IsScalar()) throw Error(where(key) + " expects a number, got " + describe(node));
-    const std::string& s = node.Scalar();
-    char* end = nullptr;
-    double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0') {
+    if (!parse_double(node.Scalar(), &value)) {
       throw Error(where(key) + " expects a number, got " + describe(node));
     }
-    value = v;
   }
   check_range(key, value, spec);
   declare(key, "double", number_text(value), found.has_value(), spec);
@@ -160,10 +181,8 @@ std::vector<double> ParamSet::get(const std::string& key, const std::vector<doub
     if (!node.IsSequence()) throw Error(where(key) + " expects a list of numbers, got " + describe(node));
     value.clear();
     for (const auto& item : node) {
-      char* end = nullptr;
-      const std::string s = item.IsScalar() ? item.Scalar() : std::string();
-      double v = std::strtod(s.c_str(), &end);
-      if (!item.IsScalar() || s.empty() || *end != '\0') {
+      double v = 0.0;
+      if (!item.IsScalar() || !parse_double(item.Scalar(), &v)) {
         throw Error(where(key) + " expects a list of numbers, got the element " + describe(item));
       }
       value.push_back(v);

@@ -45,7 +45,8 @@ struct ComponentSpec {
   std::string library;
   std::string plugin;                        ///< empty: accept what the library registers
   YAML::Node params;                         ///< merged map (params_file, then inline params)
-  std::string params_source;                 ///< file the params came from, for messages
+  std::string params_source;                 ///< the graph file, for messages
+  std::map<std::string, std::string> param_files;  ///< keys that came from params_file -> that file
   std::map<std::string, std::string> remap;  ///< as written (from -> to)
   std::map<std::string, QosProfile> qos;     ///< port -> profile
   int line = 0;                              ///< line of the entry in the graph file

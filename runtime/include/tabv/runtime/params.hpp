@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,7 +46,9 @@ class ParamSet {
  public:
   /// `values` is a YAML map (or null: no params given); `owner` the component's full name, used in
   /// messages; `source` the file the map came from.
-  ParamSet(YAML::Node values, std::string owner, std::string source);
+  /// `key_sources` names another file for some keys (those that came from a params file).
+  ParamSet(YAML::Node values, std::string owner, std::string source,
+           std::map<std::string, std::string> key_sources = {});
   ParamSet() : ParamSet(YAML::Node(), "<none>", "<none>") {}
 
   /// Declares `key` and returns its value, or `default_value` when not given. Throws tabv::Error if
@@ -93,6 +96,7 @@ class ParamSet {
   YAML::Node values_;
   std::string owner_;
   std::string source_;
+  std::map<std::string, std::string> key_sources_;
   std::vector<DeclaredParam> declared_;
 };
 

@@ -1,0 +1,13 @@
+# Unit tests of the runtime (label: runtime) and the test-only component libraries they load.
+add_library(tabv_test_no_symbol MODULE plugins/no_symbol.cpp)
+add_library(tabv_test_bad_abi MODULE plugins/bad_abi.cpp)
+target_link_libraries(tabv_test_bad_abi PRIVATE tabv::runtime)
+tabv_add_component(tabv_test_odom_pub SOURCES plugins/odom_pub.cpp)
+tabv_add_component(tabv_test_probe SOURCES plugins/probe.cpp)
+add_dependencies(tabv_components tabv_test_no_symbol tabv_test_bad_abi)
+
+tabv_add_gtest(test_runtime LABEL runtime
+  SOURCES test_params.cpp test_names.cpp test_qos.cpp test_clock.cpp test_graph_load.cpp
+          test_executor.cpp test_message.cpp
+  LIBS tabv::runtime)
+add_dependencies(test_runtime tabv_components)

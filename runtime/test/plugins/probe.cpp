@@ -1,0 +1,49 @@
+// Test component: subscribes to "in" (Ping) on two ports and has a fast timer; records, per callback,
+// whether another callback of the same component was running (it must never be), and the order of
+// the sequence numbers it received. Tests reach it through Graph::component().
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "probe.hpp"
+
+namespace tabv::test {
+
+Probe::Probe(Context& ctx) : ctx_(ctx) {
+  const double timer_period_s = ctx.params().get("timer_period_s", 0.001, {"s", 1e-6, 10.0, ""});
+  const double work_s = ctx.params().get("work_s", 0.0002, {"s", 0.0, 1.0, "time spent in each callback"});
+  const bool required = ctx.params().get("required", true, {"", {}, {}, "inputs are required"});
+  work_ns_ = static_cast<int64_t>(work_s * 1e9);
+  SubscribeOptions opts;
+  opts.required = required;
+  ctx.subscribe<tabv_msgs_Ping>("in", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 0); }, opts);
+  ctx.subscribe<tabv_msgs_Ping>("in2", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 1); }, opts);
+  ctx.add_timer(timer_period_s, [this] {
+    enter();
+    timer_times_ns.push_back(ctx_.clock().now_ns());
+    leave();
+  });
+}
+
+void Probe::enter() {
+  if (inside_.fetch_add(1) != 0) overlaps.fetch_add(1);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(work_ns_);
+  while (std::chrono::steady_clock::now() < until) {
+  }
+}
+void Probe::leave() { inside_.fetch_sub(1); }
+
+void Probe::on(const tabv_msgs_Ping& m, int port) {
+  enter();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    received[port].push_back(m.seq);
+  }
+  leave();
+}
+
+}  // namespace tabv::test
+
+TABV_REGISTER_COMPONENT(tabv::test::Probe, "tabv::test::Probe")

@@ -1,0 +1,25 @@
+#pragma once
+#include <atomic>
+#include <mutex>
+#include <vector>
+
+#include "tabv/runtime/component.hpp"
+
+namespace tabv::test {
+class Probe final : public Component {
+ public:
+  explicit Probe(Context& ctx);
+  std::atomic<int> overlaps{0};
+  std::mutex mutex;
+  std::vector<uint64_t> received[2];
+  std::vector<int64_t> timer_times_ns;  // written on the executor thread; read after stop
+
+ private:
+  void enter();
+  void leave();
+  void on(const tabv_msgs_Ping& m, int port);
+  Context& ctx_;
+  std::atomic<int> inside_{0};
+  int64_t work_ns_ = 0;
+};
+}  // namespace tabv::test

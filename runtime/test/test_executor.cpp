@@ -1,0 +1,156 @@
+// The executor and the clock, with real components in one process.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "plugins/probe.hpp"
+#include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/graph.hpp"
+#include "test_util.hpp"
+
+namespace tabv {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::unique_ptr<Graph> make_graph(const std::string& text) {
+  test::isolate_dds();
+  RunOptions opts;
+  opts.library_dirs = {test::lib_dir()};
+  return std::make_unique<Graph>(parse_graph(text, "g.yaml"), opts);
+}
+
+template <class Pred>
+bool wait_for(Pred pred, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(2ms);
+  }
+  return pred();
+}
+
+TEST(Executor, CallbacksOfOneComponentNeverOverlapAndArriveInOrder) {
+  // A 1 kHz talker feeds both inputs of the probe, which also runs a 1 kHz timer; each callback
+  // busy-waits 0.2 ms so overlaps would be caught.
+  auto g = make_graph(R"(
+components:
+  - name: talker
+    library: tabv_example_talker
+    params: {rate_hz: 1000, samples: 8}
+  - name: probe
+    library: tabv_test_probe
+    remap: {in: /ping, in2: /ping}
+)");
+  auto* probe = static_cast<test::Probe*>(g->component("/probe"));
+  ASSERT_NE(probe, nullptr);
+  g->start();
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> lock(probe->mutex);
+        return probe->received[0].size() > 200 && probe->received[1].size() > 200;
+      },
+      10s));
+  g->stop();
+  EXPECT_EQ(probe->overlaps.load(), 0);
+  EXPECT_GT(probe->timer_times_ns.size(), 50u);
+  for (int port = 0; port < 2; ++port) {
+    const auto& r = probe->received[port];
+    for (size_t i = 1; i < r.size(); ++i) ASSERT_GT(r[i], r[i - 1]) << "port " << port << " at " << i;
+  }
+}
+
+TEST(Executor, SimTimeTimersFireOnSimulatedTime) {
+  auto g = make_graph(R"(
+clock: sim
+components:
+  - name: probe
+    library: tabv_test_probe
+    params: {timer_period_s: 0.01, work_s: 0, required: false}
+)");
+  auto* probe = static_cast<test::Probe*>(g->component("/probe"));
+  SimClock* clock = g->sim_clock();
+  ASSERT_NE(clock, nullptr);
+  g->start();
+  std::this_thread::sleep_for(50ms);
+  EXPECT_TRUE(probe->timer_times_ns.empty());  // no sim time yet, no timer
+  for (int64_t t = 0; t <= 100'000'000; t += 1'000'000) {
+    clock->set(t);
+    std::this_thread::sleep_for(1ms);
+  }
+  std::this_thread::sleep_for(20ms);
+  g->stop();
+  const auto& times = probe->timer_times_ns;
+  ASSERT_GE(times.size(), 7u);
+  ASSERT_LE(times.size(), 10u);
+  for (size_t i = 1; i < times.size(); ++i) EXPECT_GE(times[i] - times[i - 1], 10'000'000);
+  EXPECT_GE(times.front(), 10'000'000);
+}
+
+TEST(Executor, ClockTopicDrivesSimTime) {
+  auto g = make_graph("clock: sim\ncomponents:\n  - {name: probe, library: tabv_test_probe, params: {required: false}}\n");
+  g->start();
+  dds_entity_t pp = dds::create_participant(g->domain(), "/test_clock_pub", dds::kUserDataTool);
+  dds_entity_t tp = dds_create_topic(pp, &tabv_msgs_Clock_desc, "rt/clock", nullptr, nullptr);
+  dds_qos_t* q = QosProfile::reliable().to_dds();
+  dds_entity_t wr = dds_create_writer(pp, tp, q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_GT(wr, 0);
+  tabv_msgs_Clock msg{5'000'000'000};
+  ASSERT_TRUE(wait_for(
+      [&] {
+        dds_write(wr, &msg);
+        return g->sim_clock()->now_ns() == 5'000'000'000;
+      },
+      5s));
+  msg.now_ns = 1;  // older: ignored
+  dds_write(wr, &msg);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(g->sim_clock()->now_ns(), 5'000'000'000);
+  dds_delete(pp);
+}
+
+TEST(Executor, StopsWithinOneSecondEvenWithLongTimers) {
+  auto g = make_graph(R"(
+components:
+  - name: probe
+    library: tabv_test_probe
+    params: {timer_period_s: 10, required: false}
+  - name: talker
+    library: tabv_example_talker
+    params: {rate_hz: 0.1}
+)");
+  g->start();
+  std::this_thread::sleep_for(100ms);
+  const auto t0 = std::chrono::steady_clock::now();
+  g.reset();  // stop, destroy components, delete entities, unload libraries
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
+}
+
+TEST(Executor, PortsAreResolvedRemappedAndTyped) {
+  auto g = make_graph(R"(
+components:
+  - name: talker
+    namespace: /demo
+    library: tabv_example_talker
+  - name: probe
+    namespace: /demo
+    library: tabv_test_probe
+    remap: {in: ping, in2: /elsewhere}
+    params: {required: false}
+)");
+  const auto& tp = g->ports("/demo/talker");
+  ASSERT_EQ(tp.size(), 1u);
+  EXPECT_EQ(tp[0].topic, "/demo/ping");
+  EXPECT_EQ(tp[0].type_name, "tabv::msgs::Ping");
+  const auto& pp = g->ports("/demo/probe");
+  ASSERT_EQ(pp.size(), 2u);
+  EXPECT_EQ(pp[0].topic, "/demo/ping");
+  EXPECT_EQ(pp[1].topic, "/elsewhere");
+  EXPECT_THROW(g->ports("/nobody"), Error);
+}
+
+}  // namespace
+}  // namespace tabv

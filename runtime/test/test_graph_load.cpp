@@ -1,0 +1,218 @@
+// Graph file loading and the checks made before anything runs. Each error test asserts the text.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/graph.hpp"
+#include "test_util.hpp"
+
+namespace tabv {
+namespace {
+
+std::string graph_error(const std::string& text, const std::string& path = "g.yaml") {
+  test::isolate_dds();
+  try {
+    GraphSpec spec = parse_graph(text, path);
+    RunOptions opts;
+    opts.library_dirs = {test::lib_dir()};
+    Graph g(std::move(spec), opts);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(GraphLoad, ParsesAllKeys) {
+  const GraphSpec g = parse_graph(R"(
+graph: demo
+domain_id: 7
+clock: sim
+dds: {config: "<General/>"}
+libraries: [lib, /abs/lib]
+qos_profiles:
+  fast: {reliability: best_effort, depth: 1}
+components:
+  - name: a
+    namespace: /ns
+    library: tabv_example_talker
+    plugin: tabv::examples::Talker
+    params: {rate_hz: 5}
+    remap: {ping: /chatter}
+    qos: {ping: fast}
+  - name: b
+    library: tabv_example_listener
+    remap: [{from: ping, to: /chatter}]
+    qos: {ping: {reliability: reliable, durability: transient_local, depth: 3}}
+processes:
+  - {name: p1, components: [a]}
+  - {name: p2, components: [b]}
+)",
+                                  "/tmp/x/g.yaml");
+  EXPECT_EQ(g.name, "demo");
+  EXPECT_EQ(g.domain_id.value(), 7);
+  EXPECT_EQ(g.clock, ClockType::kSim);
+  EXPECT_EQ(g.dds_config, "<General/>");
+  EXPECT_EQ(g.library_dirs, (std::vector<std::string>{"/tmp/x/lib", "/abs/lib"}));
+  ASSERT_EQ(g.components.size(), 2u);
+  EXPECT_EQ(g.components[0].full_name(), "/ns/a");
+  EXPECT_EQ(g.components[0].remap.at("ping"), "/chatter");
+  EXPECT_EQ(g.components[0].qos.at("ping"), (QosProfile{Reliability::kBestEffort, Durability::kVolatile, 1}));
+  EXPECT_EQ(g.components[1].qos.at("ping"), (QosProfile{Reliability::kReliable, Durability::kTransientLocal, 3}));
+  EXPECT_EQ(g.components[1].remap.at("ping"), "/chatter");
+  EXPECT_EQ(g.components[0].line, 10);
+  ASSERT_EQ(g.processes.size(), 2u);
+  EXPECT_EQ(g.processes[1].components, std::vector<std::string>{"b"});
+}
+
+TEST(GraphLoad, MalformedYamlNamesFileAndLine) {
+  const std::string path = "/tmp/tabv_test_malformed_" + std::to_string(getpid()) + ".yaml";
+  {
+    std::ofstream out(path);
+    out << "components:\n  - name: a\n    library: [unclosed\n";
+  }
+  try {
+    load_graph_file(path);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_TRUE(contains(e.what(), path + ":")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "YAML syntax error")) << e.what();
+  }
+  std::remove(path.c_str());
+}
+
+TEST(GraphLoad, MissingFile) {
+  EXPECT_THROW(load_graph_file("/nonexistent/graph.yaml"), Error);
+  try {
+    load_graph_file("/nonexistent/graph.yaml");
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "graph file '/nonexistent/graph.yaml' cannot be opened");
+  }
+}
+
+TEST(GraphLoad, UnknownKeys) {
+  EXPECT_EQ(graph_error("components: []\nnodes: []\n"),
+            "g.yaml:2: unknown key 'nodes' in the graph file (allowed: clock, components, dds, domain_id, graph, "
+            "libraries, processes, qos_profiles)");
+  EXPECT_EQ(graph_error("components:\n  - name: a\n    library: x\n    parms: {}\n"),
+            "g.yaml:4: unknown key 'parms' in a component entry (allowed: library, name, namespace, params, "
+            "params_file, plugin, qos, remap)");
+}
+
+TEST(GraphLoad, DuplicateComponentName) {
+  EXPECT_EQ(graph_error("components:\n  - {name: a, library: x}\n  - {name: a, library: y}\n"),
+            "g.yaml:3: duplicate component name '/a'");
+  // The same name in two namespaces is fine (parse only).
+  EXPECT_NO_THROW(parse_graph("components:\n  - {name: a, library: x}\n  - {name: a, namespace: /n, library: y}\n",
+                              "g.yaml"));
+}
+
+TEST(GraphLoad, BadNamesAndValues) {
+  EXPECT_EQ(graph_error("components:\n  - {name: a/b, library: x}\n"),
+            "g.yaml:2: component name 'a/b' must be letters, digits and '_' (no '/')");
+  EXPECT_EQ(graph_error("components:\n  - {name: a, namespace: ns, library: x}\n"),
+            "g.yaml:2: namespace 'ns': a namespace starts with '/'");
+  EXPECT_EQ(graph_error("clock: fast\ncomponents: []\n"), "g.yaml:1: clock must be wall or sim, got 'fast'");
+  EXPECT_EQ(graph_error("domain_id: 300\ncomponents: []\n"), "g.yaml:1: domain_id must be in 0..232, got 300");
+  EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, qos: {ping: quick}}\n"),
+            "g.yaml:2: qos of port 'ping': unknown QoS profile 'quick' (known: sensor, reliable, latched)");
+  EXPECT_EQ(graph_error("components:\n  - {name: a}\n"), "g.yaml:2: component 'a' has no 'library'");
+  EXPECT_EQ(graph_error("graph: x\n"), "g.yaml:1: the graph file has no 'components' list");
+  EXPECT_EQ(graph_error("components:\n  - {name: a, library: x}\nprocesses:\n  - {name: p, components: [z]}\n"),
+            "g.yaml:4: process 'p' lists unknown component 'z'");
+}
+
+TEST(GraphLoad, UnknownLibrary) {
+  const std::string e = graph_error("components:\n  - {name: a, library: no_such_component}\n");
+  EXPECT_TRUE(contains(e, "g.yaml:2: component '/a': library 'no_such_component' not found (searched: ")) << e;
+  EXPECT_TRUE(contains(e, test::lib_dir() + "/libno_such_component.so")) << e;
+}
+
+TEST(GraphLoad, LibraryWithoutRegistrationSymbol) {
+  const std::string e = graph_error("components:\n  - {name: a, library: tabv_test_no_symbol}\n");
+  EXPECT_TRUE(contains(e, "g.yaml:2: component '/a': library '")) << e;
+  EXPECT_TRUE(contains(e, "libtabv_test_no_symbol.so' is not a tabv component library: it has no symbol "
+                          "tabv_component_v1 (register the class with TABV_REGISTER_COMPONENT)"))
+      << e;
+}
+
+TEST(GraphLoad, AbiVersionMismatch) {
+  const std::string e = graph_error("components:\n  - {name: a, library: tabv_test_bad_abi}\n");
+  EXPECT_TRUE(contains(e, "was built for component ABI version 999, this runtime has version 1: rebuild the library"))
+      << e;
+}
+
+TEST(GraphLoad, PluginMismatch) {
+  const std::string e =
+      graph_error("components:\n  - {name: a, library: tabv_example_talker, plugin: tabv::examples::Nope}\n");
+  EXPECT_TRUE(contains(e, "plugin 'tabv::examples::Nope' is not in library")) << e;
+  EXPECT_TRUE(contains(e, "(it registers 'tabv::examples::Talker')")) << e;
+}
+
+TEST(GraphLoad, UnknownParamKey) {
+  EXPECT_EQ(graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    params:\n      rat_hz: 5\n"),
+            "g.yaml:5: component '/t': param 'rat_hz' is unknown (known params: rate_hz, text, samples, frame_id)");
+}
+
+TEST(GraphLoad, ParamOfWrongType) {
+  EXPECT_EQ(graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    params: {rate_hz: fast}\n"),
+            "g.yaml:4: component '/t': param 'rate_hz' expects a number, got 'fast'");
+}
+
+TEST(GraphLoad, ParamsFileMergedAndInlineWins) {
+  test::isolate_dds();
+  const std::string pf = "/tmp/tabv_test_params_" + std::to_string(getpid()) + ".yaml";
+  {
+    std::ofstream out(pf);
+    out << "rate_hz: 20\ntext: from_file\n";
+  }
+  GraphSpec spec = parse_graph("components:\n  - name: t\n    library: tabv_example_talker\n    params_file: " + pf +
+                                   "\n    params: {text: inline}\n",
+                               "g.yaml");
+  EXPECT_EQ(spec.components[0].params["rate_hz"].as<double>(), 20.0);
+  EXPECT_EQ(spec.components[0].params["text"].as<std::string>(), "inline");
+  // A bad key in the params file is reported against that file.
+  {
+    std::ofstream out(pf);
+    out << "rate_hz: 20\nbogus: 1\n";
+  }
+  const std::string e = graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    params_file: " + pf + "\n");
+  EXPECT_EQ(e, pf + ":2: component '/t': param 'bogus' is unknown (known params: rate_hz, text, samples, frame_id)");
+  std::remove(pf.c_str());
+}
+
+TEST(GraphLoad, TwoTypesOnOneTopic) {
+  const std::string e = graph_error(
+      "components:\n  - {name: talker, library: tabv_example_talker}\n  - {name: odom, library: tabv_test_odom_pub}\n");
+  EXPECT_EQ(e,
+            "graph g.yaml: topic '/ping' has two types: component '/talker' (g.yaml:2) publishes tabv::msgs::Ping "
+            "(port 'ping'), but component '/odom' (g.yaml:3) publishes tabv::msgs::Odometry (port 'ping')");
+}
+
+TEST(GraphLoad, UnconnectedRequiredInput) {
+  EXPECT_EQ(graph_error("components:\n  - {name: listener, library: tabv_example_listener}\n"),
+            "g.yaml:2: component '/listener': input 'ping' (topic '/ping', tabv::msgs::Ping) is not connected: no "
+            "component of the graph publishes it (add a remap)");
+}
+
+TEST(GraphLoad, OnlyWithUnknownName) {
+  test::isolate_dds();
+  GraphSpec spec = parse_graph("components:\n  - {name: talker, library: tabv_example_talker}\n", "g.yaml");
+  RunOptions opts;
+  opts.library_dirs = {test::lib_dir()};
+  opts.only = {"nobody"};
+  try {
+    Graph g(std::move(spec), opts);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "g.yaml: --only names 'nobody', which is neither a component nor a process of the graph (known: "
+                 "talker)");
+  }
+}
+
+}  // namespace
+}  // namespace tabv

@@ -426,6 +426,19 @@ SimClock* Graph::sim_clock() {
 }
 
 Graph::Graph(GraphSpec spec, RunOptions options) : spec_(std::move(spec)), options_(std::move(options)) {
+  // A graph that fails to load prints only its error: hold the components' start-up lines.
+  Logger::hold();
+  try {
+    construct();
+  } catch (...) {
+    instances_.clear();
+    Logger::release(false);
+    throw;
+  }
+  Logger::release(true);
+}
+
+void Graph::construct() {
   domain_ = dds::resolve_domain_id(options_.domain, spec_.domain_id);
   dds::ensure_domain(domain_, spec_.dds_config);
   if (spec_.clock == ClockType::kSim) {

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "tabv/runtime/clock.hpp"
 
@@ -24,6 +26,12 @@ LogLevel level_from_env() {
   if (std::strcmp(env, "warn") == 0) return LogLevel::kWarn;
   if (std::strcmp(env, "error") == 0) return LogLevel::kError;
   return LogLevel::kInfo;
+}
+
+bool g_held = false;                 // guarded by output_mutex()
+std::vector<std::string>& held_lines() {  // guarded by output_mutex()
+  static std::vector<std::string> lines;
+  return lines;
 }
 
 std::atomic<int>& threshold_storage() {
@@ -51,15 +59,36 @@ Logger::Logger(std::string name, const Clock* clock) : name_(std::move(name)), c
 LogLevel Logger::threshold() { return static_cast<LogLevel>(threshold_storage().load()); }
 void Logger::set_threshold(LogLevel level) { threshold_storage().store(static_cast<int>(level)); }
 
+void Logger::hold() {
+  std::lock_guard<std::mutex> lock(output_mutex());
+  g_held = true;
+}
+
+void Logger::release(bool print) {
+  std::lock_guard<std::mutex> lock(output_mutex());
+  g_held = false;
+  if (print) {
+    for (const auto& l : held_lines()) std::fputs(l.c_str(), stderr);
+    std::fflush(stderr);
+  }
+  held_lines().clear();
+}
+
 void Logger::log(LogLevel level, const std::string& text) const {
   if (static_cast<int>(level) < threshold_storage().load()) return;
-  std::lock_guard<std::mutex> lock(output_mutex());
+  char line[1400];
   if (clock_ != nullptr) {
-    std::fprintf(stderr, "[%s] [%.6f] [%s]: %s\n", level_name(level), clock_->now_s(), name_.c_str(),
-                 text.c_str());
+    std::snprintf(line, sizeof line, "[%s] [%.6f] [%s]: %s\n", level_name(level), clock_->now_s(), name_.c_str(),
+                  text.c_str());
   } else {
-    std::fprintf(stderr, "[%s] [%s]: %s\n", level_name(level), name_.c_str(), text.c_str());
+    std::snprintf(line, sizeof line, "[%s] [%s]: %s\n", level_name(level), name_.c_str(), text.c_str());
   }
+  std::lock_guard<std::mutex> lock(output_mutex());
+  if (g_held) {
+    held_lines().emplace_back(line);
+    return;
+  }
+  std::fputs(line, stderr);
   std::fflush(stderr);
 }
 

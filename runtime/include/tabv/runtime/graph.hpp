@@ -117,6 +117,7 @@ class Graph {
 
  private:
   struct Instance;
+  void construct();
   void check_wiring(bool whole_graph) const;
   void start_clock_source();
 

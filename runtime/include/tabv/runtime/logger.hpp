@@ -23,6 +23,10 @@ class Logger {
   /// The process-wide threshold (from TABV_LOG_LEVEL at first use).
   static LogLevel threshold();
   static void set_threshold(LogLevel level);
+  /// While held, lines are buffered instead of printed. The graph holds output while it loads, so a
+  /// graph that fails to load prints only its error; release(true) prints the held lines.
+  static void hold();
+  static void release(bool print);
 
  private:
   std::string name_;

@@ -1,0 +1,12 @@
+# Graph-level and end-to-end tests: they run build/bin/tabv as a user would.
+tabv_add_gtest(test_graph_e2e LABEL runtime TIMEOUT 120
+  SOURCES test_graph_e2e.cpp
+  LIBS tabv::runtime)
+target_compile_definitions(test_graph_e2e PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+add_dependencies(test_graph_e2e tabv tabv_components)
+
+tabv_add_gtest(test_cli_errors LABEL tools TIMEOUT 120
+  SOURCES test_cli_errors.cpp
+  LIBS tabv::runtime)
+target_compile_definitions(test_cli_errors PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+add_dependencies(test_cli_errors tabv tabv_components)

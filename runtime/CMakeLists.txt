@@ -19,3 +19,6 @@ target_link_libraries(tabv_runtime
 if(TABV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)
   add_subdirectory(test)
 endif()
+if(TABV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

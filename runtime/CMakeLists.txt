@@ -9,6 +9,7 @@ add_library(tabv_runtime SHARED
   src/params.cpp
   src/component_runtime.cpp
   src/graph.cpp
+  src/status.cpp
 )
 add_library(tabv::runtime ALIAS tabv_runtime)
 target_include_directories(tabv_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -18,7 +18,15 @@ const Logger& Context::log() const { return runtime_->logger; }
 uint64_t Context::seed() const { return runtime_->config().seed; }
 const std::vector<PortInfo>& Context::ports() const { return runtime_->ports(); }
 void Context::add_timer(double period_s, std::function<void()> callback) {
-  runtime_->add_timer(period_s, std::move(callback));
+  runtime_->add_timer(period_s, std::move(callback), false);
+}
+void Context::add_wall_timer(double period_s, std::function<void()> callback) {
+  runtime_->add_timer(period_s, std::move(callback), true);
+}
+bool Context::realtime() const { return runtime_->config().realtime; }
+const std::string& Subscription::topic() const {
+  static const std::string none;
+  return base_ == nullptr ? none : base_->topic;
 }
 dds_entity_t Context::create_writer(const std::string& port, const dds_topic_descriptor_t* desc,
                                     const QosProfile& qos, std::string* topic_out) {
@@ -138,17 +146,18 @@ void ComponentRuntime::add_subscription(const std::string& port, const dds_topic
                     options.required});
 }
 
-void ComponentRuntime::add_timer(double period_s, std::function<void()> callback) {
+void ComponentRuntime::add_timer(double period_s, std::function<void()> callback, bool wall) {
   if (!(period_s > 0.0) || !std::isfinite(period_s)) {
     throw Error("component " + full_name_ + ": timer period must be positive and finite, got " +
                 std::to_string(period_s) + " s");
   }
   TABV_CHECK(!running_, "timers are declared in the constructor, before the executor starts");
-  timers_.push_back({static_cast<int64_t>(std::llround(period_s * 1e9)), -1, std::move(callback)});
+  timers_.push_back({static_cast<int64_t>(std::llround(period_s * 1e9)), -1, std::move(callback),
+                     wall || clock.type() == ClockType::kWall});
 }
 
-int64_t ComponentRuntime::timer_now() const {
-  if (clock.type() == ClockType::kSim) {
+int64_t ComponentRuntime::timer_now(bool wall) const {
+  if (!wall) {
     const auto& sim = static_cast<const SimClock&>(clock);
     return sim.started() ? sim.now_ns() : -1;
   }
@@ -156,9 +165,11 @@ int64_t ComponentRuntime::timer_now() const {
 }
 
 void ComponentRuntime::run_due_timers() {
-  const int64_t now = timer_now();
-  if (now < 0) return;  // sim time has not started
+  const int64_t now_sim = timer_now(false);
+  const int64_t now_wall = timer_now(true);
   for (auto& t : timers_) {
+    const int64_t now = t.wall ? now_wall : now_sim;
+    if (now < 0) continue;  // sim time has not started
     if (t.next_ns < 0) {
       t.next_ns = now + t.period_ns;
       continue;
@@ -176,10 +187,10 @@ void ComponentRuntime::run_due_timers() {
 
 int64_t ComponentRuntime::wait_timeout_ns() const {
   constexpr int64_t kIdle = 200'000'000;  // nothing to do: still wake now and then
-  if (timers_.empty() || clock.type() == ClockType::kSim) return kIdle;  // sim: clock wakes us
   const int64_t now = steady_now_ns();
   int64_t best = kIdle;
   for (const auto& t : timers_) {
+    if (!t.wall) continue;  // sim-time timers: the clock's observer wakes the executor
     if (t.next_ns < 0) return 0;
     best = std::min(best, t.next_ns - now);
   }

@@ -19,6 +19,7 @@ struct ComponentConfig {
   RemapRules remaps;                        ///< resolved from -> resolved to
   std::map<std::string, QosProfile> qos;    ///< port (as written or resolved) -> override
   uint64_t seed = 0;
+  bool realtime = false;
   std::string origin;                       ///< "graph.yaml:12" for messages
 };
 
@@ -39,7 +40,7 @@ class ComponentRuntime {
   void add_subscription(const std::string& port, const dds_topic_descriptor_t* desc,
                         const QosProfile& qos, const SubscribeOptions& options,
                         std::unique_ptr<SubscriptionBase> sub);
-  void add_timer(double period_s, std::function<void()> callback);
+  void add_timer(double period_s, std::function<void()> callback, bool wall);
 
   /// Starts the executor thread.
   void start();
@@ -58,10 +59,11 @@ class ComponentRuntime {
  private:
   struct Timer {
     int64_t period_ns;
-    int64_t next_ns;  // in timer_now() time; < 0 until the clock has started
+    int64_t next_ns;  // in timer_now(wall) time; < 0 until the clock has started
     std::function<void()> callback;
+    bool wall;        // steady clock even when the graph runs on sim time
   };
-  int64_t timer_now() const;
+  int64_t timer_now(bool wall) const;
   dds_entity_t create_topic(const std::string& topic, const dds_topic_descriptor_t* desc);
   QosProfile effective_qos(const std::string& port, const std::string& resolved, const QosProfile& qos) const;
   void run_due_timers();

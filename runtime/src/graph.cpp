@@ -512,6 +512,7 @@ void Graph::construct() {
     for (char ch : c.full_name()) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
     config.seed = h;
     config.origin = spec_.where(c);
+    config.realtime = options_.realtime;
 
     auto inst = std::make_unique<Instance>();
     inst->spec = c;

@@ -40,6 +40,7 @@ int run(const RunArgs& args) {
   options.domain = args.domain;
   options.only = args.only;
   options.seed = args.seed;
+  options.realtime = args.realtime;
   Graph graph(std::move(spec), options);
   graph.start();
   std::fprintf(stderr, "tabv run: %zu component(s) on domain %u: ", graph.component_names().size(),

@@ -103,6 +103,23 @@ struct SubscriptionBase {
 };
 }  // namespace detail
 
+/// Handle of a subscription, returned by Context::subscribe.
+class Subscription {
+ public:
+  Subscription() = default;
+  /// Takes and delivers (to the callback, on the calling thread) every sample that has arrived and
+  /// not been delivered yet; returns how many. Call it only from this component's own callbacks:
+  /// it lets a callback act on the newest input of another port first (the INDI step reads the
+  /// newest control command before it uses an IMU sample), which keeps lockstep runs deterministic.
+  int poll() const { return base_ == nullptr ? 0 : base_->take_and_dispatch(); }
+  const std::string& topic() const;
+
+ private:
+  friend class Context;
+  explicit Subscription(detail::SubscriptionBase* base) : base_(base) {}
+  detail::SubscriptionBase* base_ = nullptr;
+};
+
 /// Everything a component gets from the runtime. Valid for the component's whole life.
 class Context {
  public:
@@ -125,17 +142,24 @@ class Context {
   /// Declares a subscription; `callback` runs on the component's executor thread with a sample that
   /// is valid only during the call.
   template <class T>
-  void subscribe(const std::string& port, const QosProfile& qos, std::function<void(const T&)> callback,
-                 const SubscribeOptions& options = {}) {
+  Subscription subscribe(const std::string& port, const QosProfile& qos, std::function<void(const T&)> callback,
+                         const SubscribeOptions& options = {}) {
     auto sub = std::make_unique<TypedSubscription<T>>();
     sub->callback = std::move(callback);
     sub->max_batch = options.max_batch > 0 ? options.max_batch : 1;
+    detail::SubscriptionBase* raw = sub.get();
     add_subscription(port, MsgTraits<T>::descriptor(), qos, options, std::move(sub));
+    return Subscription(raw);
   }
 
   /// A periodic timer on the component's clock (sim or wall time). The first call comes one period
   /// after the executor starts. A timer that falls behind skips missed periods.
   void add_timer(double period_s, std::function<void()> callback);
+  /// A periodic timer on the wall clock whatever the graph's clock (the simulator, which makes
+  /// simulated time, paces itself with one).
+  void add_wall_timer(double period_s, std::function<void()> callback);
+  /// True when `tabv run --realtime` asked to pace simulated time to the wall clock.
+  bool realtime() const;
 
   /// Ports declared so far.
   const std::vector<PortInfo>& ports() const;

@@ -80,6 +80,7 @@ struct RunOptions {
   std::optional<int> domain;                ///< `--domain`
   std::vector<std::string> only;            ///< component or process names; empty: the whole graph
   uint64_t seed = 0;
+  bool realtime = false;                    ///< `--realtime`: components that make sim time pace it
   std::vector<std::string> library_dirs;    ///< searched after the graph's own
   /// Fail when a required input has no publisher in the graph (only checked for a whole graph).
   bool check_unconnected = true;

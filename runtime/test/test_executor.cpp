@@ -145,11 +145,74 @@ components:
   ASSERT_EQ(tp.size(), 1u);
   EXPECT_EQ(tp[0].topic, "/demo/ping");
   EXPECT_EQ(tp[0].type_name, "tabv::msgs::Ping");
-  const auto& pp = g->ports("/demo/probe");
-  ASSERT_EQ(pp.size(), 2u);
-  EXPECT_EQ(pp[0].topic, "/demo/ping");
-  EXPECT_EQ(pp[1].topic, "/elsewhere");
+  std::map<std::string, std::string> topics;
+  for (const auto& p : g->ports("/demo/probe")) topics[p.port] = p.topic;
+  EXPECT_EQ(topics.at("in"), "/demo/ping");
+  EXPECT_EQ(topics.at("in2"), "/elsewhere");
+  EXPECT_EQ(topics.at("data"), "/demo/data");
   EXPECT_THROW(g->ports("/nobody"), Error);
+}
+
+TEST(Executor, WallTimersRunWhileSimTimeStands) {
+  auto g = make_graph(R"(
+clock: sim
+components:
+  - name: probe
+    library: tabv_test_probe
+    params: {timer_period_s: 0.01, wall_timer_period_s: 0.01, work_s: 0, required: false}
+)");
+  auto* probe = static_cast<test::Probe*>(g->component("/probe"));
+  g->start();
+  std::this_thread::sleep_for(300ms);
+  g->stop();
+  EXPECT_GE(probe->wall_timer_calls.load(), 10);
+  EXPECT_TRUE(probe->timer_times_ns.empty());
+}
+
+// The probe's "trigger" callback polls "data" first. The test writes data k, then trigger k, while
+// the probe is kept busy by a slow timer so that samples pile up; with poll() a trigger never sees
+// older data than its own k, although the executor may serve the trigger reader first.
+void run_poll_case(bool use_poll, int* mismatches, int* pairs) {
+  auto g = make_graph(std::string(R"(
+components:
+  - name: probe
+    library: tabv_test_probe
+    params: {required: false, work_s: 0.002, timer_period_s: 0.001, poll: )") +
+                        (use_poll ? "true" : "false") + "}\n");
+  auto* probe = static_cast<test::Probe*>(g->component("/probe"));
+  dds_entity_t pp = dds::create_participant(g->domain(), "/test_poll_pub", dds::kUserDataTool);
+  dds_qos_t* q = QosProfile::reliable().to_dds();
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_entity_t data_w = dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
+  dds_entity_t trig_w = dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/trigger", nullptr, nullptr), q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_TRUE(wait_for([&] {
+    dds_publication_matched_status_t a{}, b{};
+    dds_get_publication_matched_status(data_w, &a);
+    dds_get_publication_matched_status(trig_w, &b);
+    return a.current_count > 0 && b.current_count > 0;
+  }, 5s));
+  g->start();
+  tabv_msgs_Ping msg{};
+  for (int k = 0; k < 200; ++k) {
+    msg.seq = static_cast<uint64_t>(k);
+    dds_write(data_w, &msg);
+    dds_write(trig_w, &msg);
+    std::this_thread::sleep_for(std::chrono::microseconds(300));
+  }
+  wait_for([&] { std::lock_guard<std::mutex> l(probe->mutex); return probe->trigger_pairs.size() >= 200; }, 5s);
+  g->stop();
+  *pairs = static_cast<int>(probe->trigger_pairs.size());
+  *mismatches = 0;
+  for (const auto& [t, d] : probe->trigger_pairs) *mismatches += d < t ? 1 : 0;
+  dds_delete(pp);
+}
+
+TEST(Executor, PollDeliversNewestInputFirst) {
+  int mismatches = -1, pairs = 0;
+  run_poll_case(true, &mismatches, &pairs);
+  EXPECT_GE(pairs, 100);  // keep-last 10 readers may drop some while the probe is busy
+  EXPECT_EQ(mismatches, 0);
 }
 
 }  // namespace

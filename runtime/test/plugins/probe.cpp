@@ -18,8 +18,26 @@ Probe::Probe(Context& ctx) : ctx_(ctx) {
   work_ns_ = static_cast<int64_t>(work_s * 1e9);
   SubscribeOptions opts;
   opts.required = required;
+  SubscribeOptions optional;
+  optional.required = false;
+  const bool use_poll = ctx.params().get("poll", true, {"", {}, {}, "poll data before using it"});
+  ctx.subscribe<tabv_msgs_Ping>(
+      "trigger", QosProfile::reliable(),
+      [this, use_poll](const tabv_msgs_Ping& m) {
+        if (use_poll) data_.poll();
+        std::lock_guard<std::mutex> lock(mutex);
+        trigger_pairs.emplace_back(static_cast<int64_t>(m.seq), last_data_seq);
+      },
+      optional);
   ctx.subscribe<tabv_msgs_Ping>("in", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 0); }, opts);
   ctx.subscribe<tabv_msgs_Ping>("in2", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 1); }, opts);
+  const double wall_period_s = ctx.params().get("wall_timer_period_s", 0.0, {"s", 0.0, 10.0, "0: none"});
+  if (wall_period_s > 0.0) ctx.add_wall_timer(wall_period_s, [this] { wall_timer_calls.fetch_add(1); });
+  // "trigger" (subscribed before "data", so without poll() it would be handled first) records the
+  // newest data sequence number seen after polling "data".
+  data_ = ctx.subscribe<tabv_msgs_Ping>(
+      "data", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { last_data_seq = static_cast<int64_t>(m.seq); },
+      optional);
   ctx.add_timer(timer_period_s, [this] {
     enter();
     timer_times_ns.push_back(ctx_.clock().now_ns());

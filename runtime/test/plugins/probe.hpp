@@ -13,6 +13,9 @@ class Probe final : public Component {
   std::mutex mutex;
   std::vector<uint64_t> received[2];
   std::vector<int64_t> timer_times_ns;  // written on the executor thread; read after stop
+  std::atomic<int> wall_timer_calls{0};
+  int64_t last_data_seq = -1;
+  std::vector<std::pair<int64_t, int64_t>> trigger_pairs;  // (trigger seq, newest data seq then)
 
  private:
   void enter();
@@ -21,5 +24,6 @@ class Probe final : public Component {
   Context& ctx_;
   std::atomic<int> inside_{0};
   int64_t work_ns_ = 0;
+  Subscription data_;
 };
 }  // namespace tabv::test

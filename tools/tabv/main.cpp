@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "bench.hpp"
 #include "run.hpp"
 #include "tabv/runtime/error.hpp"
 #ifdef TABV_HAVE_INTROSPECT
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   tabv::cli::register_run_command(app, &exit_code);
+  tabv::cli::register_bench_command(app, &exit_code);
 #ifdef TABV_HAVE_INTROSPECT
   tabv::introspect::register_commands(app, &exit_code);
 #endif

@@ -74,18 +74,19 @@ TEST(CliErrors, ParamOfWrongType) {
 }
 
 TEST(CliErrors, DuplicateComponentName) {
-  expect_graph_error("duplicate",
-                     "components:\n  - {name: t, library: tabv_example_talker}\n  - {name: t, library: tabv_example_talker}\n",
-                     "duplicate component name '/t'");
+  expect_graph_error(
+      "duplicate",
+      "components:\n  - {name: t, library: tabv_example_talker}\n  - {name: t, library: tabv_example_talker}\n",
+      "duplicate component name '/t'");
 }
 
 TEST(CliErrors, TwoTypesOnOneTopic) {
   const std::string path = write_graph(
-      "two_types", "components:\n  - {name: t, library: tabv_example_talker}\n  - {name: o, library: tabv_test_odom_pub}\n");
+      "two_types",
+      "components:\n  - {name: t, library: tabv_example_talker}\n  - {name: o, library: tabv_test_odom_pub}\n");
   Result r = run_tabv({"run", path});
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.out, "tabv: error: graph " + path +
-                       ": topic '/ping' has two types: component '/t' (" + path +
+  EXPECT_EQ(r.out, "tabv: error: graph " + path + ": topic '/ping' has two types: component '/t' (" + path +
                        ":2) publishes tabv::msgs::Ping (port 'ping'), but component '/o' (" + path +
                        ":3) publishes tabv::msgs::Odometry (port 'ping')\n");
   std::remove(path.c_str());

@@ -56,7 +56,8 @@ void expect_stops_quickly(int sig) {
   Process run({TABV_EXE, "run", kPing});
   // Wait until it is running (the listener has received something), then signal.
   const auto until = std::chrono::steady_clock::now() + 15s;
-  while (intact_messages(run.output()) < 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  while (intact_messages(run.output()) < 2 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(20ms);
   ASSERT_GE(intact_messages(run.output()), 2) << run.output();
   const auto t0 = std::chrono::steady_clock::now();
   run.signal(sig);

@@ -1,7 +1,25 @@
 # NMPC tracking controller core (paper Sec. V-A): dense QP, real-time iteration, benchmark.
-add_library(tabv_nmpc_qp STATIC src/dense_qp.cpp)
-add_library(tabv::nmpc_qp ALIAS tabv_nmpc_qp)
-target_include_directories(tabv_nmpc_qp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tabv_nmpc_qp PUBLIC Eigen3::Eigen PRIVATE tabv::warnings)
+# The DDS component (component.cpp) is added later as a thin adapter over tabv::nmpc.
+add_library(tabv_nmpc STATIC
+  src/dense_qp.cpp
+  src/nmpc_params.cpp
+  src/controller.cpp
+  src/trajectory_reference.cpp
+  src/closed_loop.cpp
+  src/scenarios.cpp
+  src/benchmark.cpp
+)
+add_library(tabv::nmpc ALIAS tabv_nmpc)
+target_include_directories(tabv_nmpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tabv_nmpc PUBLIC tabv::model Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE tabv::warnings)
 
-tabv_add_gtest(test_nmpc_qp LABEL nmpc SOURCES test/test_dense_qp.cpp LIBS tabv::nmpc_qp)
+tabv_add_gtest(test_nmpc_qp LABEL nmpc SOURCES test/test_dense_qp.cpp LIBS tabv::nmpc)
+
+if(TABV_BUILD_BENCHMARKS)
+  # A plain program (not Google Benchmark): closed-loop runs, JSON output; `tabv bench nmpc` wraps it.
+  add_executable(bench_nmpc bench/bench_nmpc.cpp)
+  target_link_libraries(bench_nmpc PRIVATE tabv::nmpc CLI11::CLI11 tabv::warnings)
+endif()
+
+tabv_add_gtest(test_nmpc_controller LABEL nmpc SOURCES test/test_controller.cpp LIBS tabv::nmpc TIMEOUT 300)
+tabv_add_gtest(test_nmpc_no_allocation LABEL nmpc SOURCES test/test_no_allocation.cpp LIBS tabv::nmpc)

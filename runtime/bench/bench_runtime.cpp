@@ -31,15 +31,17 @@ std::string source_yaml(const std::string& mode, int64_t count, double rate_hz) 
          ", count: " + std::to_string(count) + ", rate_hz: " + std::to_string(rate_hz) + "}\n";
 }
 std::string sink_yaml(const std::string& mode, int64_t count) {
-  return "  - name: sink\n    library: tabv_bench_sink\n    params: {mode: " + mode + ", count: " +
-         std::to_string(count) + "}\n";
+  return "  - name: sink\n    library: tabv_bench_sink\n    params: {mode: " + mode +
+         ", count: " + std::to_string(count) + "}\n";
 }
 
 nlohmann::json stats(std::vector<double> v) {
   nlohmann::json j;
   if (v.empty()) return j;
   std::sort(v.begin(), v.end());
-  auto pct = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size())))]; };
+  auto pct = [&](double p) {
+    return v[std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size())))];
+  };
   j["p50"] = pct(0.50);
   j["p90"] = pct(0.90);
   j["p99"] = pct(0.99);
@@ -95,8 +97,8 @@ nlohmann::json two_processes(const std::string& mode, int64_t count, double rate
   auto* sink = static_cast<Sink*>(g.component("/sink"));
   g.start();
   const std::string self = "/proc/self/exe";
-  std::vector<std::string> args{self, "--role-source", mode, "--count", std::to_string(count), "--rate",
-                                std::to_string(rate_hz)};
+  std::vector<std::string> args{self,     "--role-source",        mode, "--count", std::to_string(count),
+                                "--rate", std::to_string(rate_hz)};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

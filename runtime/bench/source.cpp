@@ -20,11 +20,13 @@ class Source final : public Component {
     const double rate_hz = ctx.params().get("rate_hz", 1000.0, {"Hz", 0.1, 100000.0, ""});
     const int points = ctx.params().get("points", 19200, {"", 1.0, 1e7, "points per cloud"});
     if (mode_ == "ping") {
-      ping_pub_ = ctx.advertise<tabv_msgs_Ping>("bench_ping", QosProfile{Reliability::kReliable, Durability::kVolatile, 100});
+      ping_pub_ =
+          ctx.advertise<tabv_msgs_Ping>("bench_ping", QosProfile{Reliability::kReliable, Durability::kVolatile, 100});
       resize_sequence(ping_->samples, 25);
       set_string(ping_->header.frame_id, "bench");
     } else if (mode_ == "cloud") {
-      cloud_pub_ = ctx.advertise<tabv_msgs_PointCloud>("bench_cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 30});
+      cloud_pub_ = ctx.advertise<tabv_msgs_PointCloud>("bench_cloud",
+                                                       QosProfile{Reliability::kReliable, Durability::kVolatile, 30});
       xyz_.assign(static_cast<size_t>(points) * 3, 0.5f);
       borrow_sequence(cloud_->xyz, xyz_.data(), xyz_.size());
       cloud_->width = static_cast<uint32_t>(points);

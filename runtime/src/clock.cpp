@@ -6,8 +6,7 @@
 namespace tabv {
 
 int64_t WallClock::now_ns() const {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -29,8 +28,7 @@ int SimClock::add_observer(Observer fn) {
 
 void SimClock::remove_observer(int id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  observers_.erase(std::remove_if(observers_.begin(), observers_.end(),
-                                  [id](const auto& p) { return p.first == id; }),
+  observers_.erase(std::remove_if(observers_.begin(), observers_.end(), [id](const auto& p) { return p.first == id; }),
                    observers_.end());
 }
 

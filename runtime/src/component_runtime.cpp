@@ -28,13 +28,12 @@ const std::string& Subscription::topic() const {
   static const std::string none;
   return base_ == nullptr ? none : base_->topic;
 }
-dds_entity_t Context::create_writer(const std::string& port, const dds_topic_descriptor_t* desc,
-                                    const QosProfile& qos, std::string* topic_out) {
+dds_entity_t Context::create_writer(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
+                                    std::string* topic_out) {
   return runtime_->create_writer(port, desc, qos, topic_out);
 }
-void Context::add_subscription(const std::string& port, const dds_topic_descriptor_t* desc,
-                               const QosProfile& qos, const SubscribeOptions& options,
-                               std::unique_ptr<detail::SubscriptionBase> sub) {
+void Context::add_subscription(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
+                               const SubscribeOptions& options, std::unique_ptr<detail::SubscriptionBase> sub) {
   runtime_->add_subscription(port, desc, qos, options, std::move(sub));
 }
 
@@ -42,8 +41,7 @@ namespace detail {
 
 namespace {
 int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 std::string type_name_of(const dds_topic_descriptor_t* desc) { return desc->m_typename; }
@@ -85,8 +83,7 @@ void ComponentRuntime::delete_entities() {
 
 dds_entity_t ComponentRuntime::create_topic(const std::string& topic, const dds_topic_descriptor_t* desc) {
   return dds_check(dds_create_topic(participant_, desc, dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr),
-                   "create topic '" + topic + "' of type " + type_name_of(desc) + " for component " +
-                       full_name_);
+                   "create topic '" + topic + "' of type " + type_name_of(desc) + " for component " + full_name_);
 }
 
 QosProfile ComponentRuntime::effective_qos(const std::string& port, const std::string& resolved,
@@ -97,8 +94,7 @@ QosProfile ComponentRuntime::effective_qos(const std::string& port, const std::s
 }
 
 namespace {
-dds_qos_t* endpoint_qos(const QosProfile& profile, const std::string& entity_name,
-                        const std::string& component) {
+dds_qos_t* endpoint_qos(const QosProfile& profile, const std::string& entity_name, const std::string& component) {
   dds_qos_t* q = profile.to_dds();
   dds_qset_entity_name(q, entity_name.c_str());
   std::string userdata = "node=" + component + ";";
@@ -135,15 +131,13 @@ void ComponentRuntime::add_subscription(const std::string& port, const dds_topic
   dds_delete_qos(q);
   dds_check(reader, "create reader on '" + topic + "' for component " + full_name_);
   sub->reader = reader;
-  sub->condition = dds_check(dds_create_readcondition(reader, DDS_ANY_STATE),
-                             "create read condition on '" + topic + "'");
+  sub->condition =
+      dds_check(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition on '" + topic + "'");
   sub->topic = topic;
-  dds_check(dds_waitset_attach(waitset_, sub->condition,
-                               static_cast<dds_attach_t>(subscriptions_.size() + 1)),
+  dds_check(dds_waitset_attach(waitset_, sub->condition, static_cast<dds_attach_t>(subscriptions_.size() + 1)),
             "attach reader of '" + topic + "' to the executor of " + full_name_);
   subscriptions_.push_back(std::move(sub));
-  ports_.push_back({PortInfo::Direction::kSubscription, port, topic, type_name_of(desc), profile,
-                    options.required});
+  ports_.push_back({PortInfo::Direction::kSubscription, port, topic, type_name_of(desc), profile, options.required});
 }
 
 void ComponentRuntime::add_timer(double period_s, std::function<void()> callback, bool wall) {

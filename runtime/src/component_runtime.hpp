@@ -13,14 +13,14 @@
 namespace tabv::detail {
 
 struct ComponentConfig {
-  std::string name;                         ///< "talker"
-  std::string ns = "/";                     ///< "/" or "/a/b"
+  std::string name;      ///< "talker"
+  std::string ns = "/";  ///< "/" or "/a/b"
   ParamSet params;
-  RemapRules remaps;                        ///< resolved from -> resolved to
-  std::map<std::string, QosProfile> qos;    ///< port (as written or resolved) -> override
+  RemapRules remaps;                      ///< resolved from -> resolved to
+  std::map<std::string, QosProfile> qos;  ///< port (as written or resolved) -> override
   uint64_t seed = 0;
   bool realtime = false;
-  std::string origin;                       ///< "graph.yaml:12" for messages
+  std::string origin;  ///< "graph.yaml:12" for messages
 };
 
 class ComponentRuntime {
@@ -35,11 +35,10 @@ class ComponentRuntime {
   const ComponentConfig& config() const { return config_; }
   std::vector<PortInfo>& ports() { return ports_; }
 
-  dds_entity_t create_writer(const std::string& port, const dds_topic_descriptor_t* desc,
-                             const QosProfile& qos, std::string* topic_out);
-  void add_subscription(const std::string& port, const dds_topic_descriptor_t* desc,
-                        const QosProfile& qos, const SubscribeOptions& options,
-                        std::unique_ptr<SubscriptionBase> sub);
+  dds_entity_t create_writer(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
+                             std::string* topic_out);
+  void add_subscription(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
+                        const SubscribeOptions& options, std::unique_ptr<SubscriptionBase> sub);
   void add_timer(double period_s, std::function<void()> callback, bool wall);
 
   /// Starts the executor thread.
@@ -61,7 +60,7 @@ class ComponentRuntime {
     int64_t period_ns;
     int64_t next_ns;  // in timer_now(wall) time; < 0 until the clock has started
     std::function<void()> callback;
-    bool wall;        // steady clock even when the graph runs on sim time
+    bool wall;  // steady clock even when the graph runs on sim time
   };
   int64_t timer_now(bool wall) const;
   dds_entity_t create_topic(const std::string& topic, const dds_topic_descriptor_t* desc);

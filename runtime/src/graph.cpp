@@ -27,12 +27,8 @@ namespace {
 struct Parser {
   std::string path;  // for messages
 
-  std::string at(const YAML::Node& node) const {
-    return path + ":" + std::to_string(node.Mark().line + 1);
-  }
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
-    throw Error(at(node) + ": " + what);
-  }
+  std::string at(const YAML::Node& node) const { return path + ":" + std::to_string(node.Mark().line + 1); }
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const { throw Error(at(node) + ": " + what); }
 
   void check_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& what) const {
     if (!map.IsMap()) fail(map, what + " must be a map");
@@ -546,8 +542,8 @@ void Graph::check_wiring(bool check_unconnected) const {
   }
   auto describe = [this](const End& e) {
     return "component '" + e.inst->spec.full_name() + "' (" + spec_.where(e.inst->spec) + ") " +
-           (e.port->direction == PortInfo::Direction::kPublisher ? "publishes " : "subscribes ") +
-           e.port->type_name + " (port '" + e.port->port + "')";
+           (e.port->direction == PortInfo::Direction::kPublisher ? "publishes " : "subscribes ") + e.port->type_name +
+           " (port '" + e.port->port + "')";
   };
   for (const auto& [topic, ends] : by_topic) {
     for (const auto& e : ends) {

@@ -28,7 +28,7 @@ LogLevel level_from_env() {
   return LogLevel::kInfo;
 }
 
-bool g_held = false;                 // guarded by output_mutex()
+bool g_held = false;                      // guarded by output_mutex()
 std::vector<std::string>& held_lines() {  // guarded by output_mutex()
   static std::vector<std::string> lines;
   return lines;
@@ -92,13 +92,13 @@ void Logger::log(LogLevel level, const std::string& text) const {
   std::fflush(stderr);
 }
 
-#define TABV_LOGGER_FORMAT(level)                       \
+#define TABV_LOGGER_FORMAT(level)                                   \
   if (static_cast<int>(level) < threshold_storage().load()) return; \
-  char buffer[1024];                                    \
-  va_list args;                                         \
-  va_start(args, fmt);                                  \
-  std::vsnprintf(buffer, sizeof buffer, fmt, args);     \
-  va_end(args);                                         \
+  char buffer[1024];                                                \
+  va_list args;                                                     \
+  va_start(args, fmt);                                              \
+  std::vsnprintf(buffer, sizeof buffer, fmt, args);                 \
+  va_end(args);                                                     \
   log(level, buffer)
 
 void Logger::debug(const char* fmt, ...) const { TABV_LOGGER_FORMAT(LogLevel::kDebug); }

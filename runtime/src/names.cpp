@@ -52,8 +52,7 @@ std::string full_component_name(const std::string& ns, const std::string& name) 
   return ns + "/" + name;
 }
 
-std::string resolve_topic_name(const std::string& name, const std::string& ns,
-                               const std::string& component_name) {
+std::string resolve_topic_name(const std::string& name, const std::string& ns, const std::string& component_name) {
   std::string why;
   if (!is_valid_topic_name(name, &why)) {
     throw Error("invalid topic name '" + name + "': " + why);

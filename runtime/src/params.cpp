@@ -78,20 +78,20 @@ std::optional<YAML::Node> ParamSet::find(const std::string& key) {
   return std::nullopt;
 }
 
-void ParamSet::declare(const std::string& key, const std::string& type, const std::string& value,
-                       bool from_file, const ParamSpec& spec) {
+void ParamSet::declare(const std::string& key, const std::string& type, const std::string& value, bool from_file,
+                       const ParamSpec& spec) {
   declared_.push_back({key, type, value, from_file, spec});
 }
 
 void ParamSet::check_range(const std::string& key, double value, const ParamSpec& spec) const {
   if (!std::isfinite(value)) throw Error(where(key) + " must be finite, got " + number_text(value));
   if (spec.min && value < *spec.min) {
-    throw Error(where(key) + " = " + number_text(value) + " is below its minimum " +
-                number_text(*spec.min) + (spec.unit.empty() ? "" : " " + spec.unit));
+    throw Error(where(key) + " = " + number_text(value) + " is below its minimum " + number_text(*spec.min) +
+                (spec.unit.empty() ? "" : " " + spec.unit));
   }
   if (spec.max && value > *spec.max) {
-    throw Error(where(key) + " = " + number_text(value) + " is above its maximum " +
-                number_text(*spec.max) + (spec.unit.empty() ? "" : " " + spec.unit));
+    throw Error(where(key) + " = " + number_text(value) + " is above its maximum " + number_text(*spec.max) +
+                (spec.unit.empty() ? "" : " " + spec.unit));
   }
 }
 
@@ -155,8 +155,7 @@ double ParamSet::get(const std::string& key, double default_value, const ParamSp
   return value;
 }
 
-std::string ParamSet::get(const std::string& key, const std::string& default_value,
-                          const ParamSpec& spec) {
+std::string ParamSet::get(const std::string& key, const std::string& default_value, const ParamSpec& spec) {
   const std::optional<YAML::Node> found = find(key);
   const YAML::Node node = found ? *found : YAML::Node();
   std::string value = default_value;

@@ -9,9 +9,8 @@ namespace {
 
 TEST(Clock, WallClockFollowsSystemTime) {
   WallClock c;
-  const int64_t sys = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::system_clock::now().time_since_epoch())
-                          .count();
+  const int64_t sys =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
   EXPECT_NEAR(static_cast<double>(c.now_ns()), static_cast<double>(sys), 5e7);
   EXPECT_EQ(c.type(), ClockType::kWall);
 }

@@ -90,7 +90,8 @@ components:
 }
 
 TEST(Executor, ClockTopicDrivesSimTime) {
-  auto g = make_graph("clock: sim\ncomponents:\n  - {name: probe, library: tabv_test_probe, params: {required: false}}\n");
+  auto g =
+      make_graph("clock: sim\ncomponents:\n  - {name: probe, library: tabv_test_probe, params: {required: false}}\n");
   g->start();
   dds_entity_t pp = dds::create_participant(g->domain(), "/test_clock_pub", dds::kUserDataTool);
   dds_entity_t tp = dds_create_topic(pp, &tabv_msgs_Clock_desc, "rt/clock", nullptr, nullptr);
@@ -178,20 +179,24 @@ components:
   - name: probe
     library: tabv_test_probe
     params: {required: false, work_s: 0.002, timer_period_s: 0.001, poll: )") +
-                        (use_poll ? "true" : "false") + "}\n");
+                      (use_poll ? "true" : "false") + "}\n");
   auto* probe = static_cast<test::Probe*>(g->component("/probe"));
   dds_entity_t pp = dds::create_participant(g->domain(), "/test_poll_pub", dds::kUserDataTool);
   dds_qos_t* q = QosProfile::reliable().to_dds();
   dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  dds_entity_t data_w = dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
-  dds_entity_t trig_w = dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/trigger", nullptr, nullptr), q, nullptr);
+  dds_entity_t data_w =
+      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
+  dds_entity_t trig_w =
+      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/trigger", nullptr, nullptr), q, nullptr);
   dds_delete_qos(q);
-  ASSERT_TRUE(wait_for([&] {
-    dds_publication_matched_status_t a{}, b{};
-    dds_get_publication_matched_status(data_w, &a);
-    dds_get_publication_matched_status(trig_w, &b);
-    return a.current_count > 0 && b.current_count > 0;
-  }, 5s));
+  ASSERT_TRUE(wait_for(
+      [&] {
+        dds_publication_matched_status_t a{}, b{};
+        dds_get_publication_matched_status(data_w, &a);
+        dds_get_publication_matched_status(trig_w, &b);
+        return a.current_count > 0 && b.current_count > 0;
+      },
+      5s));
   g->start();
   tabv_msgs_Ping msg{};
   for (int k = 0; k < 200; ++k) {
@@ -200,7 +205,12 @@ components:
     dds_write(trig_w, &msg);
     std::this_thread::sleep_for(std::chrono::microseconds(300));
   }
-  wait_for([&] { std::lock_guard<std::mutex> l(probe->mutex); return probe->trigger_pairs.size() >= 200; }, 5s);
+  wait_for(
+      [&] {
+        std::lock_guard<std::mutex> l(probe->mutex);
+        return probe->trigger_pairs.size() >= 200;
+      },
+      5s);
   g->stop();
   *pairs = static_cast<int>(probe->trigger_pairs.size());
   *mismatches = 0;

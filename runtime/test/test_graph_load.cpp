@@ -106,8 +106,8 @@ TEST(GraphLoad, DuplicateComponentName) {
   EXPECT_EQ(graph_error("components:\n  - {name: a, library: x}\n  - {name: a, library: y}\n"),
             "g.yaml:3: duplicate component name '/a'");
   // The same name in two namespaces is fine (parse only).
-  EXPECT_NO_THROW(parse_graph("components:\n  - {name: a, library: x}\n  - {name: a, namespace: /n, library: y}\n",
-                              "g.yaml"));
+  EXPECT_NO_THROW(
+      parse_graph("components:\n  - {name: a, library: x}\n  - {name: a, namespace: /n, library: y}\n", "g.yaml"));
 }
 
 TEST(GraphLoad, BadNamesAndValues) {
@@ -134,8 +134,9 @@ TEST(GraphLoad, UnknownLibrary) {
 TEST(GraphLoad, LibraryWithoutRegistrationSymbol) {
   const std::string e = graph_error("components:\n  - {name: a, library: tabv_test_no_symbol}\n");
   EXPECT_TRUE(contains(e, "g.yaml:2: component '/a': library '")) << e;
-  EXPECT_TRUE(contains(e, "libtabv_test_no_symbol.so' is not a tabv component library: it has no symbol "
-                          "tabv_component_v1 (register the class with TABV_REGISTER_COMPONENT)"))
+  EXPECT_TRUE(contains(e,
+                       "libtabv_test_no_symbol.so' is not a tabv component library: it has no symbol "
+                       "tabv_component_v1 (register the class with TABV_REGISTER_COMPONENT)"))
       << e;
 }
 
@@ -179,7 +180,8 @@ TEST(GraphLoad, ParamsFileMergedAndInlineWins) {
     std::ofstream out(pf);
     out << "rate_hz: 20\nbogus: 1\n";
   }
-  const std::string e = graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    params_file: " + pf + "\n");
+  const std::string e =
+      graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    params_file: " + pf + "\n");
   EXPECT_EQ(e, pf + ":2: component '/t': param 'bogus' is unknown (known params: rate_hz, text, samples, frame_id)");
   std::remove(pf.c_str());
 }

@@ -64,10 +64,14 @@ TEST(Params, WrongTypeNamesFileLineComponentAndKey) {
 
 TEST(Params, RangeChecked) {
   ParamSet p = make("rate_hz: 0\n");
-  EXPECT_EQ(error_of([&] { p.get("rate_hz", 10.0, {"Hz", 0.1, 1000.0, ""}); }),
+  EXPECT_EQ(error_of([&] {
+              p.get("rate_hz", 10.0, {"Hz", 0.1, 1000.0, ""});
+            }),
             "graph.yaml:1: component '/comp': param 'rate_hz' = 0 is below its minimum 0.1 Hz");
   ParamSet q = make("rate_hz: 5000\n");
-  EXPECT_EQ(error_of([&] { q.get("rate_hz", 10.0, {"Hz", 0.1, 1000.0, ""}); }),
+  EXPECT_EQ(error_of([&] {
+              q.get("rate_hz", 10.0, {"Hz", 0.1, 1000.0, ""});
+            }),
             "graph.yaml:1: component '/comp': param 'rate_hz' = 5000 is above its maximum 1000 Hz");
   ParamSet r = make("x: .nan\n");
   EXPECT_NE(error_of([&] { r.get("x", 1.0); }).find("must be finite"), std::string::npos);

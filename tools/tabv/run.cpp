@@ -90,8 +90,7 @@ void register_run_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* run_cmd = app.add_subcommand("run", "Run the components of a graph file in this process");
   run_cmd->add_option("graph", args->graph, "Graph file (YAML)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--only", args->only, "Run only these components or processes (comma separated)")
-      ->delimiter(',');
+  run_cmd->add_option("--only", args->only, "Run only these components or processes (comma separated)")->delimiter(',');
   run_cmd->add_option("--domain", args->domain, "DDS domain id (default: graph, then TABV_DOMAIN_ID, then 0)")
       ->check(CLI::Range(0, 232));
   run_cmd->add_option("--seed", args->seed, "Seed for every component's random numbers");

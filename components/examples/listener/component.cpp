@@ -24,8 +24,7 @@ struct ListenerParams {
 class Listener final : public Component {
  public:
   explicit Listener(Context& ctx) : ctx_(ctx), params_(ctx.params().load<ListenerParams>()) {
-    ctx.subscribe<tabv_msgs_Ping>("ping", QosProfile::reliable(),
-                                  [this](const tabv_msgs_Ping& msg) { on_ping(msg); });
+    ctx.subscribe<tabv_msgs_Ping>("ping", QosProfile::reliable(), [this](const tabv_msgs_Ping& msg) { on_ping(msg); });
   }
 
  private:
@@ -39,8 +38,8 @@ class Listener final : public Component {
     if (!ok) {
       ctx_.log().error("content mismatch in message seq=%" PRIu64, msg.seq);
     } else if (params_.log_each) {
-      ctx_.log().info("received seq=%" PRIu64 " text='%s' position=(%g, %g, %g) samples=%u ok", msg.seq,
-                      text.c_str(), msg.position.x, msg.position.y, msg.position.z, msg.samples._length);
+      ctx_.log().info("received seq=%" PRIu64 " text='%s' position=(%g, %g, %g) samples=%u ok", msg.seq, text.c_str(),
+                      msg.position.x, msg.position.y, msg.position.z, msg.samples._length);
     }
   }
 

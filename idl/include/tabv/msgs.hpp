@@ -16,9 +16,9 @@ namespace tabv {
 template <class T>
 struct MsgTraits;
 
-#define TABV_DECLARE_MSG(CType)                                               \
-  template <>                                                                 \
-  struct MsgTraits<CType> {                                                   \
+#define TABV_DECLARE_MSG(CType)                                                 \
+  template <>                                                                   \
+  struct MsgTraits<CType> {                                                     \
     static const dds_topic_descriptor_t* descriptor() { return &CType##_desc; } \
   }
 

@@ -29,8 +29,10 @@ Probe::Probe(Context& ctx) : ctx_(ctx) {
         trigger_pairs.emplace_back(static_cast<int64_t>(m.seq), last_data_seq);
       },
       optional);
-  ctx.subscribe<tabv_msgs_Ping>("in", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 0); }, opts);
-  ctx.subscribe<tabv_msgs_Ping>("in2", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 1); }, opts);
+  ctx.subscribe<tabv_msgs_Ping>(
+      "in", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 0); }, opts);
+  ctx.subscribe<tabv_msgs_Ping>(
+      "in2", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { on(m, 1); }, opts);
   const double wall_period_s = ctx.params().get("wall_timer_period_s", 0.0, {"s", 0.0, 10.0, "0: none"});
   if (wall_period_s > 0.0) ctx.add_wall_timer(wall_period_s, [this] { wall_timer_calls.fetch_add(1); });
   // "trigger" (subscribed before "data", so without poll() it would be handled first) records the

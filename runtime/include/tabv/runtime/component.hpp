@@ -81,7 +81,7 @@ struct PortInfo {
   std::string topic;      ///< resolved and remapped ("/ping")
   std::string type_name;  ///< DDS type name ("tabv::msgs::Ping")
   QosProfile qos;
-  bool required = true;   ///< subscriptions: an unconnected required input is a graph error
+  bool required = true;  ///< subscriptions: an unconnected required input is a graph error
 };
 
 struct SubscribeOptions {
@@ -189,8 +189,8 @@ class Context {
     }
   };
 
-  dds_entity_t create_writer(const std::string& port, const dds_topic_descriptor_t* desc,
-                             const QosProfile& qos, std::string* topic_out);
+  dds_entity_t create_writer(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
+                             std::string* topic_out);
   void add_subscription(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
                         const SubscribeOptions& options, std::unique_ptr<detail::SubscriptionBase> sub);
 
@@ -202,8 +202,8 @@ class Context {
 /// The C entry point every component library exports (see TABV_REGISTER_COMPONENT).
 extern "C" {
 struct tabv_component_info {
-  uint32_t abi_version;                          ///< TABV_COMPONENT_ABI_VERSION at build time
-  const char* plugin;                            ///< registered class name, "ns::Class"
+  uint32_t abi_version;                                ///< TABV_COMPONENT_ABI_VERSION at build time
+  const char* plugin;                                  ///< registered class name, "ns::Class"
   tabv::Component* (*create)(tabv::Context* context);  ///< may throw tabv::Error
   void (*destroy)(tabv::Component* component);
 };
@@ -211,12 +211,11 @@ struct tabv_component_info {
 
 /// Registers `Class` (constructible from tabv::Context&) under the name `PluginName`. Use once per
 /// component library, in component.cpp.
-#define TABV_REGISTER_COMPONENT(Class, PluginName)                                              \
-  extern "C" __attribute__((visibility("default"))) const tabv_component_info*                \
-  tabv_component_v1() {                                                                        \
-    static const tabv_component_info info{                                                     \
-        TABV_COMPONENT_ABI_VERSION, PluginName,                                                \
-        [](::tabv::Context* context) -> ::tabv::Component* { return new Class(*context); },   \
-        [](::tabv::Component* component) { delete component; }};                               \
-    return &info;                                                                              \
+#define TABV_REGISTER_COMPONENT(Class, PluginName)                                                   \
+  extern "C" __attribute__((visibility("default"))) const tabv_component_info* tabv_component_v1() { \
+    static const tabv_component_info info{                                                           \
+        TABV_COMPONENT_ABI_VERSION, PluginName,                                                      \
+        [](::tabv::Context* context) -> ::tabv::Component* { return new Class(*context); },          \
+        [](::tabv::Component* component) { delete component; }};                                     \
+    return &info;                                                                                    \
   }

@@ -28,11 +28,11 @@ namespace detail {
 }  // namespace tabv
 
 /// Always-on invariant check: TABV_CHECK(n > 0, "n = " << n).
-#define TABV_CHECK(cond, msg)                                                   \
-  do {                                                                          \
-    if (!(cond)) {                                                              \
-      std::ostringstream tabv_check_os_;                                        \
-      tabv_check_os_ << msg;                                                    \
+#define TABV_CHECK(cond, msg)                                                        \
+  do {                                                                               \
+    if (!(cond)) {                                                                   \
+      std::ostringstream tabv_check_os_;                                             \
+      tabv_check_os_ << msg;                                                         \
       ::tabv::detail::check_failed(#cond, __FILE__, __LINE__, tabv_check_os_.str()); \
-    }                                                                           \
+    }                                                                                \
   } while (false)

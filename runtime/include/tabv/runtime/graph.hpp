@@ -43,13 +43,13 @@ struct ComponentSpec {
   std::string name;
   std::string ns = "/";
   std::string library;
-  std::string plugin;                        ///< empty: accept what the library registers
-  YAML::Node params;                         ///< merged map (params_file, then inline params)
-  std::string params_source;                 ///< the graph file, for messages
+  std::string plugin;                              ///< empty: accept what the library registers
+  YAML::Node params;                               ///< merged map (params_file, then inline params)
+  std::string params_source;                       ///< the graph file, for messages
   std::map<std::string, std::string> param_files;  ///< keys that came from params_file -> that file
-  std::map<std::string, std::string> remap;  ///< as written (from -> to)
-  std::map<std::string, QosProfile> qos;     ///< port -> profile
-  int line = 0;                              ///< line of the entry in the graph file
+  std::map<std::string, std::string> remap;        ///< as written (from -> to)
+  std::map<std::string, QosProfile> qos;           ///< port -> profile
+  int line = 0;                                    ///< line of the entry in the graph file
   std::string full_name() const;
 };
 
@@ -77,11 +77,11 @@ GraphSpec load_graph_file(const std::string& path);
 GraphSpec parse_graph(const std::string& text, const std::string& path);
 
 struct RunOptions {
-  std::optional<int> domain;                ///< `--domain`
-  std::vector<std::string> only;            ///< component or process names; empty: the whole graph
+  std::optional<int> domain;      ///< `--domain`
+  std::vector<std::string> only;  ///< component or process names; empty: the whole graph
   uint64_t seed = 0;
-  bool realtime = false;                    ///< `--realtime`: components that make sim time pace it
-  std::vector<std::string> library_dirs;    ///< searched after the graph's own
+  bool realtime = false;                  ///< `--realtime`: components that make sim time pace it
+  std::vector<std::string> library_dirs;  ///< searched after the graph's own
   /// Fail when a required input has no publisher in the graph (only checked for a whole graph).
   bool check_unconnected = true;
 };

@@ -20,8 +20,7 @@ std::string full_component_name(const std::string& ns, const std::string& name);
 
 /// Resolves `name` for the component `component_name` in namespace `ns` (throws tabv::Error on an
 /// invalid name).
-std::string resolve_topic_name(const std::string& name, const std::string& ns,
-                               const std::string& component_name);
+std::string resolve_topic_name(const std::string& name, const std::string& ns, const std::string& component_name);
 
 /// Remap rules of one component: resolved "from" name -> resolved "to" name.
 using RemapRules = std::map<std::string, std::string>;

@@ -27,10 +27,10 @@
 namespace tabv {
 
 struct ParamSpec {
-  std::string unit;            ///< SI unit ("Hz", "m", "" for none)
-  std::optional<double> min;   ///< inclusive lower bound for numbers (and sizes of lists)
-  std::optional<double> max;   ///< inclusive upper bound
-  std::string doc;             ///< one line for `--help`-style listings
+  std::string unit;           ///< SI unit ("Hz", "m", "" for none)
+  std::optional<double> min;  ///< inclusive lower bound for numbers (and sizes of lists)
+  std::optional<double> max;  ///< inclusive upper bound
+  std::string doc;            ///< one line for `--help`-style listings
 };
 
 /// What was declared, for printing a component's parameters.
@@ -59,8 +59,7 @@ class ParamSet {
   double get(const std::string& key, double default_value, const ParamSpec& spec = {});
   std::string get(const std::string& key, const std::string& default_value, const ParamSpec& spec = {});
   std::string get(const std::string& key, const char* default_value, const ParamSpec& spec = {});
-  std::vector<double> get(const std::string& key, const std::vector<double>& default_value,
-                          const ParamSpec& spec = {});
+  std::vector<double> get(const std::string& key, const std::vector<double>& default_value, const ParamSpec& spec = {});
 
   /// Loads a params struct with a `visit` member (see the file comment).
   template <class P>
@@ -89,8 +88,8 @@ class ParamSet {
     }
   };
   std::optional<YAML::Node> find(const std::string& key);
-  void declare(const std::string& key, const std::string& type, const std::string& value,
-               bool from_file, const ParamSpec& spec);
+  void declare(const std::string& key, const std::string& type, const std::string& value, bool from_file,
+               const ParamSpec& spec);
   void check_range(const std::string& key, double value, const ParamSpec& spec) const;
 
   YAML::Node values_;

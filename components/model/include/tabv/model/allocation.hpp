@@ -5,12 +5,15 @@
 ///
 /// Saturation policy of thrusts_from_wrench() (priority: roll/pitch torque, then collective thrust,
 /// then yaw torque):
-///  1. t_rp = M^-1 [T, tau_x, tau_y, 0]. If the spread max(t_rp) - min(t_rp) exceeds the rotor range
-///     t_max - t_min, the roll/pitch part is scaled down until it just fits (roll_pitch_scale < 1).
-///  2. If t_rp leaves [t_min, t_max], all four rotors are shifted by the same amount (this changes only
-///     T, never the torques) by the smallest shift that brings them inside (thrust_shifted).
-///  3. The yaw part M^-1 [0, 0, 0, tau_z] is added with the largest scale yaw_scale in [0, 1] that keeps
-///     every rotor inside the limits; yaw is the first demand to give way.
+///  0. A demand whose rotor thrusts M^-1 u are all inside [t_min, t_max] is returned exactly.
+///  1. If the spread max - min of the roll/pitch part M^-1 [0, tau_x, tau_y, 0] exceeds the rotor range
+///     t_max - t_min, the roll/pitch torque is scaled down (same direction) until it just fits.
+///  2. If T and the roll/pitch torque fit together with some yaw scale in [0, 1], the largest such
+///     scale is used (only yaw gives way).
+///  3. Otherwise all four rotors are shifted by the same amount (this changes only T, never the
+///     torques), by the smallest shift possible for any yaw scale in [0, 1], and then the largest yaw
+///     scale that fits with that shift is used.
+/// The yaw torque is never increased nor reversed.
 /// A demand inside the limits is returned exactly (saturated = false).
 
 #include <Eigen/Core>

@@ -1,0 +1,100 @@
+// Command-line wiring (CLI11) of the introspection commands; the work is in topic_commands.cpp.
+#include "tabv/introspect/commands.hpp"
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+
+#include "commands_impl.hpp"
+
+namespace tabv::introspect {
+
+namespace {
+
+void add_common_options(CLI::App* cmd, CommonOptions& o) {
+  cmd->add_option("--domain", o.domain, "DDS domain id (default: $TABV_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
+  cmd->add_option("--wait", o.wait_s, "Discovery window in seconds")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
+/// Sets the callback of `cmd`: runs `run(*options, streams)` and stores its exit code.
+template <class Options, class Run>
+void on_run(CLI::App* cmd, std::shared_ptr<Options> options, Run run, int* exit_code, std::ostream& out,
+            std::ostream& err) {
+  cmd->callback([options, run, exit_code, &out, &err] { *exit_code = run(*options, Streams{out, err}); });
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app, int* exit_code) { register_commands(app, exit_code, std::cout, std::cerr); }
+
+void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::ostream& err) {
+  CLI::App* topic = app.add_subcommand("topic", "Inspect the topics of a DDS domain");
+  topic->require_subcommand(1);
+
+  {
+    auto o = std::make_shared<ListOptions>();
+    CLI::App* cmd = topic->add_subcommand("list", "List the topics of the domain");
+    add_common_options(cmd, *o);
+    cmd->add_flag("-t,--show-types", o->show_types, "Also print the type of each topic");
+    on_run(cmd, o, topic_list, exit_code, out, err);
+  }
+  {
+    auto o = std::make_shared<EchoOptions>();
+    CLI::App* cmd = topic->add_subcommand("echo", "Print the samples of a topic");
+    cmd->add_option("topic", o->topic, "Topic name, e.g. /odom")->required();
+    add_common_options(cmd, *o);
+    cmd->add_flag("--once", o->once, "Print one sample and exit");
+    cmd->add_option("--count", o->count, "Print N samples and exit")->check(CLI::PositiveNumber);
+    cmd->add_option("--timeout", o->timeout_s, "Stop after S seconds (exit 1 if --once/--count are not met)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-elements", o->max_elements,
+                    "Print at most N elements of a sequence or array, then '... (total)'; 0 prints all")
+        ->capture_default_str();
+    on_run(cmd, o, topic_echo, exit_code, out, err);
+  }
+  {
+    auto o = std::make_shared<HzOptions>();
+    CLI::App* cmd = topic->add_subcommand("hz", "Print the message rate of a topic once per second");
+    cmd->add_option("topic", o->topic, "Topic name, e.g. /odom")->required();
+    add_common_options(cmd, *o);
+    cmd->add_option("-w,--window", o->window, "Number of intervals the statistics use")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--duration", o->duration_s, "Stop after S seconds")->check(CLI::PositiveNumber);
+    on_run(cmd, o, topic_hz, exit_code, out, err);
+  }
+  {
+    auto o = std::make_shared<InfoOptions>();
+    CLI::App* cmd = topic->add_subcommand("info", "Print the type, publishers and subscriptions of a topic");
+    cmd->add_option("topic", o->topic, "Topic name, e.g. /odom")->required();
+    add_common_options(cmd, *o);
+    cmd->add_flag("-v,--verbose", o->verbose, "Also print each endpoint's node, GID and QoS");
+    on_run(cmd, o, topic_info, exit_code, out, err);
+  }
+
+  CLI::App* node = app.add_subcommand("node", "Inspect the components of a DDS domain");
+  node->require_subcommand(1);
+  {
+    auto o = std::make_shared<CommonOptions>();
+    CLI::App* cmd = node->add_subcommand("list", "List the components of the domain");
+    add_common_options(cmd, *o);
+    on_run(cmd, o, node_list, exit_code, out, err);
+  }
+}
+
+int parse_and_run(CLI::App& app, std::vector<std::string> args, const int* exit_code, std::ostream& out,
+                  std::ostream& err) {
+  std::reverse(args.begin(), args.end());  // CLI11 expects the arguments reversed
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e, out, err);
+    return rc == 0 ? 0 : 2;
+  }
+  return *exit_code;
+}
+
+}  // namespace tabv::introspect

@@ -1,0 +1,78 @@
+// A publisher in a separate process for tabv_introspect_commands_test: a component participant
+// "/remote_talker" writing tabv_msgs_Ping on a topic at a rate, so that the tool must resolve the
+// type over the network (type lookup) as it does against a real `tabv run`.
+//   tabv_introspect_test_publisher TOPIC RATE_HZ SECONDS
+// Domain and discovery tag come from TABV_DOMAIN_ID / TABV_DDS_TAG. Exits after SECONDS (bounded
+// even if the test that started it dies) or on SIGTERM.
+#include <dds/dds.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <string>
+
+#include "tabv/msgs.hpp"
+#include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/error.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int /*signal*/) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: %s TOPIC RATE_HZ SECONDS\n", argv[0]);
+    return 2;
+  }
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  const std::string topic = argv[1];
+  const double rate_hz = std::atof(argv[2]);
+  const double seconds = std::atof(argv[3]);
+  if (rate_hz <= 0.0 || seconds <= 0.0) {
+    std::fprintf(stderr, "RATE_HZ and SECONDS must be positive\n");
+    return 2;
+  }
+  try {
+    const dds_domainid_t domain = tabv::dds::resolve_domain_id(std::nullopt, std::nullopt);
+    const dds_entity_t pp = tabv::dds::create_participant(domain, "/remote_talker", tabv::dds::kUserDataComponent);
+    const dds_entity_t tp = tabv::dds_check(
+        dds_create_topic(pp, &tabv_msgs_Ping_desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr),
+        "create topic");
+    dds_qos_t* qos = dds_create_qos();
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
+    dds_qset_entity_name(qos, "/remote_talker/ping");
+    const char* ud = "node=/remote_talker;";
+    dds_qset_userdata(qos, ud, std::strlen(ud));
+    const dds_entity_t wr = tabv::dds_check(dds_create_writer(pp, tp, qos, nullptr), "create writer");
+    dds_delete_qos(qos);
+
+    double samples[3] = {0.5, 1.5, 2.5};
+    tabv_msgs_Ping msg{};
+    msg.header.stamp_ns = 77;
+    msg.header.frame_id = const_cast<char*>("remote");
+    msg.seq = 9;
+    msg.position = {1.0, 2.0, 3.0};
+    msg.samples._length = msg.samples._maximum = 3;
+    msg.samples._buffer = samples;
+    msg.samples._release = false;
+    msg.text = const_cast<char*>("from another process");
+
+    const dds_duration_t period = static_cast<dds_duration_t>(1e9 / rate_hz);
+    const dds_time_t end = dds_time() + static_cast<dds_duration_t>(seconds * 1e9);
+    for (dds_time_t next = dds_time(); !g_stop && next < end; next += period) {
+      dds_write(wr, &msg);
+      const dds_duration_t left = next + period - dds_time();
+      if (left > 0) dds_sleepfor(left);
+    }
+    dds_delete(pp);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tabv_introspect_test_publisher: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

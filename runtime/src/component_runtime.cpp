@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
@@ -24,6 +25,16 @@ void Context::add_wall_timer(double period_s, std::function<void()> callback) {
   runtime_->add_timer(period_s, std::move(callback), true);
 }
 bool Context::realtime() const { return runtime_->config().realtime; }
+std::string Context::resolve_path(const std::string& path) const {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  const fs::path in_graph_dir = fs::path(runtime_->config().base_dir) / path;
+  std::error_code ec;
+  if (fs::exists(in_graph_dir, ec)) return in_graph_dir.lexically_normal().string();
+  const fs::path in_source = fs::path(TABV_SOURCE_DIR_FOR_RUNTIME) / path;
+  if (fs::exists(in_source, ec)) return in_source.lexically_normal().string();
+  return in_graph_dir.lexically_normal().string();
+}
 const std::string& Subscription::topic() const {
   static const std::string none;
   return base_ == nullptr ? none : base_->topic;

@@ -509,6 +509,7 @@ void Graph::construct() {
     config.seed = h;
     config.origin = spec_.where(c);
     config.realtime = options_.realtime;
+    config.base_dir = base_dir;
 
     auto inst = std::make_unique<Instance>();
     inst->spec = c;

@@ -160,6 +160,9 @@ class Context {
   void add_wall_timer(double period_s, std::function<void()> callback);
   /// True when `tabv run --realtime` asked to pace simulated time to the wall clock.
   bool realtime() const;
+  /// A path param made absolute: relative paths are taken from the graph file's directory (then,
+  /// if not found there, from the project's source tree, so the shipped graphs work from anywhere).
+  std::string resolve_path(const std::string& path) const;
 
   /// Ports declared so far.
   const std::vector<PortInfo>& ports() const;

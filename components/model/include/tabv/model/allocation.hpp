@@ -24,12 +24,12 @@ namespace tabv::model {
 
 /// What thrusts_from_wrench() did.
 struct AllocationResult {
-  Eigen::Vector4d thrusts_N = Eigen::Vector4d::Zero();  ///< rotor thrusts t1..t4, within the limits
+  Eigen::Vector4d thrusts_N = Eigen::Vector4d::Zero();        ///< rotor thrusts t1..t4, within the limits
   Eigen::Vector4d achieved_wrench = Eigen::Vector4d::Zero();  ///< M * thrusts_N = [T, tau_B]
-  bool saturated = false;        ///< true if the demand was changed at all
-  double roll_pitch_scale = 1.0;  ///< factor applied to tau_x, tau_y (1 = untouched)
-  bool thrust_shifted = false;   ///< true if T was changed to keep the roll/pitch torque
-  double yaw_scale = 1.0;        ///< factor applied to tau_z (1 = untouched)
+  bool saturated = false;                                     ///< true if the demand was changed at all
+  double roll_pitch_scale = 1.0;                              ///< factor applied to tau_x, tau_y (1 = untouched)
+  bool thrust_shifted = false;                                ///< true if T was changed to keep the roll/pitch torque
+  double yaw_scale = 1.0;                                     ///< factor applied to tau_z (1 = untouched)
 };
 
 /// Allocation matrix M of paper eq. 3 and its inverse, built from VehicleParams.
@@ -41,9 +41,7 @@ class Allocation {
   /// u = [T, tau_x, tau_y, tau_z] = M t (N, N m).
   Eigen::Vector4d wrench_from_thrusts(const Eigen::Vector4d& thrusts_N) const { return M_ * thrusts_N; }
   /// t = M^-1 u without any limits (may be negative or above the maximum).
-  Eigen::Vector4d thrusts_from_wrench_unlimited(const Eigen::Vector4d& wrench) const {
-    return M_inv_ * wrench;
-  }
+  Eigen::Vector4d thrusts_from_wrench_unlimited(const Eigen::Vector4d& wrench) const { return M_inv_ * wrench; }
   /// Rotor thrusts for u with the saturation policy above; returns out->thrusts_N. out must not be null.
   Eigen::Vector4d thrusts_from_wrench(const Eigen::Vector4d& wrench, AllocationResult* out) const;
 

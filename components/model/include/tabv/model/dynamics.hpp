@@ -60,11 +60,11 @@ enum class Mode { kTerrestrial, kAerial };
 const char* ToString(Mode mode);
 
 // State layout of x = [p, q, v, w].
-constexpr int kNx = 13;  ///< state dimension
-constexpr int kNu = 4;   ///< input dimension
-constexpr int kPos = 0;  ///< p_W x, y, z at 0..2
-constexpr int kQuat = 3;  ///< q_WB w, x, y, z at 3..6
-constexpr int kVel = 7;   ///< v_W x, y, z at 7..9
+constexpr int kNx = 13;     ///< state dimension
+constexpr int kNu = 4;      ///< input dimension
+constexpr int kPos = 0;     ///< p_W x, y, z at 0..2
+constexpr int kQuat = 3;    ///< q_WB w, x, y, z at 3..6
+constexpr int kVel = 7;     ///< v_W x, y, z at 7..9
 constexpr int kOmega = 10;  ///< w_B x, y, z at 10..12
 constexpr int kThrust = 0;  ///< u[0] = collective thrust T, N
 constexpr int kTorque = 1;  ///< u[1..3] = body torque tau_B, N m
@@ -99,8 +99,7 @@ class UnifiedDynamics {
   /// x_dot = f(x, u) in the given mode.
   State derivative(const State& x, const Input& u, Mode mode) const;
   /// x_dot and its analytic Jacobians df/dx, df/du (either pointer may be null).
-  State derivative(const State& x, const Input& u, Mode mode, StateJacobian* dfdx,
-                   InputJacobian* dfdu) const;
+  State derivative(const State& x, const Input& u, Mode mode, StateJacobian* dfdx, InputJacobian* dfdu) const;
 
   /// One RK4 step of dt_s with the quaternion normalised; A = dx+/dx, B = dx+/du if not null.
   State rk4_step(const State& x, const Input& u, double dt_s, Mode mode, StateJacobian* A = nullptr,
@@ -115,8 +114,8 @@ class UnifiedDynamics {
   const DynamicsParams& options() const { return options_; }
 
   /// A state at rest: position p_W, attitude q_WB (w x y z), zero velocities.
-  static State make_state(const Eigen::Vector3d& p_W, const Eigen::Vector4d& q_WB,
-                          const Eigen::Vector3d& v_W, const Eigen::Vector3d& w_B);
+  static State make_state(const Eigen::Vector3d& p_W, const Eigen::Vector4d& q_WB, const Eigen::Vector3d& v_W,
+                          const Eigen::Vector3d& w_B);
 
  private:
   VehicleParams vehicle_;

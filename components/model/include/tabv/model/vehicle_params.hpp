@@ -27,7 +27,7 @@ struct VehicleParams {
   double mass_kg = 0.91;  ///< total mass m (Table I)
   /// Principal moments of inertia diag(Ixx, Iyy, Izz) in B (Table I: 7.7, 3.4, 7.3 g m^2).
   Eigen::Vector3d inertia_diag_kgm2 = Eigen::Vector3d(7.7e-3, 3.4e-3, 7.3e-3);
-  double arm_length_m = 0.23;  ///< centre-to-rotor distance L (Table I); lever arm is L / sqrt(2)
+  double arm_length_m = 0.23;                 ///< centre-to-rotor distance L (Table I); lever arm is L / sqrt(2)
   double thrust_coeff_N_per_rpm2 = 1.7e-8;    ///< c_t: rotor thrust = c_t * rpm^2 (Table I)
   double torque_coeff_Nm_per_rpm2 = 3.7e-10;  ///< c_m: rotor drag torque = c_m * rpm^2 (Table I)
   double rotor_thrust_min_N = 0.0;            ///< lower rotor thrust limit (motors may stop)
@@ -40,11 +40,11 @@ struct VehicleParams {
   /// mass, the paper's model). The unified model treats the contact height as contact_height_m()
   /// for every pitch, which is exact only for 0 (see dynamics.hpp).
   double axle_offset_z_m = 0.0;
-  double gravity_mps2 = 9.81;                ///< g (paper Sec. III-A)
-  double motor_time_constant_up_s = 0.0125;  ///< first-order rotor lag when speeding up (simulator)
+  double gravity_mps2 = 9.81;                 ///< g (paper Sec. III-A)
+  double motor_time_constant_up_s = 0.0125;   ///< first-order rotor lag when speeding up (simulator)
   double motor_time_constant_down_s = 0.025;  ///< first-order rotor lag when slowing down (simulator)
-  double rolling_resistance_coeff = 0.02;  ///< F_d = C_rr F_n (simulator only; the model omits F_d)
-  double wheel_friction_coeff = 0.8;       ///< Coulomb friction wheel/ground (simulator lateral limit)
+  double rolling_resistance_coeff = 0.02;     ///< F_d = C_rr F_n (simulator only; the model omits F_d)
+  double wheel_friction_coeff = 0.8;          ///< Coulomb friction wheel/ground (simulator lateral limit)
 
   /// m g, the collective thrust that holds the vehicle in hover, N.
   double hover_thrust_N() const { return mass_kg * gravity_mps2; }
@@ -52,9 +52,7 @@ struct VehicleParams {
   /// wheel_radius_m + axle_offset_z_m. Terrestrial mode keeps p_z at this value.
   double contact_height_m() const { return wheel_radius_m + axle_offset_z_m; }
   /// c_m / c_t, the yaw torque per newton of rotor thrust, m.
-  double torque_to_thrust_ratio_m() const {
-    return torque_coeff_Nm_per_rpm2 / thrust_coeff_N_per_rpm2;
-  }
+  double torque_to_thrust_ratio_m() const { return torque_coeff_Nm_per_rpm2 / thrust_coeff_N_per_rpm2; }
   /// Position of rotor i (0..3 = rotor 1..4) in B, m. The rotor plane contains the body origin.
   Eigen::Vector3d rotor_position_B(int i) const;
   /// Sign of the yaw reaction torque of rotor i (0..3): -1 for rotors 1, 2, +1 for rotors 3, 4.

@@ -1,0 +1,132 @@
+#pragma once
+/// Parameters of the plant simulator that are not vehicle parameters (those are
+/// tabv::model::VehicleParams and are never duplicated here). Defaults follow
+/// design/notes/control-anchors.md §4: 1 ms fixed step, ADIS16448-like IMU at 1 kHz, a D430-like
+/// depth camera (87° x 58°, 160 x 120, 0.2-8 m, 15 Hz), odometry at 200 Hz.
+#include <Eigen/Core>
+
+#include <string>
+
+namespace YAML {
+class Node;
+}  // namespace YAML
+
+namespace tabv::sim {
+
+/// Differences between the true plant and the nominal VehicleParams the controllers use
+/// (disturbance "model mismatch").
+struct PlantMismatch {
+  /// True total mass = mass_scale * VehicleParams::mass_kg.
+  double mass_scale = 1.0;
+  /// True principal inertia = inertia_scale (component-wise) * VehicleParams::inertia_diag_kgm2.
+  Eigen::Vector3d inertia_scale = Eigen::Vector3d::Ones();
+  /// True centre of mass in B (B's origin stays the nominal centre of mass), m.
+  Eigen::Vector3d com_offset_B_m = Eigen::Vector3d::Zero();
+};
+
+/// IMU noise model: white noise plus a bias random walk per axis and a random turn-on bias
+/// (RotorS gazebo_imu_plugin conventions; defaults are its ADIS16448 values).
+struct ImuParams {
+  bool enabled = true;
+  double rate_hz = 1000.0;
+  double gyro_noise_density_radps_per_sqrt_hz = 3.394e-4;
+  double gyro_bias_random_walk_radps2_per_sqrt_hz = 3.8785e-5;
+  double gyro_turn_on_bias_sigma_radps = 8.7e-3;
+  double accel_noise_density_mps2_per_sqrt_hz = 4.0e-3;
+  double accel_bias_random_walk_mps3_per_sqrt_hz = 6.0e-3;
+  double accel_turn_on_bias_sigma_mps2 = 0.196;
+  /// IMU position in B (the accelerometer then also measures rotational acceleration terms).
+  Eigen::Vector3d position_B_m = Eigen::Vector3d::Zero();
+};
+
+/// Odometry: the true body pose and velocity with optional white noise.
+struct OdometryParams {
+  bool enabled = true;
+  double rate_hz = 200.0;
+  double position_noise_sigma_m = 0.0;
+  double velocity_noise_sigma_mps = 0.0;
+  double attitude_noise_sigma_rad = 0.0;  ///< per axis, as a small rotation applied in B
+  double angular_velocity_noise_sigma_radps = 0.0;
+};
+
+/// Measured rotor speeds (ESC telemetry / encoders) with white noise.
+struct RotorSpeedParams {
+  bool enabled = true;
+  double rate_hz = 1000.0;
+  double noise_sigma_rpm = 20.0;
+};
+
+/// Depth camera by ray casting against the World (pinhole, one ray per pixel).
+struct DepthCameraParams {
+  bool enabled = true;
+  double rate_hz = 15.0;
+  int width_px = 160;
+  int height_px = 120;
+  double horizontal_fov_rad = 1.5184364492350666;  ///< 87 deg (RealSense D430)
+  double vertical_fov_rad = 1.0122909661567112;    ///< 58 deg
+  double min_depth_m = 0.2;  ///< limits apply to the depth along the optical axis, like a stereo camera
+  double max_depth_m = 8.0;
+  /// Stereo-like depth noise: sigma = range_noise_coeff_per_m * depth^2 (0 = exact).
+  double depth_noise_coeff_per_m = 0.0;
+  /// Camera position in B and its downward tilt about y_B (0 = optical axis along x_B).
+  Eigen::Vector3d position_B_m = Eigen::Vector3d(0.1, 0.0, 0.0);
+  double tilt_down_rad = 0.0;
+  /// Points in the world frame (true) or in the camera optical frame (z forward, x right, y down).
+  bool points_in_world_frame = true;
+  /// Whether rays hit the ground plane (a real camera sees the floor).
+  bool see_ground = true;
+};
+
+/// kLeapfrog: MuJoCo's semi-implicit Euler step with the velocities staggered by half a step
+/// (Stormer-Verlet / leapfrog): second order in position, one dynamics evaluation per step (free
+/// fall exact). The reported velocities are brought back to the sample times.
+/// kEuler: MuJoCo's semi-implicit Euler as is (first order; free fall 4.9 mm off after 1 s at 1 ms).
+/// kRk4: MuJoCo's RK4 (fourth order in free flight, ~5x the cost per step).
+enum class Integrator { kLeapfrog, kEuler, kRk4 };
+
+struct SimParams {
+  /// Fixed physics step; must be a whole number of nanoseconds, <= 1 ms.
+  double timestep_s = 0.001;
+  Integrator integrator = Integrator::kLeapfrog;
+
+  /// Soft-contact time constant and damping ratio (MuJoCo solref); >= 2 timesteps.
+  double contact_time_constant_s = 0.004;
+  double contact_damping_ratio = 1.0;
+  /// Friction of the vehicle body and of obstacles (wheel/ground friction is
+  /// VehicleParams::wheel_friction_coeff).
+  double body_friction_coeff = 0.5;
+  /// Rolling resistance C_rr F_n tanh(v / v_eps) is smoothed below this wheel rim speed.
+  double rolling_speed_epsilon_mps = 0.01;
+
+  /// Mass of one wheel (part of VehicleParams::mass_kg, not added to it); spin inertia of a disc.
+  double wheel_mass_kg = 0.02;
+  /// Rotor (propeller) radius: rotors collide as thin discs of this radius.
+  double rotor_radius_m = 0.0635;
+  /// Half extents of the central frame box that collides.
+  Eigen::Vector3d frame_half_size_m = Eigen::Vector3d(0.07, 0.05, 0.025);
+
+  /// Obstacles within this xy distance of the vehicle are live in MuJoCo (the others cannot be
+  /// reached before the set is refreshed); must exceed the vehicle radius by a margin.
+  double obstacle_proxy_radius_m = 2.0;
+  /// Wheel normal force above which a wheel counts as on the ground.
+  double ground_contact_force_threshold_N = 0.05;
+
+  PlantMismatch mismatch;
+  ImuParams imu;
+  OdometryParams odometry;
+  RotorSpeedParams rotor_speed;
+  DepthCameraParams depth;
+
+  /// True if every field is valid; otherwise writes "<field>: <reason>" to *error.
+  bool IsValid(std::string* error) const;
+};
+
+const char* to_string(Integrator integrator);
+
+/// Reads SimParams from a YAML mapping with the field names above as keys (nested maps for
+/// mismatch, imu, odometry, rotor_speed, depth; integrator "leapfrog", "euler" or "rk4"); missing keys keep
+/// their defaults. Strict: unknown keys, wrong types or invalid values throw std::runtime_error
+/// "<source_name>:<line>: key '<key>': <reason>".
+SimParams sim_params_from_yaml(const YAML::Node& node, const std::string& source_name);
+
+}  // namespace tabv::sim

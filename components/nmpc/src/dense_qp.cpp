@@ -40,6 +40,25 @@ void RotateColumns(Eigen::MatrixXd* M, int i, int k, double c, double s) {
   }
 }
 
+// X = L^-1 for lower-triangular L (only the lower triangle of L is read); W is workspace.
+void InvertLowerTriangular(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::Ref<Eigen::MatrixXd> X,
+                           Eigen::Ref<Eigen::MatrixXd> W) {
+  const int n = static_cast<int>(L.rows());
+  if (n <= 16) {
+    X.setIdentity();
+    L.triangularView<Eigen::Lower>().solveInPlace(X);
+    return;
+  }
+  const int h = (n / 2 + 3) / 4 * 4;
+  const int m = n - h;
+  InvertLowerTriangular(L.topLeftCorner(h, h), X.topLeftCorner(h, h), W);
+  InvertLowerTriangular(L.bottomRightCorner(m, m), X.bottomRightCorner(m, m), W);
+  X.topRightCorner(h, m).setZero();
+  auto w = W.topLeftCorner(m, h);
+  w.noalias() = L.bottomLeftCorner(m, h) * X.topLeftCorner(h, h).triangularView<Eigen::Lower>();
+  X.bottomLeftCorner(m, h).noalias() = -(X.bottomRightCorner(m, m).triangularView<Eigen::Lower>() * w);
+}
+
 }  // namespace
 
 bool DenseQpOptions::IsValid(std::string* error) const {
@@ -81,6 +100,8 @@ DenseQp::DenseQp(int num_variables, int max_general_rows, const DenseQpOptions& 
   J_.setZero(n_, n_);
   R_.setZero(n_, n_);
   L_.setZero(n_, n_);
+  X_.setZero(n_, n_);
+  W_.setZero(n_, n_);
   d_.setZero(n_);
   z_.setZero(n_);
   r_.setZero(n_);
@@ -106,24 +127,14 @@ bool DenseQp::Factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
       H_(j, i) = h;
     }
   }
-  L_.triangularView<Eigen::Lower>() = H_;
-  for (int j = 0; j < n_; ++j) {
-    if (j > 0) {
-      // L(j:n, j) -= L(j:n, 0:j) L(j, 0:j)'
-      for (int k = 0; k < j; ++k) {
-        const double ljk = L_(j, k);
-        L_.col(j).segment(j, n_ - j) -= ljk * L_.col(k).segment(j, n_ - j);
-      }
-    }
-    const double pivot = L_(j, j);
-    if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
-    const double root = std::sqrt(pivot);
-    L_(j, j) = root;
-    L_.col(j).segment(j + 1, n_ - j - 1) /= root;
-  }
-  // J = L^-T: solve L' J = I column by column (back substitution, upper triangular L').
-  J_.setIdentity();
-  L_.triangularView<Eigen::Lower>().transpose().solveInPlace(J_);
+  // Blocked in-place Cholesky (Eigen, vectorised), H = L L'.
+  L_ = H_;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L_);
+  if (llt.info() != Eigen::Success) return false;
+  // J = L^-T, through X = L^-1 by recursive blocks (two triangular products per level):
+  // [L11 0; L21 L22]^-1 = [X11 0; -X22 L21 X11, X22].
+  InvertLowerTriangular(L_, X_, W_);
+  J_ = X_.transpose();
   if (!J_.allFinite()) return false;
   factorized_ = true;
   return true;

@@ -111,6 +111,8 @@ class DenseQp {
   Eigen::MatrixXd J_;      // L^-T Q
   Eigen::MatrixXd R_;      // upper triangular, top-left q x q used
   Eigen::MatrixXd L_;      // Cholesky factor
+  Eigen::MatrixXd X_;      // L^-1
+  Eigen::MatrixXd W_;      // workspace of the triangular inversion
   Eigen::VectorXd d_;      // J' n of the constraint being added
   Eigen::VectorXd z_;      // primal step direction
   Eigen::VectorXd r_;      // dual step direction

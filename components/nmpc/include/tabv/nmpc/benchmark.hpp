@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// `tabv bench nmpc`: closed loop on the unified model for an aerial and a terrestrial lemniscate
+/// (paper Sec. VI-B: 2.0 m/s, 1.8 m/s^2), solve time per tick.
+
+#include <nlohmann/json.hpp>
+
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/nmpc/nmpc_params.hpp"
+#include "tabv/nmpc/scenarios.hpp"
+
+namespace tabv {
+namespace nmpc {
+
+/// Options of the NMPC benchmark.
+struct BenchOptions {
+  NmpcParams params;              ///< controller parameters (paper defaults)
+  model::VehicleParams vehicle;   ///< plant and model (Table I defaults)
+  LemniscateOptions lemniscate;   ///< 20 s, 2.0 m/s, 1.8 m/s^2
+};
+
+/// Runs both scenarios. JSON (SI units, times in ms):
+///   { "solve_ms": {median, p99, max}, "qp_iterations": {median, max}, "rmse_m": <worst scenario>,
+///     "feedback_ms": {...}, "preparation_ms": {...},
+///     "scenarios": { "aerial_lemniscate": {the same fields + ticks, fallbacks, ...},
+///                    "terrestrial_lemniscate": {...} },
+///     "config": {horizon_steps, step_s, control_rate_hz, duration_s} }
+/// The top-level solve_ms and qp_iterations pool the ticks of both scenarios. solve_ms is the whole
+/// real-time iteration of a tick (feedback + preparation).
+nlohmann::json run_nmpc_benchmark(const BenchOptions& options);
+
+}  // namespace nmpc
+}  // namespace tabv

@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// Closed loop of the controller on the unified model (tests and `bench_nmpc`): a hybrid plant that
+/// integrates the model with RK4 sub-steps, switches to aerial mode when the normal force turns
+/// negative and back to terrestrial at touchdown, and a runner that ticks the controller at its rate
+/// with the RTI split (compute, then prepare for the next tick).
+
+#include <functional>
+#include <vector>
+
+#include "tabv/model/dynamics.hpp"
+#include "tabv/nmpc/controller.hpp"
+#include "tabv/nmpc/reference.hpp"
+
+namespace tabv {
+namespace nmpc {
+
+/// Plant on the unified model with mode switching (lift-off at F_n < 0, touchdown at p_z <= h_c).
+class ModelPlant {
+ public:
+  ModelPlant(const model::UnifiedDynamics& dynamics, const model::State& x0, model::Mode mode0,
+             double substep_s = 0.001);
+
+  /// Holds the wrench u = [T, tau_B] for duration_s.
+  void Step(const model::Input& u, double duration_s);
+
+  const model::State& state() const { return x_; }
+  model::Mode mode() const { return mode_; }
+  int num_lift_offs() const { return lift_offs_; }
+  int num_touchdowns() const { return touchdowns_; }
+
+ private:
+  const model::UnifiedDynamics& dynamics_;
+  model::State x_;
+  model::Mode mode_;
+  double substep_s_;
+  int lift_offs_ = 0;
+  int touchdowns_ = 0;
+};
+
+/// Options of RunClosedLoop.
+struct ClosedLoopOptions {
+  double duration_s = 20.0;
+  double start_time_s = 0.0;       ///< clock time of the first tick
+  bool split_preparation = true;   ///< call prepare() after each command (RTI split)
+  /// Called before each tick; may modify the estimate handed to the controller (noise, NaN, delay).
+  std::function<void(int tick, double t_s, StateEstimate* estimate)> corrupt_estimate;
+  /// Check every predicted stage of every solve (terrestrial contact, rotor limits).
+  bool check_predictions = true;
+};
+
+/// What happened in a closed-loop run.
+struct ClosedLoopResult {
+  int ticks = 0;
+  double rmse_m = 0.0;           ///< position RMSE over all ticks (paper eq. 38)
+  double max_error_m = 0.0;      ///< largest position error
+  double final_error_m = 0.0;
+  std::vector<double> solve_ms;      ///< feedback + preparation per tick
+  std::vector<double> feedback_ms;
+  std::vector<double> preparation_ms;
+  std::vector<int> qp_iterations;
+  std::vector<double> position_error_m;
+  std::vector<double> time_s;
+  std::vector<model::Mode> plant_mode;
+  int num_ok = 0;          ///< ticks with ControlStatus::kOk
+  int num_relaxed = 0;
+  int num_fallback = 0;    ///< ticks with a fallback command
+  int num_reinitialized = 0;
+  double max_bound_violation_N = 0.0;  ///< worst rotor command outside [t_min, t_max] (0 = none)
+  bool all_commands_finite = true;
+  // Predictions, over terrestrial stages of every successful solve:
+  double max_predicted_contact_error_m = 0.0;  ///< |p_z - contact height|
+  double max_predicted_lateral_speed_mps = 0.0;  ///< |v . y_B|
+  double min_predicted_normal_force_N = 0.0;     ///< min F_n (with the planned input)
+  int lift_offs = 0;
+  int touchdowns = 0;
+  double max_plant_lateral_speed_mps = 0.0;  ///< |v . y_B| of the plant in terrestrial mode
+  double max_plant_contact_error_m = 0.0;    ///< |p_z - h_c| of the plant in terrestrial mode
+};
+
+/// Runs controller (with its reference already set) on a ModelPlant started at x0/mode0.
+ClosedLoopResult RunClosedLoop(Controller* controller, const Reference& reference, const model::State& x0,
+                               model::Mode mode0, const ClosedLoopOptions& options = ClosedLoopOptions());
+
+/// Median, p99 and max of values (copies; not for the control loop).
+struct Stats {
+  double median = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+};
+Stats ComputeStats(std::vector<double> values);
+
+}  // namespace nmpc
+}  // namespace tabv

@@ -1,0 +1,164 @@
+#include "tabv/nmpc/closed_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace tabv {
+namespace nmpc {
+namespace {
+
+// y_B = R(q) e2 (homogeneous quaternion formula, exact for unit q).
+Eigen::Vector3d BodyY(const model::State& x) {
+  const double w = x(model::kQuat), qx = x(model::kQuat + 1), qy = x(model::kQuat + 2), qz = x(model::kQuat + 3);
+  return Eigen::Vector3d(2.0 * (qx * qy - w * qz), w * w - qx * qx + qy * qy - qz * qz, 2.0 * (qy * qz + w * qx));
+}
+
+}  // namespace
+
+ModelPlant::ModelPlant(const model::UnifiedDynamics& dynamics, const model::State& x0, model::Mode mode0,
+                       double substep_s)
+    : dynamics_(dynamics), x_(x0), mode_(mode0), substep_s_(substep_s) {}
+
+void ModelPlant::Step(const model::Input& u, double duration_s) {
+  const double h_c = dynamics_.vehicle().contact_height_m();
+  double remaining = duration_s;
+  while (remaining > 1e-12) {
+    const double h = std::min(substep_s_, remaining);
+    remaining -= h;
+    if (mode_ == model::Mode::kTerrestrial && dynamics_.normal_force_N(x_, u) < 0.0) {
+      mode_ = model::Mode::kAerial;  // the ground would have to pull: lift-off
+      ++lift_offs_;
+    }
+    x_ = dynamics_.rk4_step(x_, u, h, mode_);
+    if (mode_ == model::Mode::kAerial && x_(model::kPos + 2) <= h_c) {
+      // Touchdown (or resting on the ground): inelastic contact, the wheels stop vertical motion and
+      // side slip; the terrestrial model's constraint reactions take over.
+      x_(model::kPos + 2) = h_c;
+      if (x_(model::kVel + 2) < 0.0) x_(model::kVel + 2) = 0.0;
+      Eigen::Vector3d axle = BodyY(x_);
+      axle.z() = 0.0;
+      if (axle.norm() > 1e-6) {
+        axle.normalize();
+        Eigen::Vector3d v = x_.segment<3>(model::kVel);
+        v -= v.dot(axle) * axle;
+        x_.segment<3>(model::kVel) = v;
+      }
+      if (dynamics_.normal_force_N(x_, u) >= 0.0) {
+        mode_ = model::Mode::kTerrestrial;
+        ++touchdowns_;
+      }
+    }
+  }
+}
+
+Stats ComputeStats(std::vector<double> values) {
+  Stats stats;
+  if (values.empty()) return stats;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  stats.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  const size_t k99 = static_cast<size_t>(std::ceil(0.99 * static_cast<double>(n)));
+  stats.p99 = values[std::min(n - 1, k99 == 0 ? 0 : k99 - 1)];
+  stats.max = values.back();
+  return stats;
+}
+
+ClosedLoopResult RunClosedLoop(Controller* controller, const Reference& reference, const model::State& x0,
+                               model::Mode mode0, const ClosedLoopOptions& options) {
+  using SteadyClock = std::chrono::steady_clock;
+  const model::UnifiedDynamics& dynamics = controller->dynamics();
+  const double t_min = controller->allocation().rotor_thrust_min_N();
+  const double t_max = controller->allocation().rotor_thrust_max_N();
+  const double h_c = dynamics.vehicle().contact_height_m();
+  const double period = 1.0 / controller->params().control_rate_hz;
+  const int ticks = static_cast<int>(std::lround(options.duration_s / period));
+  const int N = controller->horizon_steps();
+  const Eigen::Matrix4d& M = controller->allocation().M();
+
+  ModelPlant plant(dynamics, x0, mode0);
+  ClosedLoopResult result;
+  result.ticks = ticks;
+  result.min_predicted_normal_force_N = std::numeric_limits<double>::infinity();
+  double sum_sq = 0.0;
+  ReferencePoint rp;
+  for (int k = 0; k < ticks; ++k) {
+    const double t = options.start_time_s + k * period;
+    StateEstimate estimate;
+    estimate.x = plant.state();
+    estimate.stamp_s = t;
+    estimate.mode = plant.mode();
+    if (options.corrupt_estimate) options.corrupt_estimate(k, t, &estimate);
+
+    ControlSummary summary;
+    const Command command = controller->compute(estimate, t, &summary);
+    if (options.check_predictions && summary.fallback == FallbackLevel::kNone) {
+      // The solution just computed (prepare() below shifts it): terrestrial stages keep contact,
+      // zero lateral speed and a non-negative normal force.
+      for (int i = 0; i <= N; ++i) {
+        if (controller->stage_reference(i).mode != model::Mode::kTerrestrial) continue;
+        const model::State& xi = controller->predicted_state(i);
+        result.max_predicted_contact_error_m =
+            std::max(result.max_predicted_contact_error_m, std::abs(xi(model::kPos + 2) - h_c));
+        result.max_predicted_lateral_speed_mps = std::max(
+            result.max_predicted_lateral_speed_mps, std::abs(xi.segment<3>(model::kVel).dot(BodyY(xi))));
+        if (i < N) {
+          const model::Input ui = M * controller->planned_rotor_thrusts(i);
+          result.min_predicted_normal_force_N =
+              std::min(result.min_predicted_normal_force_N, dynamics.normal_force_N(xi, ui));
+        }
+      }
+    }
+    double prep_ms = summary.prepared_in_compute ? 1e3 * summary.preparation_time_s : 0.0;
+    if (options.split_preparation) {
+      const SteadyClock::time_point start = SteadyClock::now();
+      controller->prepare(t + period);
+      prep_ms += 1e3 * std::chrono::duration<double>(SteadyClock::now() - start).count();
+    }
+    result.feedback_ms.push_back(1e3 * summary.feedback_time_s);
+    result.preparation_ms.push_back(prep_ms);
+    result.solve_ms.push_back(1e3 * summary.feedback_time_s + prep_ms);
+    result.qp_iterations.push_back(summary.qp_iterations);
+    if (summary.status == ControlStatus::kOk) ++result.num_ok;
+    if (summary.status == ControlStatus::kConstraintsRelaxed) ++result.num_relaxed;
+    if (summary.fallback != FallbackLevel::kNone) ++result.num_fallback;
+    if (summary.reinitialized) ++result.num_reinitialized;
+
+    const Eigen::Vector4d& thrusts = command.rotor_thrusts_N;
+    const bool finite = thrusts.allFinite() && std::isfinite(command.thrust_N) && command.torque_B_Nm.allFinite() &&
+                        command.alpha_B_radps2.allFinite();
+    if (!finite) result.all_commands_finite = false;
+    for (int r = 0; r < 4; ++r) {
+      const double v = finite ? std::max(t_min - thrusts(r), thrusts(r) - t_max) : 1e9;
+      result.max_bound_violation_N = std::max(result.max_bound_violation_N, v);
+    }
+
+    // Reference position error at this tick.
+    reference.Evaluate(t, &rp);
+    const double err = (plant.state().segment<3>(model::kPos) - rp.x.segment<3>(model::kPos)).norm();
+    sum_sq += err * err;
+    result.max_error_m = std::max(result.max_error_m, err);
+    result.final_error_m = err;
+    result.position_error_m.push_back(err);
+    result.time_s.push_back(t);
+    result.plant_mode.push_back(plant.mode());
+    if (plant.mode() == model::Mode::kTerrestrial) {
+      result.max_plant_lateral_speed_mps =
+          std::max(result.max_plant_lateral_speed_mps,
+                   std::abs(plant.state().segment<3>(model::kVel).dot(BodyY(plant.state()))));
+      result.max_plant_contact_error_m =
+          std::max(result.max_plant_contact_error_m, std::abs(plant.state()(model::kPos + 2) - h_c));
+    }
+
+    const model::Input u = M * thrusts;
+    plant.Step(finite ? u : model::Input::Zero(), period);
+  }
+  result.rmse_m = ticks > 0 ? std::sqrt(sum_sq / ticks) : 0.0;
+  result.lift_offs = plant.num_lift_offs();
+  result.touchdowns = plant.num_touchdowns();
+  return result;
+}
+
+}  // namespace nmpc
+}  // namespace tabv

@@ -132,7 +132,8 @@ TEST_F(FlatnessTest, AerialRoundTripAlongVelocity) {
         flat_, dyn_, [&](double t) { return FlatAt(q, t, Mode::kAerial, eta); }, 1.0, &pos, &att);
     EXPECT_LT(pos, 1e-3) << "sample " << n;
     EXPECT_LT(att, 1e-3) << "sample " << n;
-    EXPECT_LT(pos, 1e-7) << "sample " << n;  // what RK4 at 1 ms actually achieves
+    EXPECT_LT(att, 1e-7) << "sample " << n;  // what RK4 at 1 ms actually achieves
+    EXPECT_LT(pos, 1e-9) << "sample " << n;
   }
 }
 
@@ -154,6 +155,7 @@ TEST_F(FlatnessTest, AerialRoundTripGivenYaw) {
     RoundTrip(flat_, dyn_, fo, 1.0, &pos, &att);
     EXPECT_LT(pos, 1e-3) << "sample " << n;
     EXPECT_LT(att, 1e-3) << "sample " << n;
+    EXPECT_LT(att, 1e-7) << "sample " << n;  // what RK4 at 1 ms actually achieves
   }
 }
 
@@ -182,6 +184,7 @@ TEST_F(FlatnessTest, TerrestrialRoundTripForwardAndBackward) {
     RoundTrip(flat_, dyn_, fo, 1.0, &pos, &att);
     EXPECT_LT(pos, 1e-3) << "sample " << n;
     EXPECT_LT(att, 1e-3) << "sample " << n;
+    EXPECT_LT(att, 1e-7) << "sample " << n;  // what RK4 at 1 ms actually achieves
     EXPECT_LT(pos, 1e-7) << "sample " << n;
   }
   EXPECT_EQ(tested, 6);

@@ -29,10 +29,11 @@ inline Eigen::Matrix3d RotationOf(const Eigen::Vector4d& q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
 }
 
-// Angle of the rotation between two attitudes (sign-independent), rad.
+// Angle of the rotation between two attitudes (sign-independent), rad; atan2 form, accurate near 0.
 inline double AttitudeError(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
-  const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
-  return 2.0 * std::acos(d);
+  const Eigen::Quaterniond qa(a[0], a[1], a[2], a[3]), qb(b[0], b[1], b[2], b[3]);
+  const Eigen::Quaterniond d = qa.normalized().conjugate() * qb.normalized();
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
 }
 
 // Five-point central finite-difference Jacobian of f: R^n -> R^m at x (truncation error O(h^4)).

@@ -183,7 +183,8 @@ TEST_F(TrajectoryTest, TakeoffIsContinuousAndTheModelFollowsIt) {
     RoundTrip(traj, dyn_, &pos, &att);
     EXPECT_LT(pos, 1e-3) << "eta " << eta;
     EXPECT_LT(att, 1e-3) << "eta " << eta;
-    EXPECT_LT(pos, 1e-6) << "eta " << eta;
+    EXPECT_LT(pos, 1e-9) << "eta " << eta;  // what RK4 at 1 ms actually achieves
+    EXPECT_LT(att, 1e-7) << "eta " << eta;
   }
 }
 
@@ -206,7 +207,8 @@ TEST_F(TrajectoryTest, LandingIsContinuousAndTheModelFollowsIt) {
     RoundTrip(traj, dyn_, &pos, &att);
     EXPECT_LT(pos, 1e-3) << "eta " << eta;
     EXPECT_LT(att, 1e-3) << "eta " << eta;
-    EXPECT_LT(pos, 1e-6) << "eta " << eta;
+    EXPECT_LT(pos, 1e-9) << "eta " << eta;  // what RK4 at 1 ms actually achieves
+    EXPECT_LT(att, 1e-7) << "eta " << eta;
   }
 }
 

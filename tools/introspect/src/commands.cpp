@@ -12,8 +12,7 @@ namespace tabv::introspect {
 namespace {
 
 void add_common_options(CLI::App* cmd, CommonOptions& o) {
-  cmd->add_option("--domain", o.domain, "DDS domain id (default: $TABV_DOMAIN_ID, else 0)")
-      ->check(CLI::Range(0, 232));
+  cmd->add_option("--domain", o.domain, "DDS domain id (default: $TABV_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   cmd->add_option("--wait", o.wait_s, "Discovery window in seconds")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

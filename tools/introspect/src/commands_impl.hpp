@@ -13,8 +13,8 @@ struct Streams {
 };
 
 struct CommonOptions {
-  int domain = -1;       // -1: $TABV_DOMAIN_ID, else 0
-  double wait_s = 1.0;   // discovery window
+  int domain = -1;      // -1: $TABV_DOMAIN_ID, else 0
+  double wait_s = 1.0;  // discovery window
 };
 
 struct ListOptions : CommonOptions {
@@ -24,15 +24,15 @@ struct ListOptions : CommonOptions {
 struct EchoOptions : CommonOptions {
   std::string topic;
   bool once = false;
-  int count = 0;             // 0: unlimited
-  double timeout_s = 0.0;    // 0: none
+  int count = 0;           // 0: unlimited
+  double timeout_s = 0.0;  // 0: none
   std::size_t max_elements = 8;
 };
 
 struct HzOptions : CommonOptions {
   std::string topic;
   std::size_t window = 10000;
-  double duration_s = 0.0;   // 0: until interrupted
+  double duration_s = 0.0;  // 0: until interrupted
 };
 
 struct InfoOptions : CommonOptions {

@@ -1,8 +1,10 @@
 #include "discovery.hpp"
 
 // Order matters: ddsi_typelib.h needs the QoS types of ddsi_xqos.h when compiled as C++.
+// clang-format off
 #include <dds/ddsi/ddsi_xqos.h>
 #include <dds/ddsi/ddsi_typelib.h>
+// clang-format on
 
 #include <algorithm>
 #include <cstdio>
@@ -95,9 +97,9 @@ Discovery::Discovery(dds_entity_t participant) : participant_(participant) {
                                    "create a DCPSParticipant reader");
   publications_reader_ = dds_check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
                                    "create a DCPSPublication reader");
-  subscriptions_reader_ = dds_check(
-      dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
-      "create a DCPSSubscription reader");
+  subscriptions_reader_ =
+      dds_check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+                "create a DCPSSubscription reader");
   waitset_ = dds_check(dds_create_waitset(participant_), "create a waitset");
   for (dds_entity_t rd : {participants_reader_, publications_reader_, subscriptions_reader_}) {
     const dds_entity_t cond = dds_check(dds_create_readcondition(rd, DDS_ANY_STATE), "create a read condition");
@@ -201,9 +203,8 @@ std::vector<const EndpointInfo*> Discovery::endpoints() const {
   for (const auto& [key, ep] : endpoints_) {
     if (!is_excluded(ep.participant_key)) out.push_back(&ep);
   }
-  std::stable_sort(out.begin(), out.end(), [](const EndpointInfo* a, const EndpointInfo* b) {
-    return a->dds_topic < b->dds_topic;
-  });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const EndpointInfo* a, const EndpointInfo* b) { return a->dds_topic < b->dds_topic; });
   return out;
 }
 

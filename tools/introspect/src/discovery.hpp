@@ -46,8 +46,8 @@ struct EndpointInfo {
   std::string entity_name;
   std::string user_data;  // "node=/talker;"
   QosSummary qos;
-  std::shared_ptr<dds_qos_t> raw_qos;          // full QoS copy
-  std::shared_ptr<dds_typeinfo_t> type_info;   // null when not announced (local endpoints)
+  std::shared_ptr<dds_qos_t> raw_qos;         // full QoS copy
+  std::shared_ptr<dds_typeinfo_t> type_info;  // null when not announced (local endpoints)
 };
 
 /// Value of `key` in user data of the form "key1=value1;key2=value2;" ("" when absent).

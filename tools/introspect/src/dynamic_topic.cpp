@@ -12,8 +12,8 @@ DynamicTopic::DynamicTopic(dds_entity_t participant, const EndpointInfo& endpoin
   if (info == nullptr) {
     // Endpoints of this process announce no type information on the built-in topics (Cyclone
     // 0.10), but their topic is known locally: borrow its type information.
-    const dds_entity_t found = dds_find_topic(DDS_FIND_SCOPE_LOCAL_DOMAIN, participant, endpoint.dds_topic.c_str(),
-                                              nullptr, 0);
+    const dds_entity_t found =
+        dds_find_topic(DDS_FIND_SCOPE_LOCAL_DOMAIN, participant, endpoint.dds_topic.c_str(), nullptr, 0);
     if (found > 0) {
       if (dds_get_typeinfo(found, &local_info) != DDS_RETCODE_OK) local_info = nullptr;
       dds_delete(found);

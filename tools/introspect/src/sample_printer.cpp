@@ -1,11 +1,13 @@
 #include "tabv/introspect/sample_printer.hpp"
 
 // Order matters: ddsi_typelib.h needs the QoS types of ddsi_xqos.h when compiled as C++.
+// clang-format off
 #include <dds/ddsi/ddsi_xqos.h>
 #include <dds/ddsi/ddsi_sertype.h>
 #include <dds/ddsi/ddsi_typelib.h>
 #include <dds/ddsi/ddsi_xt_typeinfo.h>
 #include <dds/ddsi/ddsi_xt_typemap.h>
+// clang-format on
 
 #include <algorithm>
 #include <array>
@@ -72,9 +74,9 @@ struct SamplePrinter::Node {
     bool external = false;
     std::shared_ptr<const Node> type;
   };
-  std::vector<Member> members;           // kStruct
-  std::shared_ptr<const Node> element;   // kSequence, kArray
-  std::size_t length = 0;                // kArray: number of elements (multi-dimensional: flattened)
+  std::vector<Member> members;          // kStruct
+  std::shared_ptr<const Node> element;  // kSequence, kArray
+  std::size_t length = 0;               // kArray: number of elements (multi-dimensional: flattened)
 };
 
 namespace {
@@ -82,9 +84,7 @@ namespace {
 using Node = SamplePrinter::Node;
 using NodePtr = std::shared_ptr<Node>;
 
-bool is_scalar(Kind k) {
-  return k != Kind::kStruct && k != Kind::kSequence && k != Kind::kArray;
-}
+bool is_scalar(Kind k) { return k != Kind::kStruct && k != Kind::kSequence && k != Kind::kArray; }
 
 NodePtr make_node(Kind kind, std::size_t size) {
   auto n = std::make_shared<Node>();
@@ -117,8 +117,7 @@ class Builder {
     const auto& pairs = mapping->identifier_object_pair_complete;
     for (uint32_t i = 0; i < pairs._length; ++i) {
       const auto& pair = pairs._buffer[i];
-      if (pair.type_identifier._d != DDS_XTypes_EK_COMPLETE ||
-          pair.type_object._d != DDS_XTypes_EK_COMPLETE) {
+      if (pair.type_identifier._d != DDS_XTypes_EK_COMPLETE || pair.type_object._d != DDS_XTypes_EK_COMPLETE) {
         continue;
       }
       Hash h;
@@ -170,16 +169,15 @@ class Builder {
     throw Error(path + ": typedef chain too long");
   }
 
-  const TypeObj& require(const TypeId& tid, uint8_t kind, const char* what,
-                         const std::string& path) const {
+  const TypeObj& require(const TypeId& tid, uint8_t kind, const char* what, const std::string& path) const {
     const TypeId& t = strip_alias(tid, path);
     const TypeObj* o = find(t);
     if (o == nullptr) {
       throw Error(path + ": the type information lacks the " + what + " type object");
     }
+    if (o->_d == DDS_XTypes_TK_UNION && kind != DDS_XTypes_TK_UNION) throw Error(path + ": unions are not supported");
     if (o->_d != kind) {
-      const char* got = o->_d == DDS_XTypes_TK_UNION ? "a union (not supported)" : "another kind";
-      throw Error(path + ": expected " + what + " in the type information, found " + got);
+      throw Error(path + ": the type information has another kind of type where the layout has " + what);
     }
     return *o;
   }
@@ -278,8 +276,8 @@ class Builder {
     }
   }
 
-  void add_member(Node& node, const uint32_t* op, const char* name, const TypeId& tid,
-                  std::size_t base_offset, const std::string& path) {
+  void add_member(Node& node, const uint32_t* op, const char* name, const TypeId& tid, std::size_t base_offset,
+                  const std::string& path) {
     Node::Member m;
     m.name = name;
     m.offset = base_offset + op[1];

@@ -84,8 +84,8 @@ class ToolParticipant {
   ToolParticipant(const CommonOptions& options, const std::string& command) {
     if (options.wait_s < 0.0) throw UsageError("--wait must not be negative");
     try {
-      domain_ = tabv::dds::resolve_domain_id(
-          options.domain >= 0 ? std::optional<int>(options.domain) : std::nullopt, std::nullopt);
+      domain_ = tabv::dds::resolve_domain_id(options.domain >= 0 ? std::optional<int>(options.domain) : std::nullopt,
+                                             std::nullopt);
     } catch (const Error& e) {
       throw UsageError(e.what());
     }
@@ -103,9 +103,7 @@ class ToolParticipant {
   dds_entity_t participant_ = 0;
 };
 
-dds_duration_t to_duration(double seconds) {
-  return static_cast<dds_duration_t>(seconds * 1e9);
-}
+dds_duration_t to_duration(double seconds) { return static_cast<dds_duration_t>(seconds * 1e9); }
 
 std::string seconds_text(double seconds) { return format_double(seconds); }
 
@@ -197,8 +195,8 @@ int run_command(const char* command, Streams s, const std::function<int()>& body
 }
 
 /// Takes up to `max` valid samples, prints each followed by "---". Returns how many were printed.
-std::size_t take_and_print(dds_entity_t reader, const SamplePrinter& printer, const PrintOptions& po,
-                           std::size_t max, std::ostream& out) {
+std::size_t take_and_print(dds_entity_t reader, const SamplePrinter& printer, const PrintOptions& po, std::size_t max,
+                           std::ostream& out) {
   std::size_t printed = 0;
   while (printed < max) {
     void* buf[kBatch] = {};
@@ -286,8 +284,9 @@ void print_endpoint(const Discovery& discovery, const EndpointInfo& ep, std::ost
     const ParticipantInfo* p = discovery.participant(ep.participant_key);
     if (p != nullptr && p->user_data == tabv::dds::kUserDataComponent) node = p->name;
   }
-  const auto [name, ns] = node.empty() ? std::pair<std::string, std::string>("_NODE_NAME_UNKNOWN_", "_NODE_NAMESPACE_UNKNOWN_")
-                                       : split_node_name(node);
+  const auto [name, ns] = node.empty()
+                              ? std::pair<std::string, std::string>("_NODE_NAME_UNKNOWN_", "_NODE_NAMESPACE_UNKNOWN_")
+                              : split_node_name(node);
   out << "Node name: " << name << '\n'
       << "Node namespace: " << ns << '\n'
       << "Topic type: " << ep.type_name << '\n'
@@ -343,8 +342,8 @@ int topic_echo(const EchoOptions& o, Streams s) {
     Discovery discovery(tool.get());
     const std::vector<EndpointInfo> pubs = wait_for_publishers(discovery, topic, o.wait_s);
     if (pubs.empty()) {
-      s.err << command << ": no publisher of '" << topic.display << "' found on domain " << tool.domain()
-            << " within " << seconds_text(o.wait_s) << " s" << std::endl;
+      s.err << command << ": no publisher of '" << topic.display << "' found on domain " << tool.domain() << " within "
+            << seconds_text(o.wait_s) << " s" << std::endl;
       return 1;
     }
     DynamicTopic dynamic(tool.get(), pubs.front(), kTypeLookupTimeout);
@@ -389,8 +388,8 @@ int topic_hz(const HzOptions& o, Streams s) {
     Discovery discovery(tool.get());
     const std::vector<EndpointInfo> pubs = wait_for_publishers(discovery, topic, o.wait_s);
     if (pubs.empty()) {
-      s.err << command << ": no publisher of '" << topic.display << "' found on domain " << tool.domain()
-            << " within " << seconds_text(o.wait_s) << " s" << std::endl;
+      s.err << command << ": no publisher of '" << topic.display << "' found on domain " << tool.domain() << " within "
+            << seconds_text(o.wait_s) << " s" << std::endl;
       return 1;
     }
     DynamicTopic dynamic(tool.get(), pubs.front(), kTypeLookupTimeout);
@@ -421,8 +420,7 @@ int topic_hz(const HzOptions& o, Streams s) {
         if (stats.messages() == printed_at) {
           if (printed_at > 0) s.out << "no new messages" << std::endl;
         } else if (const auto r = stats.report()) {
-          std::snprintf(line, sizeof line,
-                        "average rate: %.3f\n\tmin: %.3fs max: %.3fs std dev: %.5fs window: %zu\n",
+          std::snprintf(line, sizeof line, "average rate: %.3f\n\tmin: %.3fs max: %.3fs std dev: %.5fs window: %zu\n",
                         r->average_rate_hz, r->min_interval_s, r->max_interval_s, r->std_dev_s, r->window);
           s.out << line << std::flush;
         }

@@ -20,7 +20,7 @@ target_link_libraries(tabv_introspect_test_publisher PRIVATE tabv::runtime tabv:
 
 tabv_add_gtest(tabv_introspect_commands_test LABEL tools TIMEOUT 60
   SOURCES commands_test.cpp
-  LIBS tabv::introspect tabv::runtime tabv::msgs)
+  LIBS tabv::introspect tabv::runtime tabv::msgs tabv_introspect_test_idl)
 target_compile_definitions(tabv_introspect_commands_test PRIVATE
   TABV_INTROSPECT_TEST_PUBLISHER="$<TARGET_FILE:tabv_introspect_test_publisher>")
 add_dependencies(tabv_introspect_commands_test tabv_introspect_test_publisher)

@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "everything_sample.hpp"
 #include "tabv/msgs.hpp"
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
@@ -108,8 +109,7 @@ class CommandsTest : public ::testing::Test {
   /// Endpoint QoS with the runtime's naming: entity name "<component>/<port>", user data
   /// "node=<component>;".
   static dds_qos_t* endpoint_qos(const std::string& component, const std::string& port,
-                                 dds_reliability_kind_t reliability, dds_durability_kind_t durability,
-                                 int32_t depth) {
+                                 dds_reliability_kind_t reliability, dds_durability_kind_t durability, int32_t depth) {
     dds_qos_t* qos = dds_create_qos();
     dds_qset_reliability(qos, reliability, DDS_MSECS(100));
     dds_qset_durability(qos, durability);
@@ -123,8 +123,7 @@ class CommandsTest : public ::testing::Test {
   static dds_entity_t writer(dds_entity_t pp, const dds_topic_descriptor_t* desc, const std::string& topic,
                              const std::string& component, const std::string& port,
                              dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE, int32_t depth = 10) {
-    const dds_entity_t tp =
-        dds_create_topic(pp, desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+    const dds_entity_t tp = dds_create_topic(pp, desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
     EXPECT_GT(tp, 0) << dds_strretcode(tp);
     dds_qos_t* qos = endpoint_qos(component, port, DDS_RELIABILITY_RELIABLE, durability, depth);
     const dds_entity_t wr = dds_create_writer(pp, tp, qos, nullptr);
@@ -135,8 +134,7 @@ class CommandsTest : public ::testing::Test {
 
   static dds_entity_t reader(dds_entity_t pp, const dds_topic_descriptor_t* desc, const std::string& topic,
                              const std::string& component, const std::string& port) {
-    const dds_entity_t tp =
-        dds_create_topic(pp, desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+    const dds_entity_t tp = dds_create_topic(pp, desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
     EXPECT_GT(tp, 0) << dds_strretcode(tp);
     dds_qos_t* qos = endpoint_qos(component, port, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, 1);
     const dds_entity_t rd = dds_create_reader(pp, tp, qos, nullptr);
@@ -227,8 +225,8 @@ TEST_F(CommandsTest, EchoLatchedOdometryShowsEnumLiteral) {
   // Transient-local writer, written once before the tool starts: the tool must mirror the
   // durability to get the sample at all.
   const dds_entity_t pp = participant("/state_estimator");
-  const dds_entity_t wr = writer(pp, &tabv_msgs_Odometry_desc, "/echo_odom", "/state_estimator", "odom",
-                                 DDS_DURABILITY_TRANSIENT_LOCAL, 1);
+  const dds_entity_t wr =
+      writer(pp, &tabv_msgs_Odometry_desc, "/echo_odom", "/state_estimator", "odom", DDS_DURABILITY_TRANSIENT_LOCAL, 1);
   tabv_msgs_Odometry odom{};
   odom.header.stamp_ns = 5;
   odom.header.frame_id = const_cast<char*>("world");
@@ -293,8 +291,8 @@ TEST_F(CommandsTest, EchoAbbreviatesLongSequence) {
 
 TEST_F(CommandsTest, EchoTrajectorySequenceOfStructs) {
   const dds_entity_t pp = participant("/planner");
-  const dds_entity_t wr = writer(pp, &tabv_msgs_Trajectory_desc, "/echo_traj", "/planner", "trajectory",
-                                 DDS_DURABILITY_TRANSIENT_LOCAL, 1);
+  const dds_entity_t wr =
+      writer(pp, &tabv_msgs_Trajectory_desc, "/echo_traj", "/planner", "trajectory", DDS_DURABILITY_TRANSIENT_LOCAL, 1);
   tabv_msgs_TrajectoryPiece piece{};
   piece.duration_s = 2.0;
   for (int k = 0; k < 6; ++k) piece.coeffs[k] = {1.0 * k, 0.0, 0.0};
@@ -332,6 +330,41 @@ TEST_F(CommandsTest, EchoTrajectorySequenceOfStructs) {
             "yaw_policy: YAW_ALONG_VELOCITY\n"
             "yaw_rad: 0.0\n"
             "---\n");
+}
+
+TEST_F(CommandsTest, EchoEveryConstructThroughRunTimeDescriptor) {
+  // The descriptor the tool prints with is built by Cyclone from the discovered type information;
+  // it must lay out appendable, mutable, derived and optional members as idlc does.
+  const dds_entity_t pp = participant("/everything");
+  const dds_entity_t wr = writer(pp, &printer_test_Everything_desc, "/echo_everything", "/everything", "out",
+                                 DDS_DURABILITY_TRANSIENT_LOCAL, 1);
+  test::EverythingSample sample;
+  ASSERT_EQ(dds_write(wr, &sample.msg), DDS_RETCODE_OK);
+
+  const Result r = run({"topic", "echo", "/echo_everything", "--once", "--wait", "5", "--timeout", "5"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, std::string(test::kEverythingText) + "---\n");
+}
+
+TEST_F(CommandsTest, EchoFallsBackToRawPrintForUnions) {
+  const dds_entity_t pp = participant("/chooser");
+  const dds_entity_t wr =
+      writer(pp, &printer_test_WithUnion_desc, "/echo_union", "/chooser", "out", DDS_DURABILITY_TRANSIENT_LOCAL, 1);
+  printer_test_WithUnion msg{};
+  msg.id = 5;
+  msg.choice._d = 2;
+  msg.choice._u.word = const_cast<char*>("hi");
+  ASSERT_EQ(dds_write(wr, &msg), DDS_RETCODE_OK);
+
+  const Result r = run({"topic", "echo", "/echo_union", "--once", "--wait", "5", "--timeout", "5"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  // Cyclone's format, without member names: the values and the separator.
+  EXPECT_NE(r.out.find('5'), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"hi\""), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.substr(r.out.size() - 5), "\n---\n") << r.out;
+  EXPECT_EQ(r.err,
+            "tabv topic echo: printer_test::WithUnion.choice: unions are not supported; printing samples in "
+            "Cyclone's raw format\n");
 }
 
 TEST_F(CommandsTest, EchoFromAnotherProcess) {
@@ -375,8 +408,8 @@ TEST_F(CommandsTest, ListShowsTopicsWithTypesButNotToolEndpoints) {
   reader(tool, &tabv_msgs_Ping_desc, "/list_tool_only", "tabv topic echo", "echo");
 
   const std::string expected = "/list_odom [tabv::msgs::Odometry]\n/list_ping [tabv::msgs::Ping]\n";
-  const Result r = run_until({"topic", "list", "-t", "--wait", "1"},
-                             [&](const Result& x) { return x.out == expected; });
+  const Result r =
+      run_until({"topic", "list", "-t", "--wait", "1"}, [&](const Result& x) { return x.out == expected; });
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, expected);
 
@@ -415,8 +448,8 @@ TEST_F(CommandsTest, HzReportsTheRateOfA100HzPublisher) {
 
 TEST_F(CommandsTest, InfoCountsAndVerboseNamesTheNode) {
   const dds_entity_t talker = participant("/sensors/talker");
-  const dds_entity_t wr = writer(talker, &tabv_msgs_Ping_desc, "/info_ping", "/sensors/talker", "ping",
-                                 DDS_DURABILITY_TRANSIENT_LOCAL, 7);
+  const dds_entity_t wr =
+      writer(talker, &tabv_msgs_Ping_desc, "/info_ping", "/sensors/talker", "ping", DDS_DURABILITY_TRANSIENT_LOCAL, 7);
   const dds_entity_t listener = participant("/listener");
   const dds_entity_t rd = reader(listener, &tabv_msgs_Ping_desc, "/info_ping", "/listener", "ping");
 
@@ -438,9 +471,8 @@ TEST_F(CommandsTest, InfoCountsAndVerboseNamesTheNode) {
     }
     return s;
   };
-  const Result r = run_until({"topic", "info", "/info_ping", "-v", "--wait", "1"}, [](const Result& x) {
-    return x.out.find("Subscription count: 1") != std::string::npos;
-  });
+  const Result r = run_until({"topic", "info", "/info_ping", "-v", "--wait", "1"},
+                             [](const Result& x) { return x.out.find("Subscription count: 1") != std::string::npos; });
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out,
             "Type: tabv::msgs::Ping\n"
@@ -451,32 +483,36 @@ TEST_F(CommandsTest, InfoCountsAndVerboseNamesTheNode) {
             "Node namespace: /sensors\n"
             "Topic type: tabv::msgs::Ping\n"
             "Endpoint type: PUBLISHER\n"
-            "GID: " + gid(wr) + "\n"
-            "QoS profile:\n"
-            "  Reliability: RELIABLE\n"
-            "  History (Depth): KEEP_LAST (7)\n"
-            "  Durability: TRANSIENT_LOCAL\n"
-            "  Lifespan: Infinite\n"
-            "  Deadline: Infinite\n"
-            "  Liveliness: AUTOMATIC\n"
-            "  Liveliness lease duration: Infinite\n"
-            "\n"
-            "Subscription count: 1\n"
-            "\n"
-            "Node name: listener\n"
-            "Node namespace: /\n"
-            "Topic type: tabv::msgs::Ping\n"
-            "Endpoint type: SUBSCRIPTION\n"
-            "GID: " + gid(rd) + "\n"
-            "QoS profile:\n"
-            "  Reliability: BEST_EFFORT\n"
-            "  History (Depth): KEEP_LAST (1)\n"
-            "  Durability: VOLATILE\n"
-            "  Lifespan: Infinite\n"
-            "  Deadline: Infinite\n"
-            "  Liveliness: AUTOMATIC\n"
-            "  Liveliness lease duration: Infinite\n"
-            "\n");
+            "GID: " +
+                gid(wr) +
+                "\n"
+                "QoS profile:\n"
+                "  Reliability: RELIABLE\n"
+                "  History (Depth): KEEP_LAST (7)\n"
+                "  Durability: TRANSIENT_LOCAL\n"
+                "  Lifespan: Infinite\n"
+                "  Deadline: Infinite\n"
+                "  Liveliness: AUTOMATIC\n"
+                "  Liveliness lease duration: Infinite\n"
+                "\n"
+                "Subscription count: 1\n"
+                "\n"
+                "Node name: listener\n"
+                "Node namespace: /\n"
+                "Topic type: tabv::msgs::Ping\n"
+                "Endpoint type: SUBSCRIPTION\n"
+                "GID: " +
+                gid(rd) +
+                "\n"
+                "QoS profile:\n"
+                "  Reliability: BEST_EFFORT\n"
+                "  History (Depth): KEEP_LAST (1)\n"
+                "  Durability: VOLATILE\n"
+                "  Lifespan: Infinite\n"
+                "  Deadline: Infinite\n"
+                "  Liveliness: AUTOMATIC\n"
+                "  Liveliness lease duration: Infinite\n"
+                "\n");
 }
 
 TEST_F(CommandsTest, NodeListShowsComponentsOnly) {
@@ -485,10 +521,17 @@ TEST_F(CommandsTest, NodeListShowsComponentsOnly) {
   participant("/some_tool", tabv::dds::kUserDataTool);
   participant("/not_a_component", nullptr);
 
+  // When all tests run in one process, the separate process of EchoFromAnotherProcess may still be
+  // known: Cyclone forgets a remote participant that is gone at the latest when its lease expires.
+  auto own = [](std::string out) {
+    const std::string other = "/remote_talker\n";
+    if (const auto pos = out.find(other); pos != std::string::npos) out.erase(pos, other.size());
+    return out;
+  };
   const std::string expected = "/nav/planner\n/talker\n";
-  const Result r = run_until({"node", "list", "--wait", "1"}, [&](const Result& x) { return x.out == expected; });
+  const Result r = run_until({"node", "list", "--wait", "1"}, [&](const Result& x) { return own(x.out) == expected; });
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, expected);
+  EXPECT_EQ(own(r.out), expected);
 }
 
 TEST_F(CommandsTest, UnknownTopicExitsOneWithAClearMessage) {
@@ -519,12 +562,12 @@ TEST_F(CommandsTest, EchoTimeoutWithoutSamplesExitsOne) {
 }
 
 TEST_F(CommandsTest, UsageErrorsExitTwo) {
-  EXPECT_EQ(run({"topic", "echo"}).code, 2);                          // TOPIC missing
-  EXPECT_EQ(run({"topic"}).code, 2);                                  // no subcommand
-  EXPECT_EQ(run({"topic", "list", "--domain", "999"}).code, 2);       // out of range
-  EXPECT_EQ(run({"topic", "list", "--bogus"}).code, 2);               // unknown option
-  EXPECT_EQ(run({"topic", "hz", "/x", "--window", "0"}).code, 2);     // not positive
-  EXPECT_EQ(run({"topic", "echo", "/x", "--count", "-1"}).code, 2);   // not positive
+  EXPECT_EQ(run({"topic", "echo"}).code, 2);                         // TOPIC missing
+  EXPECT_EQ(run({"topic"}).code, 2);                                 // no subcommand
+  EXPECT_EQ(run({"topic", "list", "--domain", "999"}).code, 2);      // out of range
+  EXPECT_EQ(run({"topic", "list", "--bogus"}).code, 2);              // unknown option
+  EXPECT_EQ(run({"topic", "hz", "/x", "--window", "0"}).code, 2);    // not positive
+  EXPECT_EQ(run({"topic", "echo", "/x", "--count", "-1"}).code, 2);  // not positive
   EXPECT_EQ(run({"node"}).code, 2);
 
   setenv("TABV_DOMAIN_ID", "oops", 1);

@@ -33,6 +33,9 @@ if(TABV_BUILD_TESTS)
       test/physics_test.cpp
       test/simulator_test.cpp
     LIBS tabv::sim tabv::sim_world tabv::model yaml-cpp)
+  tabv_add_gtest(test_sim_no_allocation LABEL sim
+    SOURCES test/no_allocation_test.cpp
+    LIBS tabv::sim tabv::sim_world tabv::model)
 endif()
 
 # bench_sim [--json FILE]: real-time factors and depth frame time (tabv bench sim wraps it).

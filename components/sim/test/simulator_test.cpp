@@ -142,6 +142,31 @@ TEST(Simulator, DriveIntoAPillarIsReportedAsACollision) {
   EXPECT_LT(sim.true_state().p_W.x(), 5.0);
 }
 
+TEST(Simulator, PitchingTheRotorsIntoTheGroundIsAGroundStrike) {
+  const model::VehicleParams v;
+  Simulator sim(v, quiet_params(), World(), 1, InitialState::on_ground(v, 0.0, 0.0, 0.0));
+  const AttitudeHold hold(v);
+  // The front rotor tips (x = L/sqrt(2) + rotor radius) reach the ground at
+  // asin(wheel radius / tip x) about the axle; command 10 deg more.
+  SimParams defaults;
+  const double tip_x = v.arm_length_m * std::sqrt(0.5) + defaults.rotor_radius_m;
+  const double strike = std::asin(v.wheel_radius_m / tip_x);
+  for (int k = 0; k < 1000 && sim.collisions().empty(); ++k) {
+    sim.set_rotor_thrust_command(hold.command(sim.true_state(), 0.3 * v.hover_thrust_N(), strike + 0.17, 0.0));
+    sim.step();
+    if (sim.collisions().empty()) {
+      EXPECT_LT(test::pitch_of(sim.true_state().q_WB), strike + 0.01) << "no strike event at the strike pitch";
+    }
+  }
+  ASSERT_FALSE(sim.collisions().empty());
+  const CollisionEvent& e = sim.collisions().front();
+  EXPECT_EQ(e.obstacle_index, RayHit::kGround);
+  const std::string part = e.vehicle_part;
+  EXPECT_TRUE(part == "rotor1" || part == "rotor3") << part;  // the front rotors
+  EXPECT_NEAR(e.contact_W.z(), 0.0, 0.005);
+  EXPECT_NEAR(test::pitch_of(sim.true_state().q_WB), strike, 0.02);
+}
+
 TEST(Simulator, GroundDrivingAloneIsNoCollision) {
   const model::VehicleParams v;
   Simulator sim(v, quiet_params(), World(), 1, InitialState::on_ground(v, 0.0, 0.0, 0.0));

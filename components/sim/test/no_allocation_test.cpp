@@ -1,0 +1,75 @@
+// Simulator::step() and set_rotor_thrust_command() must not allocate in steady state: a counting
+// global operator new (this test binary only) checks it while driving through a forest, which
+// exercises the obstacle proxy refresh, every sensor including the depth camera, and collisions.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "test_util.hpp"
+#include "tabv/sim/simulator.hpp"
+#include "tabv/sim/world_file.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace tabv::sim {
+namespace {
+
+TEST(SimulatorNoAllocation, StepDoesNotAllocate) {
+  const model::VehicleParams v;
+  SimParams p;  // default noise, camera on
+  p.depth.rate_hz = 30.0;
+  const World world = load_world(std::string(TABV_SOURCE_DIR) + "/config/worlds/forest20.yaml");
+  InitialState init = InitialState::on_ground(v, -8.0, 0.0, 0.0);
+  init.v_W = Eigen::Vector3d(2.0, 0.0, 0.0);
+  init.rotor_thrust_N.fill(0.125 * v.hover_thrust_N());
+  Simulator sim(v, p, world, 3, init);
+  const test::AttitudeHold hold(v);
+  long allocations = 0;
+  int depth_frames = 0;
+  for (int k = 0; k < 4000; ++k) {
+    // The controller (test code) runs outside the counted region.
+    const std::array<double, 4> cmd =
+        hold.command(sim.true_state(), 0.5 * v.hover_thrust_N(), 0.06, 0.2 * std::sin(0.001 * k));
+    g_allocations = 0;
+    g_counting = true;
+    sim.set_rotor_thrust_command(cmd);
+    const StepOutputs& out = sim.step();
+    g_counting = false;
+    // The first depth frame may size its buffer; nothing after it may allocate.
+    if (k > 0) allocations += g_allocations;
+    depth_frames += out.depth;
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(depth_frames, 100);
+  EXPECT_GT((sim.true_state().p_W - init.p_W).norm(), 1.6);  // moved past two proxy refreshes (0.8 m)
+}
+
+}  // namespace
+}  // namespace tabv::sim

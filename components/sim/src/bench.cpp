@@ -33,11 +33,10 @@ double percentile(std::vector<double> v, double p) {
 
 // Drives on the ground: holds a small forward pitch and a slow yaw rate with a PD attitude loop
 // through the allocation (what a terrestrial controller would roughly do). Returns wall seconds.
-double run_closed_loop(const model::VehicleParams& vehicle, const SimParams& params,
-                       const World& world, std::uint64_t seed, double duration_s) {
+double run_closed_loop(const model::VehicleParams& vehicle, const SimParams& params, const World& world,
+                       std::uint64_t seed, double duration_s) {
   const Eigen::Vector2d start = world.info().start_xy_m.value_or(Eigen::Vector2d::Zero());
-  Simulator sim(vehicle, params, world, seed,
-                InitialState::on_ground(vehicle, start.x(), start.y(), 0.785));
+  Simulator sim(vehicle, params, world, seed, InitialState::on_ground(vehicle, start.x(), start.y(), 0.785));
   const model::Allocation allocation(vehicle);
   const Eigen::Vector3d J = vehicle.inertia_diag_kgm2;
   const long steps = std::lround(duration_s / params.timestep_s);
@@ -93,10 +92,11 @@ nlohmann::json run_sim_benchmark(const SimBenchOptions& options) {
   std::vector<double> frame_ms;
   long valid = 0;
   for (int i = 0; i < options.depth_frames; ++i) {
-    const Eigen::Vector3d p(rng.uniform(b.min_xy_m.x(), b.max_xy_m.x()),
-                            rng.uniform(b.min_xy_m.y(), b.max_xy_m.y()), rng.uniform(0.12, 2.0));
-    const Eigen::Quaterniond q(Eigen::AngleAxisd(rng.uniform(-3.141592653589793, 3.141592653589793), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(rng.uniform(-0.3, 0.3), Eigen::Vector3d::UnitY()));
+    const Eigen::Vector3d p(rng.uniform(b.min_xy_m.x(), b.max_xy_m.x()), rng.uniform(b.min_xy_m.y(), b.max_xy_m.y()),
+                            rng.uniform(0.12, 2.0));
+    const Eigen::Quaterniond q(
+        Eigen::AngleAxisd(rng.uniform(-3.141592653589793, 3.141592653589793), Eigen::Vector3d::UnitZ()) *
+        Eigen::AngleAxisd(rng.uniform(-0.3, 0.3), Eigen::Vector3d::UnitY()));
     const auto t0 = Clock::now();
     camera.render(world, p, q, 0, &frame);
     frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());

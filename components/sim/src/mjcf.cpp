@@ -34,16 +34,15 @@ MassProperties wheel_mass_properties(const model::VehicleParams& v, const SimPar
   w.mass_kg = s.wheel_mass_kg;
   const double r2 = v.wheel_radius_m * v.wheel_radius_m;
   // Uniform disc with its axis along y: 1/2 m r^2 about the axle, 1/4 m r^2 about a diameter.
-  w.inertia_kgm2 = Eigen::Vector3d(0.25 * s.wheel_mass_kg * r2, 0.5 * s.wheel_mass_kg * r2,
-                                   0.25 * s.wheel_mass_kg * r2).asDiagonal();
+  w.inertia_kgm2 = Eigen::Vector3d(0.25 * s.wheel_mass_kg * r2, 0.5 * s.wheel_mass_kg * r2, 0.25 * s.wheel_mass_kg * r2)
+                       .asDiagonal();
   return w;
 }
 
 MassProperties base_mass_properties(const model::VehicleParams& v, const SimParams& s) {
   const double total_mass = s.mismatch.mass_scale * v.mass_kg;
   const Eigen::Vector3d com = s.mismatch.com_offset_B_m;
-  const Eigen::Matrix3d total_inertia =
-      s.mismatch.inertia_scale.cwiseProduct(v.inertia_diag_kgm2).asDiagonal();
+  const Eigen::Matrix3d total_inertia = s.mismatch.inertia_scale.cwiseProduct(v.inertia_diag_kgm2).asDiagonal();
   const MassProperties wheel = wheel_mass_properties(v, s);
   MassProperties base;
   base.mass_kg = total_mass - 2.0 * wheel.mass_kg;
@@ -61,21 +60,19 @@ MassProperties base_mass_properties(const model::VehicleParams& v, const SimPara
   for (int side : {1, -1}) {
     base.inertia_kgm2 -= wheel_without_spin + parallel_axis(wheel.mass_kg, wheel_position_B(v, side) - com);
   }
-  const Eigen::Vector3d ev =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(base.inertia_kgm2).eigenvalues();
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(base.inertia_kgm2).eigenvalues();
   const double tol = 1e-12;
   if (ev.minCoeff() <= tol || ev[0] + ev[1] < ev[2] - tol) {
     std::ostringstream os;
-    os << "wheel_mass_kg: the wheels (" << s.wheel_mass_kg << " kg each at y = +-"
-       << 0.5 * v.track_width_m << " m) leave an impossible inertia for the rest of the vehicle "
+    os << "wheel_mass_kg: the wheels (" << s.wheel_mass_kg << " kg each at y = +-" << 0.5 * v.track_width_m
+       << " m) leave an impossible inertia for the rest of the vehicle "
        << "(principal moments " << ev.transpose() << " kg m^2); lower wheel_mass_kg";
     throw std::invalid_argument(os.str());
   }
   return base;
 }
 
-std::string build_mjcf(const model::VehicleParams& v, const SimParams& s, int box_proxies,
-                       int cylinder_proxies) {
+std::string build_mjcf(const model::VehicleParams& v, const SimParams& s, int box_proxies, int cylinder_proxies) {
   const MassProperties base = base_mass_properties(v, s);
   const MassProperties wheel = wheel_mass_properties(v, s);
   std::ostringstream x;
@@ -87,12 +84,11 @@ std::string build_mjcf(const model::VehicleParams& v, const SimParams& s, int bo
   x << "<mujoco model=\"tabv\">\n"
     << "  <compiler angle=\"radian\"/>\n"
     << "  <option timestep=\"" << s.timestep_s << "\" integrator=\""
-    << (s.integrator == Integrator::kRk4 ? "RK4" : "Euler") << "\" gravity=\"0 0 "
-    << -v.gravity_mps2 << "\" cone=\"elliptic\" impratio=\"10\"/>\n"
+    << (s.integrator == Integrator::kRk4 ? "RK4" : "Euler") << "\" gravity=\"0 0 " << -v.gravity_mps2
+    << "\" cone=\"elliptic\" impratio=\"10\"/>\n"
     << "  <size nconmax=\"200\" njmax=\"1000\"/>\n"
     << "  <default>\n"
-    << "    <geom solref=\"" << s.contact_time_constant_s << " " << s.contact_damping_ratio
-    << "\" condim=\"3\"/>\n"
+    << "    <geom solref=\"" << s.contact_time_constant_s << " " << s.contact_damping_ratio << "\" condim=\"3\"/>\n"
     << "  </default>\n"
     << "  <worldbody>\n"
     << "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"2\" conaffinity=\"1\" "
@@ -103,14 +99,12 @@ std::string build_mjcf(const model::VehicleParams& v, const SimParams& s, int bo
   }
   for (int i = 0; i < cylinder_proxies; ++i) {
     x << "    <geom name=\"cylinder_proxy_" << i << "\" type=\"cylinder\" size=\"0.5 0.5\" "
-      << "pos=\"0 0 -100\" contype=\"0\" conaffinity=\"0\" friction=\"" << s.body_friction_coeff
-      << " 0 0\"/>\n";
+      << "pos=\"0 0 -100\" contype=\"0\" conaffinity=\"0\" friction=\"" << s.body_friction_coeff << " 0 0\"/>\n";
   }
   x << "    <body name=\"base\" pos=\"0 0 " << v.contact_height_m() << "\">\n"
     << "      <freejoint name=\"root\"/>\n"
-    << "      <inertial pos=\"" << vec(base.com_B_m) << "\" mass=\"" << base.mass_kg
-    << "\" fullinertia=\"" << I(0, 0) << " " << I(1, 1) << " " << I(2, 2) << " " << I(0, 1)
-    << " " << I(0, 2) << " " << I(1, 2) << "\"/>\n"
+    << "      <inertial pos=\"" << vec(base.com_B_m) << "\" mass=\"" << base.mass_kg << "\" fullinertia=\"" << I(0, 0)
+    << " " << I(1, 1) << " " << I(2, 2) << " " << I(0, 1) << " " << I(0, 2) << " " << I(1, 2) << "\"/>\n"
     << "      <geom name=\"frame\" type=\"box\" size=\"" << vec(s.frame_half_size_m)
     << "\" contype=\"1\" conaffinity=\"2\" friction=\"" << s.body_friction_coeff << " 0 0\"/>\n"
     << "      <site name=\"imu\" pos=\"" << vec(s.imu.position_B_m) << "\"/>\n";
@@ -118,16 +112,15 @@ std::string build_mjcf(const model::VehicleParams& v, const SimParams& s, int bo
     const Eigen::Vector3d r = v.rotor_position_B(i);
     x << "      <site name=\"rotor" << i + 1 << "\" pos=\"" << vec(r) << "\"/>\n"
       << "      <geom name=\"rotor" << i + 1 << "_disc\" type=\"cylinder\" size=\"" << s.rotor_radius_m
-      << " 0.005\" pos=\"" << vec(r) << "\" contype=\"1\" conaffinity=\"2\" friction=\""
-      << s.body_friction_coeff << " 0 0\"/>\n";
+      << " 0.005\" pos=\"" << vec(r) << "\" contype=\"1\" conaffinity=\"2\" friction=\"" << s.body_friction_coeff
+      << " 0 0\"/>\n";
   }
   for (int side : {1, -1}) {
     const char* name = side > 0 ? "wheel_left" : "wheel_right";
     const Eigen::Vector3d diag = wheel.inertia_kgm2.diagonal();
     x << "      <body name=\"" << name << "\" pos=\"" << vec(wheel_position_B(v, side)) << "\">\n"
       << "        <joint name=\"" << name << "_hinge\" type=\"hinge\" axis=\"0 1 0\"/>\n"
-      << "        <inertial pos=\"0 0 0\" mass=\"" << wheel.mass_kg << "\" diaginertia=\""
-      << vec(diag) << "\"/>\n"
+      << "        <inertial pos=\"0 0 0\" mass=\"" << wheel.mass_kg << "\" diaginertia=\"" << vec(diag) << "\"/>\n"
       << "        <geom name=\"" << name << "\" type=\"sphere\" size=\"" << v.wheel_radius_m
       << "\" contype=\"1\" conaffinity=\"2\" friction=\"" << v.wheel_friction_coeff << " 0 0\"/>\n"
       << "      </body>\n";

@@ -36,9 +36,11 @@ DepthCamera::DepthCamera(const DepthCameraParams& p, std::uint64_t seed) : param
   // Optical frame C (z forward, x right, y down) to B (x forward, y left, z up), then the tilt:
   // a downward tilt is a positive rotation about y_B.
   Eigen::Matrix3d R_B_opt;
-  R_B_opt << 0, 0, 1,
-            -1, 0, 0,
+  // clang-format off
+  R_B_opt << 0,  0, 1,
+            -1,  0, 0,
              0, -1, 0;
+  // clang-format on
   R_BC_ = Eigen::AngleAxisd(p.tilt_down_rad, Eigen::Vector3d::UnitY()).toRotationMatrix() * R_B_opt;
 
   const int w = p.width_px;
@@ -52,8 +54,7 @@ DepthCamera::DepthCamera(const DepthCameraParams& p, std::uint64_t seed) : param
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const Eigen::Vector3d d((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0);
-      const std::size_t k = static_cast<std::size_t>(v) * static_cast<std::size_t>(w) +
-                            static_cast<std::size_t>(u);
+      const std::size_t k = static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
       range_per_depth_[k] = d.norm();
       rays_C_[k] = d / range_per_depth_[k];
     }
@@ -66,8 +67,8 @@ void DepthCamera::prepare(DepthFrame* frame) const {
   frame->xyz.resize(3 * rays_C_.size());
 }
 
-void DepthCamera::render(const World& world, const Eigen::Vector3d& p_WB,
-                         const Eigen::Quaterniond& q_WB, std::int64_t stamp_ns, DepthFrame* frame) {
+void DepthCamera::render(const World& world, const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
+                         std::int64_t stamp_ns, DepthFrame* frame) {
   if (frame->xyz.size() != 3 * rays_C_.size()) prepare(frame);
   const Eigen::Matrix3d R_WB = q_WB.toRotationMatrix();
   const Eigen::Matrix3d R_WC = R_WB * R_BC_;
@@ -92,8 +93,8 @@ void DepthCamera::render(const World& world, const Eigen::Vector3d& p_WB,
       continue;
     }
     const double range = depth * range_per_depth_[k];
-    const Eigen::Vector3d p = params_.points_in_world_frame ? Eigen::Vector3d(p_WC + range * d_W)
-                                                            : Eigen::Vector3d(range * rays_C_[k]);
+    const Eigen::Vector3d p =
+        params_.points_in_world_frame ? Eigen::Vector3d(p_WC + range * d_W) : Eigen::Vector3d(range * rays_C_[k]);
     out[0] = static_cast<float>(p.x());
     out[1] = static_cast<float>(p.y());
     out[2] = static_cast<float>(p.z());

@@ -22,9 +22,12 @@ bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 const char* to_string(Integrator integrator) {
   switch (integrator) {
-    case Integrator::kLeapfrog: return "leapfrog";
-    case Integrator::kEuler: return "euler";
-    case Integrator::kRk4: return "rk4";
+    case Integrator::kLeapfrog:
+      return "leapfrog";
+    case Integrator::kEuler:
+      return "euler";
+    case Integrator::kRk4:
+      return "rk4";
   }
   return "?";
 }
@@ -110,17 +113,15 @@ SimParams sim_params_from_yaml(const YAML::Node& node, const std::string& source
   const detail::YamlContext ctx(source_name);
   SimParams p;
   if (!node || node.IsNull()) return p;
-  ctx.check_keys(node, "",
-                 {"timestep_s", "integrator", "contact_time_constant_s", "contact_damping_ratio",
-                  "body_friction_coeff", "rolling_speed_epsilon_mps", "wheel_mass_kg",
-                  "rotor_radius_m", "frame_half_size_m", "obstacle_proxy_radius_m",
-                  "ground_contact_force_threshold_N", "mismatch", "imu", "odometry",
-                  "rotor_speed", "depth"});
+  ctx.check_keys(
+      node, "",
+      {"timestep_s", "integrator", "contact_time_constant_s", "contact_damping_ratio", "body_friction_coeff",
+       "rolling_speed_epsilon_mps", "wheel_mass_kg", "rotor_radius_m", "frame_half_size_m", "obstacle_proxy_radius_m",
+       "ground_contact_force_threshold_N", "mismatch", "imu", "odometry", "rotor_speed", "depth"});
   auto num = [&](const YAML::Node& map, const std::string& prefix, const char* key, double* out) {
     if (map[key]) *out = ctx.as_double(map[key], detail::YamlContext::join(prefix, key));
   };
-  auto vec3 = [&](const YAML::Node& map, const std::string& prefix, const char* key,
-                  Eigen::Vector3d* out) {
+  auto vec3 = [&](const YAML::Node& map, const std::string& prefix, const char* key, Eigen::Vector3d* out) {
     if (map[key]) *out = ctx.as_vector<3>(map[key], detail::YamlContext::join(prefix, key));
   };
   auto flag = [&](const YAML::Node& map, const std::string& prefix, const char* key, bool* out) {
@@ -155,11 +156,11 @@ SimParams sim_params_from_yaml(const YAML::Node& node, const std::string& source
     vec3(n, "mismatch", "com_offset_B_m", &p.mismatch.com_offset_B_m);
   }
   if (const YAML::Node n = node["imu"]) {
-    ctx.check_keys(n, "imu",
-                   {"enabled", "rate_hz", "gyro_noise_density_radps_per_sqrt_hz",
-                    "gyro_bias_random_walk_radps2_per_sqrt_hz", "gyro_turn_on_bias_sigma_radps",
-                    "accel_noise_density_mps2_per_sqrt_hz", "accel_bias_random_walk_mps3_per_sqrt_hz",
-                    "accel_turn_on_bias_sigma_mps2", "position_B_m"});
+    ctx.check_keys(
+        n, "imu",
+        {"enabled", "rate_hz", "gyro_noise_density_radps_per_sqrt_hz", "gyro_bias_random_walk_radps2_per_sqrt_hz",
+         "gyro_turn_on_bias_sigma_radps", "accel_noise_density_mps2_per_sqrt_hz",
+         "accel_bias_random_walk_mps3_per_sqrt_hz", "accel_turn_on_bias_sigma_mps2", "position_B_m"});
     flag(n, "imu", "enabled", &p.imu.enabled);
     num(n, "imu", "rate_hz", &p.imu.rate_hz);
     num(n, "imu", "gyro_noise_density_radps_per_sqrt_hz", &p.imu.gyro_noise_density_radps_per_sqrt_hz);
@@ -189,9 +190,9 @@ SimParams sim_params_from_yaml(const YAML::Node& node, const std::string& source
   }
   if (const YAML::Node n = node["depth"]) {
     ctx.check_keys(n, "depth",
-                   {"enabled", "rate_hz", "width_px", "height_px", "horizontal_fov_rad",
-                    "vertical_fov_rad", "min_depth_m", "max_depth_m", "depth_noise_coeff_per_m",
-                    "position_B_m", "tilt_down_rad", "points_in_world_frame", "see_ground"});
+                   {"enabled", "rate_hz", "width_px", "height_px", "horizontal_fov_rad", "vertical_fov_rad",
+                    "min_depth_m", "max_depth_m", "depth_noise_coeff_per_m", "position_B_m", "tilt_down_rad",
+                    "points_in_world_frame", "see_ground"});
     flag(n, "depth", "enabled", &p.depth.enabled);
     num(n, "depth", "rate_hz", &p.depth.rate_hz);
     if (n["width_px"]) p.depth.width_px = static_cast<int>(ctx.as_int(n["width_px"], "depth.width_px"));

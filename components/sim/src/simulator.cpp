@@ -28,9 +28,7 @@ constexpr const char* kPartNames[kParts] = {"frame",  "rotor1",     "rotor2",   
 constexpr int kMaxActivePairs = 64;
 
 // MuJoCo's default error handler calls exit(); ours throws so that nothing crashes the process.
-[[noreturn]] void mujoco_error(const char* msg) {
-  throw std::runtime_error(std::string("MuJoCo error: ") + msg);
-}
+[[noreturn]] void mujoco_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo error: ") + msg); }
 void mujoco_warning(const char* /*msg*/) {
   // Warnings are counted through mjData::warning after each step.
 }
@@ -50,15 +48,24 @@ void install_mujoco_handlers() {
 
 const char* warning_name(int i) {
   switch (i) {
-    case mjWARN_INERTIA: return "near-singular inertia";
-    case mjWARN_CONTACTFULL: return "contact buffer full";
-    case mjWARN_CNSTRFULL: return "constraint buffer full";
-    case mjWARN_VGEOMFULL: return "visual geom buffer full";
-    case mjWARN_BADQPOS: return "bad qpos (simulation reset)";
-    case mjWARN_BADQVEL: return "bad qvel (simulation reset)";
-    case mjWARN_BADQACC: return "bad qacc, unstable (simulation reset)";
-    case mjWARN_BADCTRL: return "bad ctrl";
-    default: return "unknown";
+    case mjWARN_INERTIA:
+      return "near-singular inertia";
+    case mjWARN_CONTACTFULL:
+      return "contact buffer full";
+    case mjWARN_CNSTRFULL:
+      return "constraint buffer full";
+    case mjWARN_VGEOMFULL:
+      return "visual geom buffer full";
+    case mjWARN_BADQPOS:
+      return "bad qpos (simulation reset)";
+    case mjWARN_BADQVEL:
+      return "bad qvel (simulation reset)";
+    case mjWARN_BADQACC:
+      return "bad qacc, unstable (simulation reset)";
+    case mjWARN_BADCTRL:
+      return "bad ctrl";
+    default:
+      return "unknown";
   }
 }
 
@@ -97,9 +104,12 @@ void set_message(CommandResult* r, const char* fmt, int rotor, double value, dou
 
 const char* to_string(CommandStatus status) {
   switch (status) {
-    case CommandStatus::kAccepted: return "accepted";
-    case CommandStatus::kClamped: return "clamped";
-    case CommandStatus::kRejected: return "rejected";
+    case CommandStatus::kAccepted:
+      return "accepted";
+    case CommandStatus::kClamped:
+      return "clamped";
+    case CommandStatus::kRejected:
+      return "rejected";
   }
   return "?";
 }
@@ -117,8 +127,7 @@ InitialState InitialState::on_ground(const model::VehicleParams& v, double x, do
   return s;
 }
 
-InitialState InitialState::hovering(const model::VehicleParams& v, const Eigen::Vector3d& p_W,
-                                    double yaw) {
+InitialState InitialState::hovering(const model::VehicleParams& v, const Eigen::Vector3d& p_W, double yaw) {
   InitialState s;
   s.p_W = p_W;
   s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
@@ -219,8 +228,7 @@ struct Simulator::Impl {
   }
 
   double vehicle_radius() const {
-    const double wheel = 0.5 * vehicle.track_width_m + vehicle.wheel_radius_m +
-                         std::abs(vehicle.axle_offset_z_m);
+    const double wheel = 0.5 * vehicle.track_width_m + vehicle.wheel_radius_m + std::abs(vehicle.axle_offset_z_m);
     const double rotor_tip = vehicle.arm_length_m + params.rotor_radius_m;
     return std::max({wheel, rotor_tip, params.frame_half_size_m.norm()});
   }
@@ -344,7 +352,10 @@ struct Simulator::Impl {
     int boxes = 0;
     int cylinders = 0;
     for (int i : near) {
-      if (obs[static_cast<std::size_t>(i)].shape == Obstacle::Shape::kBox) ++boxes; else ++cylinders;
+      if (obs[static_cast<std::size_t>(i)].shape == Obstacle::Shape::kBox)
+        ++boxes;
+      else
+        ++cylinders;
     }
     if (boxes > n_box_proxies || cylinders > n_cyl_proxies) {
       // Cannot happen with the pool sizing above; keep the nearest ones if it does.
@@ -402,10 +413,8 @@ struct Simulator::Impl {
     truth.p_W = Eigen::Vector3d(d->qpos[0], d->qpos[1], d->qpos[2]);
     truth.q_WB = Eigen::Quaterniond(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]).normalized();
     const double h = velocity_lead_s;
-    truth.v_W = Eigen::Vector3d(d->qvel[0] + h * d->qacc[0], d->qvel[1] + h * d->qacc[1],
-                                d->qvel[2] + h * d->qacc[2]);
-    truth.w_B = Eigen::Vector3d(d->qvel[3] + h * d->qacc[3], d->qvel[4] + h * d->qacc[4],
-                                d->qvel[5] + h * d->qacc[5]);
+    truth.v_W = Eigen::Vector3d(d->qvel[0] + h * d->qacc[0], d->qvel[1] + h * d->qacc[1], d->qvel[2] + h * d->qacc[2]);
+    truth.w_B = Eigen::Vector3d(d->qvel[3] + h * d->qacc[3], d->qvel[4] + h * d->qacc[4], d->qvel[5] + h * d->qacc[5]);
     for (int s = 0; s < 2; ++s) {
       truth.wheel_speed_radps[s] = d->qvel[hinge_dof[s]] + h * d->qacc[hinge_dof[s]];
     }
@@ -486,8 +495,8 @@ struct Simulator::Impl {
       if (d->warning[i].number != warning_seen[i]) {
         status.warnings += d->warning[i].number - warning_seen[i];
         warning_seen[i] = d->warning[i].number;
-        status.message = std::string("MuJoCo warning at t = ") + std::to_string(time_ns * 1e-9) +
-                         " s: " + warning_name(i);
+        status.message =
+            std::string("MuJoCo warning at t = ") + std::to_string(time_ns * 1e-9) + " s: " + warning_name(i);
         if (i == mjWARN_BADQPOS || i == mjWARN_BADQVEL || i == mjWARN_BADQACC) status.ok = false;
       }
     }
@@ -496,8 +505,8 @@ struct Simulator::Impl {
 
 // ---- Simulator -----------------------------------------------------------------------------------
 
-Simulator::Simulator(const model::VehicleParams& vehicle, const SimParams& params, World world,
-                     std::uint64_t seed, const InitialState& initial) {
+Simulator::Simulator(const model::VehicleParams& vehicle, const SimParams& params, World world, std::uint64_t seed,
+                     const InitialState& initial) {
   std::string error;
   if (!vehicle.IsValid(&error)) throw std::invalid_argument("vehicle params: " + error);
   if (!params.IsValid(&error)) throw std::invalid_argument("sim params: " + error);
@@ -536,7 +545,7 @@ Simulator::Simulator(const model::VehicleParams& vehicle, const SimParams& param
   s.next_imu = 0;
   s.next_rotor = 0;
   s.next_odom = s.odom_period;  // odometry at t = 0 is produced by the constructor
-  s.next_depth = 0;              // first frame after the first step
+  s.next_depth = 0;             // first frame after the first step
   s.velocity_lead_s = params.integrator == Integrator::kLeapfrog ? 0.5 * params.timestep_s : 0.0;
   s.alpha_up = 1.0 - std::exp(-params.timestep_s / vehicle.motor_time_constant_up_s);
   s.alpha_down = 1.0 - std::exp(-params.timestep_s / vehicle.motor_time_constant_down_s);
@@ -635,8 +644,7 @@ const StepOutputs& Simulator::step() {
     const double spin = d->qvel[s.hinge_dof[side]] + d->qvel[4];  // relative + body pitch rate
     const double rim_speed = spin * s.vehicle.wheel_radius_m;
     const double torque = -s.vehicle.rolling_resistance_coeff * s.wheel_fn[static_cast<std::size_t>(side)] *
-                          s.vehicle.wheel_radius_m *
-                          std::tanh(rim_speed / s.params.rolling_speed_epsilon_mps);
+                          s.vehicle.wheel_radius_m * std::tanh(rim_speed / s.params.rolling_speed_epsilon_mps);
     mjtNum* xw = d->xfrc_applied + 6 * s.wheel_body[side];
     for (int i = 0; i < 3; ++i) {
       xw[i] = 0.0;
@@ -708,9 +716,7 @@ const SimParams& Simulator::params() const { return impl_->params; }
 const model::VehicleParams& Simulator::vehicle() const { return impl_->vehicle; }
 const std::string& Simulator::mjcf() const { return impl_->mjcf; }
 
-void Simulator::set_external_disturbance(const ExternalDisturbance& disturbance) {
-  impl_->disturbance = disturbance;
-}
+void Simulator::set_external_disturbance(const ExternalDisturbance& disturbance) { impl_->disturbance = disturbance; }
 
 void Simulator::set_plant_mismatch(const PlantMismatch& mismatch) {
   Impl& s = *impl_;

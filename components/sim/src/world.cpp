@@ -62,8 +62,8 @@ bool slab(double origin, double dir, double lo, double hi, double* t_in, double*
 
 // ---- Obstacle ------------------------------------------------------------------------------------
 
-Obstacle Obstacle::box(const Eigen::Vector2d& center_xy_m, const Eigen::Vector2d& size_xy_m,
-                       double height_m, double yaw_rad, double base_z_m, Kind kind) {
+Obstacle Obstacle::box(const Eigen::Vector2d& center_xy_m, const Eigen::Vector2d& size_xy_m, double height_m,
+                       double yaw_rad, double base_z_m, Kind kind) {
   Obstacle o;
   o.shape = Shape::kBox;
   o.kind = kind;
@@ -75,8 +75,8 @@ Obstacle Obstacle::box(const Eigen::Vector2d& center_xy_m, const Eigen::Vector2d
   return o;
 }
 
-Obstacle Obstacle::cylinder(const Eigen::Vector2d& center_xy_m, double radius_m, double height_m,
-                            double base_z_m, Kind kind) {
+Obstacle Obstacle::cylinder(const Eigen::Vector2d& center_xy_m, double radius_m, double height_m, double base_z_m,
+                            Kind kind) {
   Obstacle o;
   o.shape = Shape::kCylinder;
   o.kind = kind;
@@ -87,17 +87,14 @@ Obstacle Obstacle::cylinder(const Eigen::Vector2d& center_xy_m, double radius_m,
   return o;
 }
 
-double Obstacle::footprint_radius_m() const {
-  return shape == Shape::kBox ? half_size_xy_m.norm() : radius_m;
-}
+double Obstacle::footprint_radius_m() const { return shape == Shape::kBox ? half_size_xy_m.norm() : radius_m; }
 
 Eigen::AlignedBox2d Obstacle::footprint_aabb() const {
   Eigen::Vector2d half;
   if (shape == Shape::kBox) {
     const double c = std::abs(std::cos(yaw_rad));
     const double s = std::abs(std::sin(yaw_rad));
-    half = {c * half_size_xy_m.x() + s * half_size_xy_m.y(),
-            s * half_size_xy_m.x() + c * half_size_xy_m.y()};
+    half = {c * half_size_xy_m.x() + s * half_size_xy_m.y(), s * half_size_xy_m.x() + c * half_size_xy_m.y()};
   } else {
     half = {radius_m, radius_m};
   }
@@ -122,31 +119,32 @@ std::string validate(const Obstacle& o) {
   return s;
 }
 
-const char* to_string(Obstacle::Shape shape) {
-  return shape == Obstacle::Shape::kBox ? "box" : "cylinder";
-}
+const char* to_string(Obstacle::Shape shape) { return shape == Obstacle::Shape::kBox ? "box" : "cylinder"; }
 
 const char* to_string(Obstacle::Kind kind) {
   switch (kind) {
-    case Obstacle::Kind::kUser: return "user";
-    case Obstacle::Kind::kLowPillar: return "low_pillar";
-    case Obstacle::Kind::kTallPillar: return "tall_pillar";
-    case Obstacle::Kind::kFence: return "fence";
+    case Obstacle::Kind::kUser:
+      return "user";
+    case Obstacle::Kind::kLowPillar:
+      return "low_pillar";
+    case Obstacle::Kind::kTallPillar:
+      return "tall_pillar";
+    case Obstacle::Kind::kFence:
+      return "fence";
   }
   return "?";
 }
 
-double obstacle_signed_distance(const Obstacle& o, const Eigen::Vector3d& p_W,
-                                Eigen::Vector3d* gradient) {
+double obstacle_signed_distance(const Obstacle& o, const Eigen::Vector3d& p_W, Eigen::Vector3d* gradient) {
   const double half_h = 0.5 * o.height_m;
   const double dz = p_W.z() - (o.base_z_m + half_h);
   const Eigen::Vector2d d_xy = p_W.head<2>() - o.center_xy_m;
   if (o.shape == Obstacle::Shape::kBox) {
     const Eigen::Vector2d l = to_box_axes(o, d_xy);
     Eigen::Vector3d g_local;
-    const double sd = box_sdf(Eigen::Vector3d(l.x(), l.y(), dz),
-                              Eigen::Vector3d(o.half_size_xy_m.x(), o.half_size_xy_m.y(), half_h),
-                              gradient != nullptr ? &g_local : nullptr);
+    const double sd =
+        box_sdf(Eigen::Vector3d(l.x(), l.y(), dz), Eigen::Vector3d(o.half_size_xy_m.x(), o.half_size_xy_m.y(), half_h),
+                gradient != nullptr ? &g_local : nullptr);
     if (gradient != nullptr) {
       gradient->head<2>() = from_box_axes(o, g_local.head<2>());
       gradient->z() = g_local.z();
@@ -174,8 +172,8 @@ double obstacle_signed_distance(const Obstacle& o, const Eigen::Vector3d& p_W,
   return out_len + inside;
 }
 
-bool intersect_ray(const Obstacle& o, const Eigen::Vector3d& origin,
-                   const Eigen::Vector3d& direction, double t_max, double* t_hit) {
+bool intersect_ray(const Obstacle& o, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
+                   double* t_hit) {
   double t_in = -kInf;
   double t_out = kInf;
   if (!slab(origin.z(), direction.z(), o.base_z_m, o.top_z_m(), &t_in, &t_out)) return false;
@@ -237,8 +235,7 @@ World::World(WorldInfo info, std::vector<Obstacle> obstacles, double grid_cell_m
     const std::string err = validate(obstacles_[i]);
     if (!err.empty()) {
       std::ostringstream os;
-      os << "World '" << info_.name << "': obstacle " << i << " (" << to_string(obstacles_[i].shape)
-         << "): " << err;
+      os << "World '" << info_.name << "': obstacle " << i << " (" << to_string(obstacles_[i].shape) << "): " << err;
       throw std::invalid_argument(os.str());
     }
     max_top_z_m_ = std::max(max_top_z_m_, obstacles_[i].top_z_m());
@@ -293,10 +290,14 @@ void World::build_grid(double cell_m) {
 
 double World::nearest_in_square(const Eigen::Vector3d& p_W, double half_m, int* best_index) const {
   const double c = grid_.cell_m;
-  const int x0 = std::clamp(static_cast<int>(std::floor((p_W.x() - half_m - grid_.origin_xy_m.x()) / c)), 0, grid_.nx - 1);
-  const int x1 = std::clamp(static_cast<int>(std::floor((p_W.x() + half_m - grid_.origin_xy_m.x()) / c)), 0, grid_.nx - 1);
-  const int y0 = std::clamp(static_cast<int>(std::floor((p_W.y() - half_m - grid_.origin_xy_m.y()) / c)), 0, grid_.ny - 1);
-  const int y1 = std::clamp(static_cast<int>(std::floor((p_W.y() + half_m - grid_.origin_xy_m.y()) / c)), 0, grid_.ny - 1);
+  const int x0 =
+      std::clamp(static_cast<int>(std::floor((p_W.x() - half_m - grid_.origin_xy_m.x()) / c)), 0, grid_.nx - 1);
+  const int x1 =
+      std::clamp(static_cast<int>(std::floor((p_W.x() + half_m - grid_.origin_xy_m.x()) / c)), 0, grid_.nx - 1);
+  const int y0 =
+      std::clamp(static_cast<int>(std::floor((p_W.y() - half_m - grid_.origin_xy_m.y()) / c)), 0, grid_.ny - 1);
+  const int y1 =
+      std::clamp(static_cast<int>(std::floor((p_W.y() + half_m - grid_.origin_xy_m.y()) / c)), 0, grid_.ny - 1);
   double best = kInf;
   for (int iy = y0; iy <= y1; ++iy) {
     for (int ix = x0; ix <= x1; ++ix) {
@@ -321,9 +322,11 @@ double World::signed_distance(const Eigen::Vector3d& p_W, Eigen::Vector3d* gradi
   }
   // Any obstacle outside the square of half-width h about p has an xy distance > h, hence a 3-D
   // distance > h; so the best distance found inside the square is exact once it is <= h.
-  const Eigen::Vector2d far = (p_W.head<2>() - grid_.origin_xy_m).cwiseAbs().cwiseMax(
-      (p_W.head<2>() - grid_.origin_xy_m -
-       grid_.cell_m * Eigen::Vector2d(grid_.nx, grid_.ny)).cwiseAbs());
+  const Eigen::Vector2d far =
+      (p_W.head<2>() - grid_.origin_xy_m)
+          .cwiseAbs()
+          .cwiseMax(
+              (p_W.head<2>() - grid_.origin_xy_m - grid_.cell_m * Eigen::Vector2d(grid_.nx, grid_.ny)).cwiseAbs());
   const double h_all = far.maxCoeff() + grid_.cell_m;  // square that covers the whole grid
   double h = grid_.cell_m;
   int best_index = static_cast<int>(obstacles_.size());
@@ -349,14 +352,17 @@ bool World::is_occupied(const Eigen::Vector3d& p_W, double inflation_m) const {
   return d <= inflation_m;
 }
 
-void World::obstacles_near(const Eigen::Vector2d& center_xy_m, double radius_m,
-                           std::vector<int>* out) const {
+void World::obstacles_near(const Eigen::Vector2d& center_xy_m, double radius_m, std::vector<int>* out) const {
   const std::size_t first = out->size();
   const double c = grid_.cell_m;
-  const int x0 = std::clamp(static_cast<int>(std::floor((center_xy_m.x() - radius_m - grid_.origin_xy_m.x()) / c)), 0, grid_.nx - 1);
-  const int x1 = std::clamp(static_cast<int>(std::floor((center_xy_m.x() + radius_m - grid_.origin_xy_m.x()) / c)), 0, grid_.nx - 1);
-  const int y0 = std::clamp(static_cast<int>(std::floor((center_xy_m.y() - radius_m - grid_.origin_xy_m.y()) / c)), 0, grid_.ny - 1);
-  const int y1 = std::clamp(static_cast<int>(std::floor((center_xy_m.y() + radius_m - grid_.origin_xy_m.y()) / c)), 0, grid_.ny - 1);
+  const int x0 = std::clamp(static_cast<int>(std::floor((center_xy_m.x() - radius_m - grid_.origin_xy_m.x()) / c)), 0,
+                            grid_.nx - 1);
+  const int x1 = std::clamp(static_cast<int>(std::floor((center_xy_m.x() + radius_m - grid_.origin_xy_m.x()) / c)), 0,
+                            grid_.nx - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor((center_xy_m.y() - radius_m - grid_.origin_xy_m.y()) / c)), 0,
+                            grid_.ny - 1);
+  const int y1 = std::clamp(static_cast<int>(std::floor((center_xy_m.y() + radius_m - grid_.origin_xy_m.y()) / c)), 0,
+                            grid_.ny - 1);
   for (int iy = y0; iy <= y1; ++iy) {
     for (int ix = x0; ix <= x1; ++ix) {
       const std::size_t cell = static_cast<std::size_t>(iy * grid_.nx + ix);
@@ -413,12 +419,8 @@ RayHit World::cast_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doubl
   const int step_y = d.y() > 0.0 ? 1 : -1;
   const double dt_x = d.x() != 0.0 ? c / std::abs(d.x()) : kInf;
   const double dt_y = d.y() != 0.0 ? c / std::abs(d.y()) : kInf;
-  double t_next_x = d.x() != 0.0
-                        ? ((gmin.x() + (ix + (step_x > 0 ? 1 : 0)) * c) - o.x()) / d.x()
-                        : kInf;
-  double t_next_y = d.y() != 0.0
-                        ? ((gmin.y() + (iy + (step_y > 0 ? 1 : 0)) * c) - o.y()) / d.y()
-                        : kInf;
+  double t_next_x = d.x() != 0.0 ? ((gmin.x() + (ix + (step_x > 0 ? 1 : 0)) * c) - o.x()) / d.x() : kInf;
+  double t_next_y = d.y() != 0.0 ? ((gmin.y() + (iy + (step_y > 0 ? 1 : 0)) * c) - o.y()) / d.y() : kInf;
   double best_t = t_end;
   int best_i = RayHit::kNone;
   double t_cell_in = ta;

@@ -77,8 +77,7 @@ std::string validate(const ForestParams& p, const WorldInfo& info) {
   const Eigen::Vector2d& hi = info.bounds.max_xy_m;
   for (const Eigen::Vector2d* pt : {&*info.start_xy_m, &*info.goal_xy_m}) {
     if ((pt->array() < lo.array()).any() || (pt->array() > hi.array()).any()) {
-      return pt == &*info.start_xy_m ? "start_xy_m: must lie inside bounds_m"
-                                     : "goal_xy_m: must lie inside bounds_m";
+      return pt == &*info.start_xy_m ? "start_xy_m: must lie inside bounds_m" : "goal_xy_m: must lie inside bounds_m";
     }
   }
   if (p.pillar_width_m.max * std::sqrt(2.0) >= (hi - lo).minCoeff()) {
@@ -96,9 +95,8 @@ std::string validate(const ForestParams& p, const WorldInfo& info) {
   return "";
 }
 
-World generate_forest(const WorldInfo& info, const ForestParams& p,
-                      std::optional<std::uint64_t> seed, std::vector<Obstacle> obstacles,
-                      double grid_cell_m) {
+World generate_forest(const WorldInfo& info, const ForestParams& p, std::optional<std::uint64_t> seed,
+                      std::vector<Obstacle> obstacles, double grid_cell_m) {
   const std::string err = validate(p, info);
   if (!err.empty()) throw std::invalid_argument("forest: " + err);
   const Eigen::Vector2d& lo = info.bounds.min_xy_m;
@@ -106,8 +104,8 @@ World generate_forest(const WorldInfo& info, const ForestParams& p,
 
   for (int k = 0; k < p.fence_count; ++k) {
     const Eigen::Vector2d c(fence_x(p, info, k), 0.5 * (lo.y() + hi.y()));
-    obstacles.push_back(Obstacle::box(c, Eigen::Vector2d(p.fence_thickness_m, hi.y() - lo.y()),
-                                      p.fence_height_m, 0.0, 0.0, Obstacle::Kind::kFence));
+    obstacles.push_back(Obstacle::box(c, Eigen::Vector2d(p.fence_thickness_m, hi.y() - lo.y()), p.fence_height_m, 0.0,
+                                      0.0, Obstacle::Kind::kFence));
   }
 
   Rng rng(seed.value_or(p.seed), kForestStream);
@@ -124,8 +122,7 @@ World generate_forest(const WorldInfo& info, const ForestParams& p,
   while (static_cast<int>(placed.size()) < n_pillars) {
     if (++attempts > max_attempts) {
       std::ostringstream os;
-      os << "forest: placed only " << placed.size() << " of " << n_pillars
-         << " pillars after " << max_attempts
+      os << "forest: placed only " << placed.size() << " of " << n_pillars << " pillars after " << max_attempts
          << " attempts: lower pillar_density_per_m2 or min_gap_m";
       throw std::invalid_argument(os.str());
     }
@@ -135,7 +132,7 @@ World generate_forest(const WorldInfo& info, const ForestParams& p,
     const bool low = rng.uniform() < p.low_pillar_fraction;
     const double height = low ? rng.uniform(p.low_height_m.min, p.low_height_m.max)
                               : rng.uniform(p.tall_height_m.min, p.tall_height_m.max);
-    const double yaw = rng.uniform(0.0, 1.5707963267948966)  /* [0, pi/2) */;
+    const double yaw = rng.uniform(0.0, 1.5707963267948966) /* [0, pi/2) */;
     const double r = cylinder ? 0.5 * width : 0.5 * width * std::sqrt(2.0);
     const Eigen::Vector2d c(rng.uniform(lo.x() + r, hi.x() - r), rng.uniform(lo.y() + r, hi.y() - r));
     if ((c - *info.start_xy_m).norm() < p.clear_radius_m + r) continue;
@@ -153,8 +150,7 @@ World generate_forest(const WorldInfo& info, const ForestParams& p,
     placed.push_back({c, r_gap});
     const Obstacle::Kind kind = low ? Obstacle::Kind::kLowPillar : Obstacle::Kind::kTallPillar;
     obstacles.push_back(cylinder ? Obstacle::cylinder(c, 0.5 * width, height, 0.0, kind)
-                                 : Obstacle::box(c, Eigen::Vector2d(width, width), height, yaw,
-                                                 0.0, kind));
+                                 : Obstacle::box(c, Eigen::Vector2d(width, width), height, yaw, 0.0, kind));
   }
   return World(info, std::move(obstacles), grid_cell_m);
 }
@@ -207,17 +203,19 @@ Obstacle read_obstacle(const detail::YamlContext& ctx, const YAML::Node& n, cons
 
 ForestParams read_forest(const detail::YamlContext& ctx, const YAML::Node& n) {
   const std::string k = "forest";
-  ctx.check_keys(n, k,
-                 {"seed", "pillar_density_per_m2", "pillar_width_m", "cylinder_fraction",
-                  "low_pillar_fraction", "low_height_m", "tall_height_m", "fence_count",
-                  "fence_height_m", "fence_thickness_m", "clear_radius_m", "min_gap_m"});
+  ctx.check_keys(
+      n, k,
+      {"seed", "pillar_density_per_m2", "pillar_width_m", "cylinder_fraction", "low_pillar_fraction", "low_height_m",
+       "tall_height_m", "fence_count", "fence_height_m", "fence_thickness_m", "clear_radius_m", "min_gap_m"});
   ForestParams p;
   auto key = [&](const char* name) { return k + "." + name; };
   if (n["seed"]) p.seed = ctx.as_uint64(n["seed"], key("seed"));
-  if (n["pillar_density_per_m2"]) p.pillar_density_per_m2 = ctx.as_double(n["pillar_density_per_m2"], key("pillar_density_per_m2"));
+  if (n["pillar_density_per_m2"])
+    p.pillar_density_per_m2 = ctx.as_double(n["pillar_density_per_m2"], key("pillar_density_per_m2"));
   if (n["pillar_width_m"]) p.pillar_width_m = read_range(ctx, n["pillar_width_m"], key("pillar_width_m"));
   if (n["cylinder_fraction"]) p.cylinder_fraction = ctx.as_double(n["cylinder_fraction"], key("cylinder_fraction"));
-  if (n["low_pillar_fraction"]) p.low_pillar_fraction = ctx.as_double(n["low_pillar_fraction"], key("low_pillar_fraction"));
+  if (n["low_pillar_fraction"])
+    p.low_pillar_fraction = ctx.as_double(n["low_pillar_fraction"], key("low_pillar_fraction"));
   if (n["low_height_m"]) p.low_height_m = read_range(ctx, n["low_height_m"], key("low_height_m"));
   if (n["tall_height_m"]) p.tall_height_m = read_range(ctx, n["tall_height_m"], key("tall_height_m"));
   if (n["fence_count"]) {
@@ -241,9 +239,9 @@ std::string file_stem(const std::string& path) {
 
 WorldFile parse_root(const YAML::Node& root, const std::string& where) {
   const detail::YamlContext ctx(where);
-  ctx.check_keys(root, "",
-                 {"name", "bounds_m", "ceiling_m", "start_xy_m", "goal_xy_m", "grid_cell_m", "boxes",
-                  "cylinders", "forest"});
+  ctx.check_keys(
+      root, "",
+      {"name", "bounds_m", "ceiling_m", "start_xy_m", "goal_xy_m", "grid_cell_m", "boxes", "cylinders", "forest"});
   WorldFile f;
   f.path = where;
   f.info.name = root["name"] ? ctx.as_string(root["name"], "name") : file_stem(where);
@@ -269,14 +267,13 @@ WorldFile parse_root(const YAML::Node& root, const std::string& where) {
     f.grid_cell_m = ctx.as_double(root["grid_cell_m"], "grid_cell_m");
     positive(ctx, root["grid_cell_m"], "grid_cell_m", f.grid_cell_m);
   }
-  for (const auto& [key, shape] : {std::make_pair("boxes", Obstacle::Shape::kBox),
-                                   std::make_pair("cylinders", Obstacle::Shape::kCylinder)}) {
+  for (const auto& [key, shape] :
+       {std::make_pair("boxes", Obstacle::Shape::kBox), std::make_pair("cylinders", Obstacle::Shape::kCylinder)}) {
     const YAML::Node list = root[key];
     if (!list) continue;
     if (!list.IsSequence()) ctx.fail(list, key, "must be a list");
     for (std::size_t i = 0; i < list.size(); ++i) {
-      f.obstacles.push_back(
-          read_obstacle(ctx, list[i], std::string(key) + "[" + std::to_string(i) + "]", shape));
+      f.obstacles.push_back(read_obstacle(ctx, list[i], std::string(key) + "[" + std::to_string(i) + "]", shape));
     }
   }
   if (root["forest"]) {
@@ -316,8 +313,7 @@ WorldFile parse_world_file(const std::string& path) {
 World build_world(const WorldFile& file, std::optional<std::uint64_t> seed_override) {
   try {
     if (file.forest) {
-      return generate_forest(file.info, *file.forest, seed_override, file.obstacles,
-                             file.grid_cell_m);
+      return generate_forest(file.info, *file.forest, seed_override, file.obstacles, file.grid_cell_m);
     }
     return World(file.info, file.obstacles, file.grid_cell_m);
   } catch (const std::invalid_argument& e) {

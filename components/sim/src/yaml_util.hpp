@@ -18,8 +18,7 @@ class YamlContext {
  public:
   explicit YamlContext(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
-                         const std::string& problem) const {
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& problem) const {
     std::ostringstream os;
     os << file_;
     if (node.IsDefined() && node.Mark().line >= 0) os << ":" << node.Mark().line + 1;
@@ -28,8 +27,7 @@ class YamlContext {
   }
 
   // Throws if `map` is not a map or has a key not in `allowed`. `prefix` is the key path of map.
-  void check_keys(const YAML::Node& map, const std::string& prefix,
-                  std::initializer_list<const char*> allowed) const {
+  void check_keys(const YAML::Node& map, const std::string& prefix, std::initializer_list<const char*> allowed) const {
     if (!map.IsMap()) fail(map, prefix.empty() ? "<root>" : prefix, "must be a map");
     for (const auto& kv : map) {
       const std::string k = kv.first.as<std::string>();

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "test_util.hpp"
 #include "tabv/sim/simulator.hpp"
 #include "tabv/sim/world_file.hpp"
+#include "test_util.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "test_util.hpp"
 #include "tabv/sim/simulator.hpp"
+#include "test_util.hpp"
 
 namespace tabv::sim {
 namespace {
@@ -84,8 +84,8 @@ TEST(Physics, GroundForwardAccelerationMatchesThrustLessRollingResistance) {
   // Independent reference: thrust component along the ground less C_rr F_n, with F_n from the
   // vertical balance; the rolling wheels' spin inertia adds to the translational inertia.
   const double normal = v.hover_thrust_N() - thrust * std::cos(pitch);
-  const double expected = (thrust * std::sin(pitch) - v.rolling_resistance_coeff * normal) /
-                          (v.mass_kg + 2.0 * wheel_rolling_mass(p));
+  const double expected =
+      (thrust * std::sin(pitch) - v.rolling_resistance_coeff * normal) / (v.mass_kg + 2.0 * wheel_rolling_mass(p));
   EXPECT_NEAR(measured, expected, 0.05 * expected);
   // The normal force the plant reports agrees with the balance too.
   const auto& fn = sim.true_state().wheel_normal_force_N;
@@ -216,7 +216,7 @@ TEST(Physics, LandingAtHalfMetrePerSecondDoesNotBounce) {
   EXPECT_TRUE(x.on_ground);
   EXPECT_LT(std::abs(x.v_W.z()), 0.01);
   EXPECT_NEAR(x.p_W.z(), v.contact_height_m(), 0.005);  // resting on the wheels
-  EXPECT_LT(z_max_after - x.p_W.z(), 0.02);              // no bounce over 2 cm
+  EXPECT_LT(z_max_after - x.p_W.z(), 0.02);             // no bounce over 2 cm
 }
 
 // Time for rotor 1 to cover 63.2 % of a speed step, by linear interpolation of the samples.
@@ -271,7 +271,8 @@ TEST(Physics, ExternalForceAndTorqueAccelerateAsNewtonSays) {
   const double t = sim.time_s();
   const Eigen::Vector2d expected = 0.5 * dist.force_W_N.offset.head<2>() / v.mass_kg * t * t;
   EXPECT_LT((sim.true_state().p_W.head<2>() - expected).norm(), 0.01 * expected.norm());
-  EXPECT_NEAR(sim.true_state().w_B.z(), 0.004 / v.inertia_diag_kgm2.z() * t, 0.01 * 0.004 / v.inertia_diag_kgm2.z() * t);
+  EXPECT_NEAR(sim.true_state().w_B.z(), 0.004 / v.inertia_diag_kgm2.z() * t,
+              0.01 * 0.004 / v.inertia_diag_kgm2.z() * t);
   // A profile outside its time window does nothing.
   ExternalDisturbance later;
   later.force_W_N.offset = Eigen::Vector3d(5.0, 0.0, 0.0);

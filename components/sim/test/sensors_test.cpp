@@ -124,7 +124,7 @@ TEST(DepthCamera, GroundPixelsMatchPinholeProjection) {
   for (int v = 0; v < f.height; ++v) {
     for (int u = 0; u < f.width; ++u) {
       const float* q = &f.xyz[3 * static_cast<std::size_t>(v * f.width + u)];
-      const double xn = (u + 0.5 - 0.5 * p.width_px) / fx;  // right
+      const double xn = (u + 0.5 - 0.5 * p.width_px) / fx;   // right
       const double yn = (v + 0.5 - 0.5 * p.height_px) / fy;  // down
       // A level camera looking along +x_W sees the ground at depth h / yn for rows below the centre.
       const bool expect_hit = yn > 0.0 && h / yn <= p.max_depth_m && h / yn >= p.min_depth_m;
@@ -132,8 +132,8 @@ TEST(DepthCamera, GroundPixelsMatchPinholeProjection) {
       if (!expect_hit) continue;
       ++valid;
       const double depth = h / yn;
-      EXPECT_NEAR(q[0], 1.0 + depth, 1e-4);        // forward = +x_W
-      EXPECT_NEAR(q[1], 2.0 - xn * depth, 1e-4);   // image right = -y_W
+      EXPECT_NEAR(q[0], 1.0 + depth, 1e-4);       // forward = +x_W
+      EXPECT_NEAR(q[1], 2.0 - xn * depth, 1e-4);  // image right = -y_W
       EXPECT_NEAR(q[2], 0.0, 1e-5);
     }
   }

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstring>
 
-#include "test_util.hpp"
 #include "tabv/sim/mjcf.hpp"
 #include "tabv/sim/simulator.hpp"
 #include "tabv/sim/world_file.hpp"
+#include "test_util.hpp"
 
 namespace tabv::sim {
 namespace {
@@ -21,8 +21,7 @@ TEST(Simulator, RejectsNonFiniteCommandsAndClampsOutOfRange) {
   Simulator sim(v, quiet_params(), World(), 1, InitialState::hovering(v, {0, 0, 1}, 0.0));
   const std::array<double, 4> good{2.0, 2.1, 2.2, 2.3};
   EXPECT_EQ(sim.set_rotor_thrust_command(good).status, CommandStatus::kAccepted);
-  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     const CommandResult r = sim.set_rotor_thrust_command({1.0, 1.0, bad, 1.0});
     EXPECT_EQ(r.status, CommandStatus::kRejected);
     EXPECT_NE(std::strstr(r.c_str(), "rotor 3"), nullptr) << r.c_str();
@@ -60,8 +59,7 @@ TEST(Simulator, ConstructorNamesInvalidParameters) {
   }
   model::VehicleParams bad = v;
   bad.mass_kg = -1.0;
-  EXPECT_THROW(Simulator(bad, SimParams(), World(), 1, InitialState::on_ground(v, 0, 0, 0)),
-               std::invalid_argument);
+  EXPECT_THROW(Simulator(bad, SimParams(), World(), 1, InitialState::on_ground(v, 0, 0, 0)), std::invalid_argument);
   p = SimParams();
   p.wheel_mass_kg = 0.3;  // too heavy for the given inertia
   try {
@@ -199,8 +197,8 @@ Recording record(std::uint64_t seed) {
     TrueState fb = sim.true_state();
     fb.q_WB = sim.odometry().q_WB;
     fb.w_B = sim.imu().gyro_B;
-    sim.set_rotor_thrust_command(hold.command(fb, v.hover_thrust_N() * (0.6 + 0.5 * std::min(t, 1.0)),
-                                              0.1 * std::sin(3.0 * t), 0.5));
+    sim.set_rotor_thrust_command(
+        hold.command(fb, v.hover_thrust_N() * (0.6 + 0.5 * std::min(t, 1.0)), 0.1 * std::sin(3.0 * t), 0.5));
     const StepOutputs& out = sim.step();
     const TrueState& x = sim.true_state();
     for (int i = 0; i < 3; ++i) r.trace.push_back(x.p_W[i]);
@@ -314,8 +312,8 @@ TEST(Simulator, OdometryAndRotorSpeedNoiseStatistics) {
 TEST(Simulator, GeneratedModelNamesEveryPart) {
   const model::VehicleParams v;
   Simulator sim(v, quiet_params(), World(), 1, InitialState::on_ground(v, 0, 0, 0));
-  for (const char* name : {"wheel_left_hinge", "wheel_right_hinge", "rotor1", "rotor4", "frame", "ground",
-                           "accelerometer", "gyro"}) {
+  for (const char* name :
+       {"wheel_left_hinge", "wheel_right_hinge", "rotor1", "rotor4", "frame", "ground", "accelerometer", "gyro"}) {
     EXPECT_NE(sim.mjcf().find(name), std::string::npos) << name;
   }
 }

@@ -32,9 +32,8 @@ struct AttitudeHold {
 
   /// Collective thrust T, pitch and roll references, and either a yaw-rate reference or (if
   /// yaw_torque is set) a fixed yaw torque.
-  std::array<double, 4> command(const TrueState& x, double thrust_N, double pitch_ref,
-                                double yaw_rate_ref, double roll_ref = 0.0,
-                                const double* yaw_torque = nullptr) const {
+  std::array<double, 4> command(const TrueState& x, double thrust_N, double pitch_ref, double yaw_rate_ref,
+                                double roll_ref = 0.0, const double* yaw_torque = nullptr) const {
     const Eigen::Vector3d J = vehicle.inertia_diag_kgm2;
     Eigen::Vector4d u;
     u[0] = thrust_N;

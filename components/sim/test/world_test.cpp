@@ -30,9 +30,9 @@ World small_forest(std::uint64_t seed) {
 TEST(ObstacleGeometry, BoxSignedDistanceClosedForm) {
   // 2 x 1 x 3 box centred at (1, 2), base at z = 0.
   const Obstacle b = Obstacle::box({1.0, 2.0}, {2.0, 1.0}, 3.0);
-  EXPECT_NEAR(obstacle_signed_distance(b, {3.5, 2.0, 1.0}), 1.5, 1e-12);   // off the +x face
-  EXPECT_NEAR(obstacle_signed_distance(b, {1.0, 2.0, 4.0}), 1.0, 1e-12);   // above the top
-  EXPECT_NEAR(obstacle_signed_distance(b, {3.0, 3.5, 1.0}), std::hypot(1.0, 1.0), 1e-12);  // edge
+  EXPECT_NEAR(obstacle_signed_distance(b, {3.5, 2.0, 1.0}), 1.5, 1e-12);                         // off the +x face
+  EXPECT_NEAR(obstacle_signed_distance(b, {1.0, 2.0, 4.0}), 1.0, 1e-12);                         // above the top
+  EXPECT_NEAR(obstacle_signed_distance(b, {3.0, 3.5, 1.0}), std::hypot(1.0, 1.0), 1e-12);        // edge
   EXPECT_NEAR(obstacle_signed_distance(b, {3.0, 3.5, 5.0}), std::sqrt(1.0 + 1.0 + 4.0), 1e-12);  // corner
   EXPECT_NEAR(obstacle_signed_distance(b, {1.2, 2.0, 1.5}), -0.5, 1e-12);  // inside, nearest y faces
 }
@@ -50,7 +50,7 @@ TEST(ObstacleGeometry, CylinderSignedDistanceClosedForm) {
   const Obstacle c = Obstacle::cylinder({-1.0, 0.0}, 0.5, 2.0, 0.5);  // z in [0.5, 2.5]
   EXPECT_NEAR(obstacle_signed_distance(c, {1.0, 0.0, 1.0}), 1.5, 1e-12);
   EXPECT_NEAR(obstacle_signed_distance(c, {-1.0, 0.0, 3.0}), 0.5, 1e-12);
-  EXPECT_NEAR(obstacle_signed_distance(c, {-1.0, 0.0, 0.0}), 0.5, 1e-12);  // below the floating base
+  EXPECT_NEAR(obstacle_signed_distance(c, {-1.0, 0.0, 0.0}), 0.5, 1e-12);                  // below the floating base
   EXPECT_NEAR(obstacle_signed_distance(c, {0.5, 0.0, 3.5}), std::hypot(1.0, 1.0), 1e-12);  // rim
   EXPECT_NEAR(obstacle_signed_distance(c, {-0.8, 0.0, 1.5}), -0.3, 1e-12);
 }

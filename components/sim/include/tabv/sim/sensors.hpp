@@ -29,8 +29,8 @@ class ImuNoiseModel {
   ImuNoiseModel(const ImuParams& params, double sample_period_s, std::uint64_t seed);
 
   /// Writes the noisy sample for the true rate and specific force (both in the IMU = body axes).
-  void sample(const Eigen::Vector3d& true_gyro_B, const Eigen::Vector3d& true_accel_B,
-              std::int64_t stamp_ns, ImuSample* out);
+  void sample(const Eigen::Vector3d& true_gyro_B, const Eigen::Vector3d& true_accel_B, std::int64_t stamp_ns,
+              ImuSample* out);
 
   const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
   const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
@@ -51,10 +51,10 @@ struct DepthFrame {
   std::int64_t stamp_ns = 0;
   int width = 0;
   int height = 0;
-  bool world_frame = true;  ///< xyz in W, else in the camera optical frame C
+  bool world_frame = true;                                   ///< xyz in W, else in the camera optical frame C
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();            ///< camera position in W
   Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity();  ///< optical frame C in W
-  std::vector<float> xyz;  ///< 3 * width * height floats, m
+  std::vector<float> xyz;                                    ///< 3 * width * height floats, m
   int valid_points = 0;
 };
 
@@ -68,8 +68,8 @@ class DepthCamera {
   const Eigen::Matrix3d& R_BC() const { return R_BC_; }
 
   /// Renders the frame for a body pose into *frame (whose buffer is reused).
-  void render(const World& world, const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
-              std::int64_t stamp_ns, DepthFrame* frame);
+  void render(const World& world, const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB, std::int64_t stamp_ns,
+              DepthFrame* frame);
 
   /// Allocates frame->xyz for this camera (render() does it too if needed).
   void prepare(DepthFrame* frame) const;

@@ -51,11 +51,9 @@ struct InitialState {
   std::array<double, 4> rotor_thrust_N{0.0, 0.0, 0.0, 0.0};
 
   /// Standing level on the ground at (x, y) with heading yaw, rotors stopped.
-  static InitialState on_ground(const model::VehicleParams& vehicle, double x_m, double y_m,
-                                double yaw_rad);
+  static InitialState on_ground(const model::VehicleParams& vehicle, double x_m, double y_m, double yaw_rad);
   /// Hovering at p_W with heading yaw, every rotor at m g / 4.
-  static InitialState hovering(const model::VehicleParams& vehicle, const Eigen::Vector3d& p_W,
-                               double yaw_rad);
+  static InitialState hovering(const model::VehicleParams& vehicle, const Eigen::Vector3d& p_W, double yaw_rad);
 };
 
 /// Ground truth after the last step.
@@ -151,8 +149,8 @@ class Simulator {
  public:
   /// Throws std::invalid_argument with a message naming the field if vehicle or params are
   /// invalid, std::runtime_error if MuJoCo rejects the model.
-  Simulator(const model::VehicleParams& vehicle, const SimParams& params, World world,
-            std::uint64_t seed, const InitialState& initial);
+  Simulator(const model::VehicleParams& vehicle, const SimParams& params, World world, std::uint64_t seed,
+            const InitialState& initial);
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;

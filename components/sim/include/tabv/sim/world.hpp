@@ -33,11 +33,10 @@ struct Obstacle {
   double base_z_m = 0.0;
   double height_m = 1.0;
 
-  static Obstacle box(const Eigen::Vector2d& center_xy_m, const Eigen::Vector2d& size_xy_m,
-                      double height_m, double yaw_rad = 0.0, double base_z_m = 0.0,
-                      Kind kind = Kind::kUser);
-  static Obstacle cylinder(const Eigen::Vector2d& center_xy_m, double radius_m, double height_m,
-                           double base_z_m = 0.0, Kind kind = Kind::kUser);
+  static Obstacle box(const Eigen::Vector2d& center_xy_m, const Eigen::Vector2d& size_xy_m, double height_m,
+                      double yaw_rad = 0.0, double base_z_m = 0.0, Kind kind = Kind::kUser);
+  static Obstacle cylinder(const Eigen::Vector2d& center_xy_m, double radius_m, double height_m, double base_z_m = 0.0,
+                           Kind kind = Kind::kUser);
 
   double top_z_m() const { return base_z_m + height_m; }
   /// Radius of the smallest circle about center_xy_m that contains the footprint.
@@ -61,8 +60,8 @@ double obstacle_signed_distance(const Obstacle& obstacle, const Eigen::Vector3d&
 /// Ray-obstacle intersection: if the ray origin + t * direction hits the obstacle for some
 /// t in [0, t_max], writes the smallest such t and returns true. An origin inside the obstacle
 /// hits at t = 0. direction need not be unit length (t is then in units of |direction|).
-bool intersect_ray(const Obstacle& obstacle, const Eigen::Vector3d& origin,
-                   const Eigen::Vector3d& direction, double t_max, double* t_hit);
+bool intersect_ray(const Obstacle& obstacle, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                   double t_max, double* t_hit);
 
 /// Rectangle of the map in the xy plane (where the planner may go and the forest is generated).
 struct WorldBounds {
@@ -116,13 +115,12 @@ class World {
 
   /// First hit of the ray origin + t * direction (direction unit length), t in [0, max_range_m],
   /// against the obstacles and, if include_ground, the plane z = 0.
-  RayHit cast_ray(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,
-                  double max_range_m, bool include_ground = true) const;
+  RayHit cast_ray(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W, double max_range_m,
+                  bool include_ground = true) const;
 
   /// Indices of the obstacles whose footprint comes within radius_m (in xy) of center_xy_m,
   /// appended to out (no duplicates, ascending). Does not clear out.
-  void obstacles_near(const Eigen::Vector2d& center_xy_m, double radius_m,
-                      std::vector<int>* out) const;
+  void obstacles_near(const Eigen::Vector2d& center_xy_m, double radius_m, std::vector<int>* out) const;
 
  private:
   struct Grid {
@@ -130,7 +128,7 @@ class World {
     double cell_m = 1.0;
     int nx = 0;
     int ny = 0;
-    std::vector<int> offsets;     // CSR: items of cell c are items[offsets[c] .. offsets[c+1])
+    std::vector<int> offsets;  // CSR: items of cell c are items[offsets[c] .. offsets[c+1])
     std::vector<int> items;
     std::vector<double> top_z_m;  // highest obstacle top in each cell
   };

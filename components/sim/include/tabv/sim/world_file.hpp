@@ -67,8 +67,8 @@ std::string validate(const ForestParams& params, const WorldInfo& info);
 /// Generates the forest (params.seed unless seed is given) and adds it to extra_obstacles.
 /// Throws std::invalid_argument if the params are invalid or the pillars cannot be placed.
 World generate_forest(const WorldInfo& info, const ForestParams& params,
-                      std::optional<std::uint64_t> seed = std::nullopt,
-                      std::vector<Obstacle> extra_obstacles = {}, double grid_cell_m = 1.0);
+                      std::optional<std::uint64_t> seed = std::nullopt, std::vector<Obstacle> extra_obstacles = {},
+                      double grid_cell_m = 1.0);
 
 /// The parsed contents of a world file.
 struct WorldFile {

@@ -378,7 +378,7 @@ TEST_F(CommandsTest, EchoFromAnotherProcess) {
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
 
-  const Result r = run({"topic", "echo", topic, "--once", "--wait", "8", "--timeout", "8"});
+  const Result r = run({"topic", "echo", topic, "--once", "--wait", "6", "--timeout", "3"});
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);

@@ -137,9 +137,10 @@ void FlatnessMap::evaluate_terrestrial(const FlatOutput& in, FlatState* out) con
   const double a_l_ddot = s.dot(x_C) + 2.0 * psi_dot * j.dot(y_C) + psi_ddot * a.dot(y_C) - psi_dot * psi_dot * a_l;
 
   // eq. 9: sin(theta) = m a_l / T with the given thrust schedule.
-  const double T = in.thrust_N;
-  const double T_dot = in.thrust_dot_Nps;
-  const double T_ddot = in.thrust_ddot_Nps2;
+  const bool constant_thrust = std::isnan(in.thrust_N);
+  const double T = constant_thrust ? params_.terrestrial_thrust_N : in.thrust_N;
+  const double T_dot = constant_thrust ? 0.0 : in.thrust_dot_Nps;
+  const double T_ddot = constant_thrust ? 0.0 : in.thrust_ddot_Nps2;
   double sn = 0.0, sn_dot = 0.0, sn_ddot = 0.0;
   if (T > 0.0) {
     sn = m * a_l / T;

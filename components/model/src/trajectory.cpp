@@ -12,6 +12,10 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 constexpr double kTableStep_s = 0.002;
+constexpr int kMaxSamplesPerPiece = 20000;  // bounds the table for absurdly long pieces
+
+// t clamped to [0, duration]; NaN maps to 0.
+double ClampTime(double t_s, double duration_s) { return std::isnan(t_s) ? 0.0 : std::clamp(t_s, 0.0, duration_s); }
 constexpr double kTwoPi = 6.283185307179586476925;
 
 double OnBranch(double psi, double hint) { return psi + kTwoPi * std::round((hint - psi) / kTwoPi); }
@@ -78,7 +82,7 @@ Trajectory::Trajectory(std::vector<TrajectoryPiece> pieces, YawPolicy yaw_policy
 }
 
 int Trajectory::piece_at(double t_s, double* piece_time_s) const {
-  const double t = std::clamp(t_s, 0.0, duration_s());
+  const double t = ClampTime(t_s, duration_s());
   // Last piece whose start is <= t; the end time belongs to the last piece.
   auto it = std::upper_bound(start_times_.begin(), start_times_.end() - 1, t);
   int i = static_cast<int>(it - start_times_.begin()) - 1;
@@ -136,7 +140,7 @@ void Trajectory::terrestrial_thrust(double t_s, double* T, double* T_dot, double
   *T = Tc;
   *T_dot = 0.0;
   *T_ddot = 0.0;
-  const double t = std::clamp(t_s, 0.0, duration_s());
+  const double t = ClampTime(t_s, duration_s());
   for (const Transition& tr : transitions_) {
     // Window from t_w (blend is zero) to the boundary t_b; r in [0, 1], dr/dt = 1 / delta (signed).
     const double delta = tr.window_s;
@@ -199,7 +203,8 @@ void Trajectory::build_heading_table() {
   sample_dt_.resize(n);
   int total = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const int intervals = std::max(2, static_cast<int>(std::ceil(pieces_[i].duration_s / kTableStep_s)));
+    const int intervals = static_cast<int>(
+        std::clamp(std::ceil(pieces_[i].duration_s / kTableStep_s), 2.0, static_cast<double>(kMaxSamplesPerPiece)));
     first_sample_[i] = total;
     sample_dt_[i] = pieces_[i].duration_s / intervals;
     total += intervals + 1;
@@ -268,7 +273,7 @@ TrajectorySample Trajectory::evaluate(double t_s) const {
 }
 
 void Trajectory::evaluate(double t_s, TrajectorySample* out) const {
-  const double t = std::clamp(t_s, 0.0, duration_s());
+  const double t = ClampTime(t_s, duration_s());
   out->clamped = !(t == t_s);
   out->t_s = t;
   double tau = 0.0;
@@ -298,8 +303,10 @@ void Trajectory::evaluate(double t_s, TrajectorySample* out) const {
   }
 
   // Heading hint from the table: branch of psi, or the held heading when slow.
-  const int idx = first_sample_[static_cast<std::size_t>(i)] +
-                  static_cast<int>(std::lround(tau / sample_dt_[static_cast<std::size_t>(i)]));
+  const int last = i + 1 < static_cast<int>(first_sample_.size()) ? first_sample_[static_cast<std::size_t>(i) + 1] - 1
+                                                                  : static_cast<int>(sample_psi_.size()) - 1;
+  const int idx = std::min(last, first_sample_[static_cast<std::size_t>(i)] +
+                                     static_cast<int>(std::lround(tau / sample_dt_[static_cast<std::size_t>(i)])));
   const double vmin = flatness_.params().min_heading_speed_mps;
   const bool slow = d[1].x() * d[1].x() + d[1].y() * d[1].y() < vmin * vmin;
   double hint = sample_psi_[static_cast<std::size_t>(idx)];

@@ -401,6 +401,22 @@ TEST_F(FlatnessTest, HeadingWrapIsContinuousWithAHint) {
   }
 }
 
+TEST_F(FlatnessTest, TerrestrialThrustDefaultsToTheMapsConstant) {
+  FlatnessParams params;
+  params.terrestrial_thrust_N = 6.0;
+  const FlatnessMap map(vp_, params);
+  FlatOutput f;
+  f.mode = Mode::kTerrestrial;
+  f.v_W = Vec3(1.0, 0.0, 0.0);
+  f.a_W = Vec3(1.0, 0.0, 0.0);
+  f.thrust_dot_Nps = 5.0;  // ignored with the constant
+  const FlatState s = map.evaluate(f);
+  EXPECT_EQ(s.u[kThrust], 6.0);
+  EXPECT_EQ(s.thrust_dot_Nps, 0.0);
+  EXPECT_NEAR(s.pitch_rad, std::asin(0.91 / 6.0), 1e-12);
+  EXPECT_NEAR(s.normal_force_N, 0.91 * 9.81 - 6.0 * std::cos(s.pitch_rad), 1e-12);
+}
+
 TEST_F(FlatnessTest, InvalidParamsThrowNamingTheField) {
   FlatnessParams p;
   p.min_heading_speed_mps = 0.0;

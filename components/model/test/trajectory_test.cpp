@@ -1,6 +1,7 @@
 #include "tabv/model/trajectory.hpp"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -143,6 +144,11 @@ TEST_F(TrajectoryTest, EvaluatesThePolynomialsPieceByPiece) {
   EXPECT_TRUE(traj.evaluate(traj.duration_s() + 1.0).clamped);
   EXPECT_TRUE(traj.evaluate(-1.0).clamped);
   EXPECT_EQ(traj.evaluate(-1.0).t_s, 0.0);
+  const TrajectorySample nan = traj.evaluate(std::nan(""));
+  EXPECT_TRUE(nan.clamped);
+  EXPECT_EQ(nan.t_s, 0.0);
+  EXPECT_TRUE(nan.ref.x.allFinite());
+  EXPECT_TRUE(traj.evaluate(std::numeric_limits<double>::infinity()).ref.x.allFinite());
 }
 
 // Continuity of the reference across t_b: states, inputs and angular accelerations.

@@ -84,8 +84,9 @@ struct FlatOutput {
   /// Continuous heading estimate: the held heading below min_heading_speed_mps and the 2 pi branch of
   /// psi otherwise. NaN = none (psi then in (-pi, pi], and a held heading falls back to 0).
   double psi_hint_rad = std::numeric_limits<double>::quiet_NaN();
-  /// Terrestrial thrust schedule T(t) and its derivatives (paper: constant).
-  double thrust_N = 4.5;
+  /// Terrestrial thrust schedule T(t) and its derivatives. NaN (default) = the map's constant
+  /// FlatnessParams::terrestrial_thrust_N (the paper's choice); Trajectory fills in its blended schedule.
+  double thrust_N = std::numeric_limits<double>::quiet_NaN();
   double thrust_dot_Nps = 0.0;
   double thrust_ddot_Nps2 = 0.0;
   /// Thrust direction used when the aerial thrust is singular.

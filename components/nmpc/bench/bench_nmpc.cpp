@@ -1,4 +1,4 @@
-// bench_nmpc [--json FILE] [--rate HZ] [--duration S]: the NMPC closed-loop benchmark
+// bench_nmpc [--json FILE] [--rate HZ] [--duration S] [--max-speed V --max-accel A]: the NMPC closed-loop benchmark
 // (run_nmpc_benchmark); prints a summary and optionally writes the JSON.
 #include <cstdio>
 #include <exception>
@@ -19,7 +19,14 @@ int main(int argc, char** argv) {
   app.add_option("--duration", options.lemniscate.duration_s, "length of each run, s")
       ->check(CLI::Range(0.5, 600.0));
   app.add_option("--horizon", options.params.horizon_steps, "shooting intervals N")->check(CLI::Range(1, 200));
+  app.add_option("--max-speed", options.lemniscate.max_speed_mps, "lemniscate speed at the crossing, m/s")
+      ->check(CLI::Range(0.1, 50.0));
+  app.add_option("--max-accel", options.lemniscate.max_accel_mps2, "lemniscate acceleration, m/s^2")
+      ->check(CLI::Range(0.1, 100.0));
+  bool no_motor_lag = false;
+  app.add_flag("--no-motor-lag", no_motor_lag, "skip the runs on a plant with rotor lag");
   CLI11_PARSE(app, argc, argv);
+  options.with_motor_lag = !no_motor_lag;
   try {
     const nlohmann::json result = tabv::nmpc::run_nmpc_benchmark(options);
     for (const char* name : {"aerial_lemniscate", "terrestrial_lemniscate"}) {
@@ -29,6 +36,13 @@ int main(int argc, char** argv) {
                   s["solve_ms"]["max"].get<double>(), s["qp_iterations"]["median"].get<double>(),
                   s["qp_iterations"]["max"].get<double>(), s["rmse_m"].get<double>(),
                   s["ticks_fallback"].get<int>());
+    }
+    if (result.contains("motor_lag")) {
+      for (const char* name : {"aerial_lemniscate", "terrestrial_lemniscate"}) {
+        std::printf("%-24s with rotor lag (12.5/25 ms, unmodelled): rmse %.4f m, max error %.4f m\n", name,
+                    result["motor_lag"][name]["rmse_m"].get<double>(),
+                    result["motor_lag"][name]["max_error_m"].get<double>());
+      }
     }
     if (!json_path.empty()) {
       std::ofstream out(json_path);

@@ -27,7 +27,7 @@ struct ScenarioRun {
   ClosedLoopResult result;
 };
 
-ScenarioRun RunScenario(const BenchOptions& options, model::Mode mode) {
+ScenarioRun RunScenario(const BenchOptions& options, model::Mode mode, bool motor_dynamics) {
   // The trajectory outlasts the run by 2 s so that the horizon never reaches its end.
   LemniscateOptions lemniscate = options.lemniscate;
   lemniscate.duration_s += 2.0;
@@ -39,6 +39,7 @@ ScenarioRun RunScenario(const BenchOptions& options, model::Mode mode) {
   reference->Evaluate(0.0, &start);
   ClosedLoopOptions loop;
   loop.duration_s = options.lemniscate.duration_s;
+  loop.plant.motor_dynamics = motor_dynamics;
   ScenarioRun run;
   run.result = RunClosedLoop(&controller, *reference, start.x, mode, loop);
   const ClosedLoopResult& r = run.result;
@@ -64,8 +65,8 @@ ScenarioRun RunScenario(const BenchOptions& options, model::Mode mode) {
 }  // namespace
 
 nlohmann::json run_nmpc_benchmark(const BenchOptions& options) {
-  const ScenarioRun aerial = RunScenario(options, model::Mode::kAerial);
-  const ScenarioRun ground = RunScenario(options, model::Mode::kTerrestrial);
+  const ScenarioRun aerial = RunScenario(options, model::Mode::kAerial, false);
+  const ScenarioRun ground = RunScenario(options, model::Mode::kTerrestrial, false);
   auto pool = [](const std::vector<double>& a, const std::vector<double>& b) {
     std::vector<double> all(a);
     all.insert(all.end(), b.begin(), b.end());
@@ -80,6 +81,20 @@ nlohmann::json run_nmpc_benchmark(const BenchOptions& options) {
   json["qp_iterations"] = IterationsJson(iterations);
   json["rmse_m"] = std::max(aerial.result.rmse_m, ground.result.rmse_m);
   json["scenarios"] = {{"aerial_lemniscate", aerial.json}, {"terrestrial_lemniscate", ground.json}};
+  if (options.with_motor_lag) {
+    // The same runs on a plant whose rotors lag (first order, 12.5 ms up / 25 ms down), which the
+    // controller's model does not know: a first look at robustness to unmodelled actuator dynamics.
+    nlohmann::json lag;
+    for (const model::Mode mode : {model::Mode::kAerial, model::Mode::kTerrestrial}) {
+      const ScenarioRun run = RunScenario(options, mode, true);
+      lag[mode == model::Mode::kAerial ? "aerial_lemniscate" : "terrestrial_lemniscate"] = {
+          {"rmse_m", run.result.rmse_m},
+          {"max_error_m", run.result.max_error_m},
+          {"ticks_fallback", run.result.num_fallback},
+          {"lift_offs", run.result.lift_offs}};
+    }
+    json["motor_lag"] = lag;
+  }
   json["config"] = {{"horizon_steps", options.params.horizon_steps},
                     {"step_s", options.params.step_s},
                     {"control_rate_hz", options.params.control_rate_hz},

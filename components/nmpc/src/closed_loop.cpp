@@ -18,15 +18,32 @@ Eigen::Vector3d BodyY(const model::State& x) {
 }  // namespace
 
 ModelPlant::ModelPlant(const model::UnifiedDynamics& dynamics, const model::State& x0, model::Mode mode0,
-                       double substep_s)
-    : dynamics_(dynamics), x_(x0), mode_(mode0), substep_s_(substep_s) {}
+                       const PlantOptions& options)
+    : dynamics_(dynamics), allocation_(dynamics.vehicle()), options_(options), x_(x0), mode_(mode0) {}
 
-void ModelPlant::Step(const model::Input& u, double duration_s) {
-  const double h_c = dynamics_.vehicle().contact_height_m();
+void ModelPlant::Step(const Eigen::Vector4d& rotor_thrusts_N, double duration_s) {
+  const model::VehicleParams& vehicle = dynamics_.vehicle();
+  const double h_c = vehicle.contact_height_m();
+  Eigen::Vector4d speed_cmd;
+  for (int r = 0; r < 4; ++r) speed_cmd(r) = vehicle.rotor_speed_from_thrust_rpm(rotor_thrusts_N(r));
+  if (first_step_) {
+    rotor_speed_rpm_ = speed_cmd;  // start spun up to the first command
+    first_step_ = false;
+  }
   double remaining = duration_s;
   while (remaining > 1e-12) {
-    const double h = std::min(substep_s_, remaining);
+    const double h = std::min(options_.substep_s, remaining);
     remaining -= h;
+    Eigen::Vector4d thrusts = rotor_thrusts_N;
+    if (options_.motor_dynamics) {
+      for (int r = 0; r < 4; ++r) {
+        const double tau = speed_cmd(r) > rotor_speed_rpm_(r) ? vehicle.motor_time_constant_up_s
+                                                               : vehicle.motor_time_constant_down_s;
+        rotor_speed_rpm_(r) += (1.0 - std::exp(-h / tau)) * (speed_cmd(r) - rotor_speed_rpm_(r));
+        thrusts(r) = vehicle.rotor_thrust_from_speed_N(rotor_speed_rpm_(r));
+      }
+    }
+    const model::Input u = allocation_.wrench_from_thrusts(thrusts);
     if (mode_ == model::Mode::kTerrestrial && dynamics_.normal_force_N(x_, u) < 0.0) {
       mode_ = model::Mode::kAerial;  // the ground would have to pull: lift-off
       ++lift_offs_;
@@ -77,7 +94,7 @@ ClosedLoopResult RunClosedLoop(Controller* controller, const Reference& referenc
   const int N = controller->horizon_steps();
   const Eigen::Matrix4d& M = controller->allocation().M();
 
-  ModelPlant plant(dynamics, x0, mode0);
+  ModelPlant plant(dynamics, x0, mode0, options.plant);
   ClosedLoopResult result;
   result.ticks = ticks;
   result.min_predicted_normal_force_N = std::numeric_limits<double>::infinity();
@@ -151,8 +168,7 @@ ClosedLoopResult RunClosedLoop(Controller* controller, const Reference& referenc
           std::max(result.max_plant_contact_error_m, std::abs(plant.state()(model::kPos + 2) - h_c));
     }
 
-    const model::Input u = M * thrusts;
-    plant.Step(finite ? u : model::Input::Zero(), period);
+    plant.Step(finite ? thrusts : Eigen::Vector4d::Zero(), period);
   }
   result.rmse_m = ticks > 0 ? std::sqrt(sum_sq / ticks) : 0.0;
   result.lift_offs = plant.num_lift_offs();

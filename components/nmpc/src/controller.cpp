@@ -152,8 +152,9 @@ Controller::Controller(const NmpcParams& params, const model::VehicleParams& veh
 }
 
 void Controller::set_reference(std::shared_ptr<const Reference> reference) {
+  // The iterate stays: it is a trajectory from the current state and warm-starts the new reference
+  // (a replanning planner sends a new one every few ticks). The next tick samples the new reference.
   reference_ = std::move(reference);
-  iterate_valid_ = false;
   prepared_ = false;
 }
 
@@ -398,6 +399,14 @@ Command Controller::compute(const StateEstimate& estimate, double t_now_s, Contr
   ControlSummary local;
   ControlSummary& summary = summary_out != nullptr ? *summary_out : local;
   summary = ControlSummary();
+  prep_in_compute_s_ = 0.0;
+  const Command command = Feedback(estimate, t_now_s, &summary);
+  summary.feedback_time_s = SecondsSince(start) - prep_in_compute_s_;
+  return command;
+}
+
+Command Controller::Feedback(const StateEstimate& estimate, double t_now_s, ControlSummary* summary_ptr) {
+  ControlSummary& summary = *summary_ptr;
 
   if (reference_ == nullptr) {
     return Fallback(estimate, t_now_s, ControlStatus::kNoReference, "no reference set", &summary);
@@ -416,11 +425,10 @@ Command Controller::compute(const StateEstimate& estimate, double t_now_s, Contr
   last_state_ = x;
   have_last_state_ = true;
 
-  double prep_in_compute_s = 0.0;
   if (!prepared_ || std::abs(t_prepared_ - t_now_s) > params_.prepare_time_tolerance_s) {
     const SteadyClock::time_point prep_start = SteadyClock::now();
     PrepareInternal(t_now_s);
-    prep_in_compute_s = SecondsSince(prep_start);
+    prep_in_compute_s_ = SecondsSince(prep_start);
     summary.prepared_in_compute = true;
   }
   prepared_ = false;  // consumed by this tick
@@ -474,7 +482,6 @@ Command Controller::compute(const StateEstimate& estimate, double t_now_s, Contr
   summary.active_bounds = qp.num_active_bounds;
   summary.active_constraints = qp.num_active_general;
   if (qp.status != QpStatus::kSolved || !dv_.allFinite()) {
-    summary.feedback_time_s = SecondsSince(start) - prep_in_compute_s;
     return Fallback(estimate, t_now_s, ControlStatus::kQpFailed, qp.message, &summary);
   }
 
@@ -495,7 +502,6 @@ Command Controller::compute(const StateEstimate& estimate, double t_now_s, Contr
   const double cost = Cost();
   summary.cost = cost;
   if (!std::isfinite(cost) || cost > params_.max_cost) {
-    summary.feedback_time_s = SecondsSince(start) - prep_in_compute_s;
     return Fallback(estimate, t_now_s, ControlStatus::kCostDiverged, "cost of eq. 30 diverged", &summary);
   }
 
@@ -505,7 +511,6 @@ Command Controller::compute(const StateEstimate& estimate, double t_now_s, Contr
   summary.status = status;
   summary.fallback = FallbackLevel::kNone;
   summary.message = status == ControlStatus::kOk ? "ok" : "normal-force rows relaxed (infeasible with rotor limits)";
-  summary.feedback_time_s = SecondsSince(start) - prep_in_compute_s;
   return command;
 }
 

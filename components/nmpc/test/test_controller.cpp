@@ -128,7 +128,7 @@ TEST(NmpcClosedLoop, TerrestrialLemniscateKeepsWheelsOnGroundAndNoSideSlip) {
   EXPECT_GE(r.min_predicted_normal_force_N, -1e-3);
   EXPECT_LT(r.max_plant_lateral_speed_mps, 1e-6);
   EXPECT_LT(r.max_plant_contact_error_m, 1e-6);
-  EXPECT_LT(r.rmse_m, 0.05);
+  EXPECT_LT(r.rmse_m, 0.01);
   EXPECT_LE(r.max_bound_violation_N, 0.0);
 }
 
@@ -186,10 +186,35 @@ TEST(NmpcClosedLoop, TakeoffAndLandingPassBothTransitions) {
       EXPECT_EQ(r.plant_mode[k], Mode::kTerrestrial) << "t = " << t;
     }
   }
-  EXPECT_LT(r.max_error_m, 0.1);
-  EXPECT_LT(r.rmse_m, 0.03);
-  EXPECT_LT(r.final_error_m, 0.03);
+  EXPECT_LT(r.max_error_m, 0.02);
+  EXPECT_LT(r.rmse_m, 0.01);
+  EXPECT_LT(r.final_error_m, 0.01);
   EXPECT_LE(r.max_bound_violation_N, 0.0);
+}
+
+TEST(NmpcClosedLoop, NewReferenceKeepsTheWarmStart) {
+  const model::VehicleParams vehicle;
+  auto first = MakeReference(MakeLemniscate(LemniscateOptions(), Mode::kAerial, vehicle));
+  Controller controller(NmpcParams(), vehicle);
+  controller.set_reference(first);
+  ModelPlant plant(controller.dynamics(), StartState(*first, 3.0), Mode::kAerial);
+  ControlSummary s;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 3.0 + 0.005 * k;
+    const Command c = controller.compute(StateEstimate{plant.state(), t, Mode::kAerial}, t, &s);
+    ASSERT_EQ(s.fallback, FallbackLevel::kNone);
+    EXPECT_EQ(s.reinitialized, k == 0);
+    controller.prepare(t + 0.005);
+    if (k == 50) {
+      // A replanned reference (same curve, new object): prepared again, not re-initialised.
+      controller.set_reference(MakeReference(MakeLemniscate(LemniscateOptions(), Mode::kAerial, vehicle)));
+    }
+    if (k == 51) {
+      EXPECT_TRUE(s.prepared_in_compute);
+    }
+    plant.Step(c.rotor_thrusts_N, 0.005);
+  }
+  EXPECT_EQ(s.status, ControlStatus::kOk);
 }
 
 TEST(NmpcClosedLoop, RunsAtOneKilohertz) {
@@ -417,7 +442,7 @@ TEST(NmpcQuaternion, SignFlipInReferenceOrEstimateDoesNotChangeTheCommand) {
     a.prepare(t + 0.005);
     b.prepare(t + 0.005);
     c.prepare(t + 0.005);
-    plant.Step(a.allocation().M() * ca.rotor_thrusts_N, 0.005);
+    plant.Step(ca.rotor_thrusts_N, 0.005);
   }
 }
 

@@ -56,7 +56,7 @@ void RunTicks(Controller* controller, ModelPlant* plant, double t0, int ticks, b
     controller->prepare(t + period);
     g_counting = false;
     *allocations += g_allocations;
-    plant->Step(controller->allocation().M() * command.rotor_thrusts_N, period);
+    plant->Step(command.rotor_thrusts_N, period);
   }
 }
 

@@ -17,6 +17,8 @@ struct BenchOptions {
   NmpcParams params;              ///< controller parameters (paper defaults)
   model::VehicleParams vehicle;   ///< plant and model (Table I defaults)
   LemniscateOptions lemniscate;   ///< 20 s, 2.0 m/s, 1.8 m/s^2
+  /// Also run both scenarios on a plant with rotor lag (adds "motor_lag": {scenario: {rmse_m, ...}}).
+  bool with_motor_lag = true;
 };
 
 /// Runs both scenarios. JSON (SI units, times in ms):
@@ -24,6 +26,7 @@ struct BenchOptions {
 ///     "feedback_ms": {...}, "preparation_ms": {...},
 ///     "scenarios": { "aerial_lemniscate": {the same fields + ticks, fallbacks, ...},
 ///                    "terrestrial_lemniscate": {...} },
+///     "motor_lag": { "aerial_lemniscate": {rmse_m, max_error_m, ...}, "terrestrial_lemniscate": ... },
 ///     "config": {horizon_steps, step_s, control_rate_hz, duration_s} }
 /// The top-level solve_ms and qp_iterations pool the ticks of both scenarios. solve_ms is the whole
 /// real-time iteration of a tick (feedback + preparation).

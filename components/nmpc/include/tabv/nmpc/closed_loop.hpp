@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "tabv/model/allocation.hpp"
 #include "tabv/model/dynamics.hpp"
 #include "tabv/nmpc/controller.hpp"
 #include "tabv/nmpc/reference.hpp"
@@ -15,14 +16,22 @@
 namespace tabv {
 namespace nmpc {
 
+/// Options of ModelPlant.
+struct PlantOptions {
+  double substep_s = 0.001;  ///< RK4 sub-step of the plant, s
+  /// First-order rotor-speed lag with the vehicle's motor_time_constant_up_s / _down_s (thrust =
+  /// c_t rpm^2). Off: the rotors produce the commanded thrusts at once (the NMPC's own model).
+  bool motor_dynamics = false;
+};
+
 /// Plant on the unified model with mode switching (lift-off at F_n < 0, touchdown at p_z <= h_c).
 class ModelPlant {
  public:
   ModelPlant(const model::UnifiedDynamics& dynamics, const model::State& x0, model::Mode mode0,
-             double substep_s = 0.001);
+             const PlantOptions& options = PlantOptions());
 
-  /// Holds the wrench u = [T, tau_B] for duration_s.
-  void Step(const model::Input& u, double duration_s);
+  /// Holds the rotor thrust command t = [t1..t4] for duration_s.
+  void Step(const Eigen::Vector4d& rotor_thrusts_N, double duration_s);
 
   const model::State& state() const { return x_; }
   model::Mode mode() const { return mode_; }
@@ -31,9 +40,12 @@ class ModelPlant {
 
  private:
   const model::UnifiedDynamics& dynamics_;
+  model::Allocation allocation_;
+  PlantOptions options_;
   model::State x_;
   model::Mode mode_;
-  double substep_s_;
+  Eigen::Vector4d rotor_speed_rpm_ = Eigen::Vector4d::Zero();
+  bool first_step_ = true;
   int lift_offs_ = 0;
   int touchdowns_ = 0;
 };
@@ -47,6 +59,7 @@ struct ClosedLoopOptions {
   std::function<void(int tick, double t_s, StateEstimate* estimate)> corrupt_estimate;
   /// Check every predicted stage of every solve (terrestrial contact, rotor limits).
   bool check_predictions = true;
+  PlantOptions plant;
 };
 
 /// What happened in a closed-loop run.

@@ -103,7 +103,8 @@ class Controller {
   Controller(const NmpcParams& params, const model::VehicleParams& vehicle,
              const model::DynamicsParams& dynamics = model::DynamicsParams());
 
-  /// Sets the trajectory to track (shared so the caller may keep a handle). Drops the iterate.
+  /// Sets the trajectory to track (shared so the caller may keep a handle). Keeps the iterate as the
+  /// warm start; the next compute() prepares with the new reference.
   void set_reference(std::shared_ptr<const Reference> reference);
   /// Removes the reference; compute() then returns the safe command.
   void clear_reference();
@@ -140,6 +141,7 @@ class Controller {
  private:
   using Matrix13x4 = Eigen::Matrix<double, model::kNx, 4>;
 
+  Command Feedback(const StateEstimate& estimate, double t_now_s, ControlSummary* summary);
   bool PrepareInternal(double t_next_s);  // false if the reference is invalid
   void InitializeIterate();
   bool ShiftIterate(double t_next_s);
@@ -204,6 +206,7 @@ class Controller {
   double t_iter_ = 0.0;
   double t_prepared_ = 0.0;
   double preparation_time_s_ = 0.0;
+  double prep_in_compute_s_ = 0.0;
   bool have_last_state_ = false;
   model::State last_state_ = model::State::Zero();
 

@@ -72,6 +72,24 @@ void BM_TrajectoryEvaluate(benchmark::State& state) {
 }
 BENCHMARK(BM_TrajectoryEvaluate);
 
+// Construction of a 10 s, 10-piece trajectory (heading table and transitions), once per new plan.
+void BM_TrajectoryConstruct(benchmark::State& state) {
+  const VehicleParams vp;
+  TrajectoryPiece ground;
+  ground.duration_s = 1.0;
+  ground.mode = Mode::kTerrestrial;
+  ground.coeffs[0] = Eigen::Vector3d(0, 0, vp.contact_height_m());
+  ground.coeffs[1] = Eigen::Vector3d(1.0, 0.2, 0.0);
+  ground.coeffs[2] = Eigen::Vector3d(0.1, 0.3, 0.0);
+  std::vector<TrajectoryPiece> pieces;
+  for (int i = 0; i < 10; ++i) pieces.push_back(ground);
+  for (auto _ : state) {
+    const Trajectory traj(pieces, YawPolicy::kAlongVelocity, 0.0, vp);
+    benchmark::DoNotOptimize(traj.duration_s());
+  }
+}
+BENCHMARK(BM_TrajectoryConstruct)->Unit(benchmark::kMicrosecond);
+
 State SampleState(Mode mode) {
   const double psi = 0.4, theta = 0.15;
   const Eigen::Vector4d q(std::cos(psi / 2) * std::cos(theta / 2), -std::sin(psi / 2) * std::sin(theta / 2),

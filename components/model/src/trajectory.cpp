@@ -31,6 +31,12 @@ void PolyDerivs(const TrajectoryPiece& piece, double tau, Vec3 d[5]) {
   d[4] = 24.0 * c[4] + 120.0 * c[5] * tau;
 }
 
+// Velocity only (the heading table needs nothing else).
+Vec3 PolyVelocity(const TrajectoryPiece& piece, double tau) {
+  const auto& c = piece.coeffs;
+  return c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
+}
+
 // Aerial thrust m |a + g e3| and its first two time derivatives.
 void AerialThrust(double m, double g, const Vec3 d[5], double* T, double* T_dot, double* T_ddot) {
   Vec3 t = d[2];
@@ -166,21 +172,19 @@ void Trajectory::terrestrial_thrust(double t_s, double* T, double* T_dot, double
 }
 
 bool Trajectory::is_slow(double t_s, int piece) const {
-  double tau = std::clamp(t_s - start_times_[static_cast<std::size_t>(piece)], 0.0,
-                          pieces_[static_cast<std::size_t>(piece)].duration_s);
-  Vec3 d[5];
-  PolyDerivs(pieces_[static_cast<std::size_t>(piece)], tau, d);
+  const TrajectoryPiece& p = pieces_[static_cast<std::size_t>(piece)];
+  const double tau = std::clamp(t_s - start_times_[static_cast<std::size_t>(piece)], 0.0, p.duration_s);
+  const Vec3 v = PolyVelocity(p, tau);
   const double vmin = flatness_.params().min_heading_speed_mps;
-  return d[1].x() * d[1].x() + d[1].y() * d[1].y() < vmin * vmin;
+  return v.x() * v.x() + v.y() * v.y() < vmin * vmin;
 }
 
 double Trajectory::heading_at(double t_s, int piece) const {
-  double tau = std::clamp(t_s - start_times_[static_cast<std::size_t>(piece)], 0.0,
-                          pieces_[static_cast<std::size_t>(piece)].duration_s);
-  Vec3 d[5];
-  PolyDerivs(pieces_[static_cast<std::size_t>(piece)], tau, d);
-  const double eta = pieces_[static_cast<std::size_t>(piece)].direction;
-  return std::atan2(eta * d[1].y(), eta * d[1].x());
+  const TrajectoryPiece& p = pieces_[static_cast<std::size_t>(piece)];
+  const double tau = std::clamp(t_s - start_times_[static_cast<std::size_t>(piece)], 0.0, p.duration_s);
+  const Vec3 v = PolyVelocity(p, tau);
+  const double eta = p.direction;
+  return std::atan2(eta * v.y(), eta * v.x());
 }
 
 // Time in [t_moving, t_slow] (either order) closest to the speed threshold on the moving side.

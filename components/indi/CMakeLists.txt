@@ -1,0 +1,25 @@
+# tabv::indi — INDI inner loop (paper Sec. V-B, eqs. 34-37) and rotor allocation: a plain library
+# without DDS; the component adapter (component.cpp) is a thin layer over it.
+add_library(tabv_indi STATIC
+  src/low_pass_filter.cpp
+  src/indi_params.cpp
+  src/indi.cpp
+)
+add_library(tabv::indi ALIAS tabv_indi)
+target_include_directories(tabv_indi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tabv_indi PUBLIC tabv::model Eigen3::Eigen PRIVATE tabv::warnings)
+
+tabv_add_gtest(test_indi LABEL indi
+  SOURCES
+    test/low_pass_filter_test.cpp
+    test/indi_params_test.cpp
+    test/indi_test.cpp
+  LIBS tabv::indi)
+
+tabv_add_benchmark(bench_indi SOURCES bench/bench_indi.cpp LIBS tabv::indi)
+
+# Closed loop with the MuJoCo plant (tabv::sim).
+tabv_add_gtest(test_indi_closed_loop LABEL indi
+  SOURCES test/indi_closed_loop_test.cpp
+  LIBS tabv::indi tabv::sim
+  TIMEOUT 300)

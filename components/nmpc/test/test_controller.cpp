@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "tabv/model/dynamics.hpp"
+#include "tabv/nmpc/benchmark.hpp"
 #include "tabv/nmpc/closed_loop.hpp"
 #include "tabv/nmpc/controller.hpp"
 #include "tabv/nmpc/scenarios.hpp"
@@ -699,6 +700,23 @@ TEST(NmpcParams, VisitFieldsListsEveryFieldOnceAndCanWrite) {
     }
   });
   EXPECT_EQ(p.horizon_steps, 10);
+}
+
+TEST(NmpcBenchmark, JsonHasTheIssueFields) {
+  BenchOptions options;
+  options.lemniscate.duration_s = 1.0;
+  options.with_motor_lag = false;
+  const nlohmann::json j = run_nmpc_benchmark(options);
+  for (const char* key : {"median", "p99", "max"}) {
+    ASSERT_TRUE(j["solve_ms"].contains(key)) << key;
+    EXPECT_GT(j["solve_ms"][key].get<double>(), 0.0);
+  }
+  EXPECT_TRUE(j["qp_iterations"].contains("median"));
+  EXPECT_TRUE(j["qp_iterations"].contains("max"));
+  EXPECT_LT(j["rmse_m"].get<double>(), 0.02);
+  EXPECT_EQ(j["scenarios"]["aerial_lemniscate"]["ticks"].get<int>(), 200);
+  EXPECT_EQ(j["scenarios"]["terrestrial_lemniscate"]["ticks_fallback"].get<int>(), 0);
+  EXPECT_FALSE(j.contains("motor_lag"));
 }
 
 }  // namespace

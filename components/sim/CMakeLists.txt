@@ -9,7 +9,7 @@ target_include_directories(tabv_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(tabv_sim_world PUBLIC Eigen3::Eigen PRIVATE yaml-cpp tabv::warnings)
 
 # tabv::sim — the plant simulator core on MuJoCo (Debian libmujoco-dev 2.2.2) + sensors.
-find_package(mujoco 2.2 REQUIRED)
+# (mujoco is found by the top-level CMakeLists.txt with the other dependencies)
 add_library(tabv_sim SHARED
   src/sim_params.cpp
   src/sensors.cpp
@@ -42,3 +42,6 @@ endif()
 add_executable(bench_sim bench/bench_sim_main.cpp)
 target_link_libraries(bench_sim PRIVATE tabv::sim CLI11::CLI11 tabv::warnings)
 target_compile_definitions(bench_sim PRIVATE TABV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The DDS component (the only file with runtime/DDS code): build/lib/libtabv_sim_component.so.
+tabv_add_component(tabv_sim_component SOURCES component.cpp LIBS tabv::sim tabv::model yaml-cpp)

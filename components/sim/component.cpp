@@ -1,0 +1,295 @@
+// The simulator component: a thin adapter from tabv::sim::Simulator to DDS topics, and the owner of
+// simulated time.
+//
+// Ports
+// | port             | dir | IDL type                       | rate                 | QoS      |
+// |------------------|-----|--------------------------------|----------------------|----------|
+// | rotor_thrust_cmd | in  | tabv::msgs::RotorThrustCommand | 1 kHz (INDI)         | reliable |
+// | control_cmd      | in  | tabv::msgs::ControlCommand     | odometry rate (NMPC) | reliable |
+// | odom             | out | tabv::msgs::Odometry           | odometry.rate_hz 200 | reliable |
+// | imu              | out | tabv::msgs::Imu                | imu.rate_hz 1000     | reliable |
+// | rotor_speed      | out | tabv::msgs::RotorSpeeds        | rotor_speed 1000     | reliable |
+// | cloud            | out | tabv::msgs::PointCloud         | depth.rate_hz 15     | reliable |
+// | /clock           | out | tabv::msgs::Clock              | every physics step   | reliable |
+// | ~/status         | out | tabv::msgs::Status             | 1 Hz sim + events    | reliable |
+//
+// Frames: odometry p_W, q_WB, v_W in the world frame W (z up), w_B in the body frame; IMU in B;
+// the cloud in W (or the camera optical frame, sim param depth.points_in_world_frame).
+//
+// Lockstep (param `lockstep`, default on): after each physics step the component publishes what the
+// step produced and waits until the controllers have answered that tick: a rotor thrust command
+// stamped with the IMU sample's time and, when `wait_control_command` is set, a control command
+// stamped with the odometry sample's time. Only then does it step again, so a closed loop runs as
+// fast as the computation allows and is repeatable. A missing answer is waited for at most
+// `lockstep_timeout_s` of wall time; then the step goes ahead with the last command and a warning.
+// With `tabv run --realtime` simulated time is also held back to the wall clock.
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/runtime/component.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/message.hpp"
+#include "tabv/runtime/status.hpp"
+#include "tabv/sim/simulator.hpp"
+#include "tabv/sim/world_file.hpp"
+#include <yaml-cpp/yaml.h>
+
+namespace tabv::sim {
+
+struct SimComponentParams {
+  std::string vehicle_file = "config/vehicle.yaml";
+  std::string sim_file;    ///< SimParams YAML; empty: defaults
+  std::string world_file;  ///< world YAML; empty: flat ground only
+  double start_x_m = 0.0;
+  double start_y_m = 0.0;
+  double start_z_m = 0.0;  ///< > 0 with start_hovering: start in the air
+  double start_yaw_rad = 0.0;
+  bool start_hovering = false;
+  bool lockstep = true;
+  double lockstep_timeout_s = 0.05;
+  bool wait_control_command = false;
+  double status_period_s = 1.0;
+  std::vector<double> disturbance_torque_B_Nm{0.0, 0.0, 0.0};
+  std::vector<double> disturbance_force_W_N{0.0, 0.0, 0.0};
+  double disturbance_start_s = 0.0;
+  template <class V>
+  void visit(V& v) {
+    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle parameters (model library format)"});
+    v("sim_file", sim_file, {"", {}, {}, "simulator parameters; empty: defaults"});
+    v("world_file", world_file, {"", {}, {}, "world description; empty: flat ground"});
+    v("start_x_m", start_x_m, {"m", -1e4, 1e4, ""});
+    v("start_y_m", start_y_m, {"m", -1e4, 1e4, ""});
+    v("start_z_m", start_z_m, {"m", 0.0, 1e3, "height of the body origin when hovering"});
+    v("start_yaw_rad", start_yaw_rad, {"rad", -10.0, 10.0, ""});
+    v("start_hovering", start_hovering, {"", {}, {}, "start hovering at start_z_m (else on the ground)"});
+    v("lockstep", lockstep, {"", {}, {}, "wait for the controllers' answer to every tick"});
+    v("lockstep_timeout_s", lockstep_timeout_s, {"s", 1e-4, 10.0, "longest wait for an answer (wall time)"});
+    v("wait_control_command", wait_control_command, {"", {}, {}, "lockstep also on control_cmd (NMPC)"});
+    v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status topic period (sim time)"});
+    v("disturbance_torque_B_Nm", disturbance_torque_B_Nm, {"N m", -100.0, 100.0, "constant torque in B"});
+    v("disturbance_force_W_N", disturbance_force_W_N, {"N", -1000.0, 1000.0, "constant force in W"});
+    v("disturbance_start_s", disturbance_start_s, {"s", 0.0, 1e6, "when the disturbance starts"});
+  }
+};
+
+namespace {
+SimParams load_sim_params(const std::string& path) {
+  if (path.empty()) return SimParams{};
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw Error("sim_file '" + path + "': " + e.what());
+  }
+  return sim_params_from_yaml(node, path);
+}
+
+Eigen::Vector3d vec3(const std::vector<double>& v, const char* name) {
+  if (v.size() != 3) throw Error(std::string("param '") + name + "' needs 3 numbers");
+  return {v[0], v[1], v[2]};
+}
+
+int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+class SimComponent final : public Component {
+ public:
+  explicit SimComponent(Context& ctx)
+      : ctx_(ctx),
+        p_(ctx.params().load<SimComponentParams>()),
+        odom_pub_(ctx.advertise<tabv_msgs_Odometry>("odom")),
+        imu_pub_(ctx.advertise<tabv_msgs_Imu>("imu")),
+        speed_pub_(ctx.advertise<tabv_msgs_RotorSpeeds>("rotor_speed")),
+        cloud_pub_(ctx.advertise<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2})),
+        clock_pub_(ctx.advertise<tabv_msgs_Clock>("/clock")),
+        status_(ctx) {
+    const model::VehicleParams vehicle = model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file));
+    const SimParams sim_params = load_sim_params(ctx.resolve_path(p_.sim_file));
+    World world = p_.world_file.empty() ? World() : load_world(ctx.resolve_path(p_.world_file), ctx.seed());
+    const InitialState initial =
+        p_.start_hovering
+            ? InitialState::hovering(vehicle, Eigen::Vector3d(p_.start_x_m, p_.start_y_m, p_.start_z_m), p_.start_yaw_rad)
+            : InitialState::on_ground(vehicle, p_.start_x_m, p_.start_y_m, p_.start_yaw_rad);
+    try {
+      sim_ = std::make_unique<Simulator>(vehicle, sim_params, std::move(world), ctx.seed(), initial);
+    } catch (const std::exception& e) {
+      throw Error(std::string("cannot build the simulator: ") + e.what());
+    }
+    ExternalDisturbance d;
+    d.torque_B_Nm.offset = vec3(p_.disturbance_torque_B_Nm, "disturbance_torque_B_Nm");
+    d.torque_B_Nm.start_s = p_.disturbance_start_s;
+    d.force_W_N.offset = vec3(p_.disturbance_force_W_N, "disturbance_force_W_N");
+    d.force_W_N.start_s = p_.disturbance_start_s;
+    sim_->set_external_disturbance(d);
+
+    set_string(odom_->header.frame_id, "world");
+    set_string(imu_->header.frame_id, "body");
+    set_string(speed_->header.frame_id, "body");
+    set_string(cloud_->header.frame_id, sim_params.depth.points_in_world_frame ? "world" : "camera");
+
+    SubscribeOptions optional;
+    optional.required = false;  // the simulator also runs alone (it then holds the last command)
+    ctx.subscribe<tabv_msgs_RotorThrustCommand>(
+        "rotor_thrust_cmd", QosProfile::reliable(), [this](const tabv_msgs_RotorThrustCommand& m) { on_command(m); },
+        optional);
+    control_sub_ = ctx.subscribe<tabv_msgs_ControlCommand>(
+        "control_cmd", QosProfile::reliable(),
+        [this](const tabv_msgs_ControlCommand& m) { last_control_stamp_ns_ = std::max(last_control_stamp_ns_, m.header.stamp_ns); },
+        optional);
+    ctx.add_wall_timer(0.001, [this] { pump(); });
+  }
+
+ private:
+  void on_command(const tabv_msgs_RotorThrustCommand& m) {
+    const std::array<double, 4> t{m.thrust_N[0], m.thrust_N[1], m.thrust_N[2], m.thrust_N[3]};
+    const CommandResult r = sim_->set_rotor_thrust_command(t);
+    if (r.status != CommandStatus::kAccepted) {
+      ++bad_commands_;
+      if (bad_commands_ < 10 || bad_commands_ % 1000 == 0) {
+        ctx_.log().warn("rotor command %s: %s", to_string(r.status), r.c_str());
+        status_.publish(StatusLevel::kWarn, std::string("rotor command ") + to_string(r.status) + ": " + r.c_str(),
+                        {{"bad_commands", static_cast<double>(bad_commands_)}});
+      }
+    }
+    last_command_stamp_ns_ = std::max(last_command_stamp_ns_, m.header.stamp_ns);
+    run();
+  }
+
+  bool answered() {
+    if (!p_.lockstep) return true;
+    if (p_.wait_control_command && expect_control_ns_ >= 0) control_sub_.poll();
+    const bool rotor_ok = expect_rotor_ns_ < 0 || last_command_stamp_ns_ >= expect_rotor_ns_;
+    const bool control_ok = !p_.wait_control_command || expect_control_ns_ < 0 || last_control_stamp_ns_ >= expect_control_ns_;
+    return rotor_ok && control_ok;
+  }
+
+  // Steps while nothing is awaited, up to a bound per call so that callbacks keep flowing.
+  void run() {
+    for (int i = 0; i < 500; ++i) {
+      if (!answered()) {
+        if (steady_ns() - waiting_since_ns_ < static_cast<int64_t>(p_.lockstep_timeout_s * 1e9)) return;
+        ++timeouts_;
+        if (timeouts_ < 10 || timeouts_ % 1000 == 0) {
+          ctx_.log().warn("lockstep: no answer for tick %.3f s within %.0f ms; stepping with the last command",
+                          sim_->time_s(), p_.lockstep_timeout_s * 1e3);
+        }
+      }
+      if (ctx_.realtime()) {
+        if (wall_start_ns_ < 0) wall_start_ns_ = steady_ns();
+        if (sim_->time_ns() > steady_ns() - wall_start_ns_) return;  // ahead of the wall clock
+      }
+      step();
+    }
+  }
+
+  void pump() { run(); }
+
+  void step() {
+    const StepOutputs& out = sim_->step();
+    const int64_t now = sim_->time_ns();
+    clock_msg_.now_ns = now;
+    clock_pub_.publish(clock_msg_);
+    expect_rotor_ns_ = -1;
+    expect_control_ns_ = -1;
+    if (out.imu) {
+      const ImuSample& s = sim_->imu();
+      imu_->header.stamp_ns = s.stamp_ns;
+      imu_->gyro_B = {s.gyro_B.x(), s.gyro_B.y(), s.gyro_B.z()};
+      imu_->accel_B = {s.accel_B.x(), s.accel_B.y(), s.accel_B.z()};
+      imu_pub_.publish(*imu_);
+      expect_rotor_ns_ = s.stamp_ns;
+    }
+    if (out.rotor_speeds) {
+      const RotorSpeedSample& s = sim_->rotor_speeds();
+      speed_->header.stamp_ns = s.stamp_ns;
+      for (int i = 0; i < 4; ++i) speed_->speed_rpm[i] = s.speed_rpm[static_cast<size_t>(i)];
+      speed_pub_.publish(*speed_);
+    }
+    if (out.odometry) {
+      const OdometrySample& s = sim_->odometry();
+      odom_->header.stamp_ns = s.stamp_ns;
+      odom_->p_W = {s.p_W.x(), s.p_W.y(), s.p_W.z()};
+      odom_->q_WB = {s.q_WB.w(), s.q_WB.x(), s.q_WB.y(), s.q_WB.z()};
+      odom_->v_W = {s.v_W.x(), s.v_W.y(), s.v_W.z()};
+      odom_->w_B = {s.w_B.x(), s.w_B.y(), s.w_B.z()};
+      odom_->mode = s.on_ground ? tabv_msgs_MODE_TERRESTRIAL : tabv_msgs_MODE_AERIAL;
+      odom_pub_.publish(*odom_);
+      expect_control_ns_ = s.stamp_ns;
+    }
+    if (out.depth) {
+      DepthFrame& f = const_cast<DepthFrame&>(sim_->depth_frame());
+      cloud_->header.stamp_ns = f.stamp_ns;
+      cloud_->width = static_cast<uint32_t>(f.width);
+      cloud_->height = static_cast<uint32_t>(f.height);
+      borrow_sequence(cloud_->xyz, f.xyz.data(), f.xyz.size());
+      cloud_pub_.publish(*cloud_);
+    }
+    if (out.new_collisions > 0) report_collisions(out.new_collisions);
+    if (now >= next_status_ns_) {
+      next_status_ns_ = now + static_cast<int64_t>(p_.status_period_s * 1e9);
+      const auto& st = sim_->true_state();
+      status_.publish(StatusLevel::kInfo, sim_->physics_status().ok ? "ok" : sim_->physics_status().message,
+                      {{"time_s", sim_->time_s()},
+                       {"collisions", static_cast<double>(sim_->collisions().size())},
+                       {"lockstep_timeouts", static_cast<double>(timeouts_)},
+                       {"bad_commands", static_cast<double>(bad_commands_)},
+                       {"on_ground", st.on_ground ? 1.0 : 0.0},
+                       {"physics_warnings", static_cast<double>(sim_->physics_status().warnings)}});
+    }
+    waiting_since_ns_ = steady_ns();
+  }
+
+  void report_collisions(int n) {
+    const auto& all = sim_->collisions();
+    for (size_t i = all.size() - static_cast<size_t>(n); i < all.size(); ++i) {
+      const CollisionEvent& c = all[i];
+      char text[256];
+      std::snprintf(text, sizeof text, "collision: %s with %s %d at (%.2f, %.2f, %.2f) m, t = %.3f s", c.vehicle_part,
+                    c.obstacle_index == RayHit::kGround ? "the ground" : "obstacle", c.obstacle_index, c.contact_W.x(),
+                    c.contact_W.y(), c.contact_W.z(), static_cast<double>(c.time_ns) * 1e-9);
+      ctx_.log().warn("%s", text);
+      status_.publish(StatusLevel::kWarn, text,
+                      {{"time_s", static_cast<double>(c.time_ns) * 1e-9},
+                       {"x_m", c.contact_W.x()},
+                       {"y_m", c.contact_W.y()},
+                       {"z_m", c.contact_W.z()},
+                       {"obstacle", static_cast<double>(c.obstacle_index)}});
+    }
+  }
+
+  Context& ctx_;
+  SimComponentParams p_;
+  std::unique_ptr<Simulator> sim_;
+  Publisher<tabv_msgs_Odometry> odom_pub_;
+  Publisher<tabv_msgs_Imu> imu_pub_;
+  Publisher<tabv_msgs_RotorSpeeds> speed_pub_;
+  Publisher<tabv_msgs_PointCloud> cloud_pub_;
+  Publisher<tabv_msgs_Clock> clock_pub_;
+  StatusPublisher status_;
+  Subscription control_sub_;
+  Message<tabv_msgs_Odometry> odom_;
+  Message<tabv_msgs_Imu> imu_;
+  Message<tabv_msgs_RotorSpeeds> speed_;
+  Message<tabv_msgs_PointCloud> cloud_;
+  tabv_msgs_Clock clock_msg_{};
+  int64_t last_command_stamp_ns_ = -1;
+  int64_t last_control_stamp_ns_ = -1;
+  int64_t expect_rotor_ns_ = -1;
+  int64_t expect_control_ns_ = -1;
+  int64_t waiting_since_ns_ = 0;
+  int64_t wall_start_ns_ = -1;
+  int64_t next_status_ns_ = 0;
+  int64_t timeouts_ = 0;
+  int64_t bad_commands_ = 0;
+};
+
+}  // namespace tabv::sim
+
+TABV_REGISTER_COMPONENT(tabv::sim::SimComponent, "tabv::sim::SimComponent")

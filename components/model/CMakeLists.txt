@@ -24,3 +24,4 @@ if(TABV_BUILD_TESTS)
 endif()
 
 tabv_add_benchmark(bench_model SOURCES bench/bench_model.cpp LIBS tabv::model)
+add_subdirectory(msgs)  # model <-> message conversions for the component adapters

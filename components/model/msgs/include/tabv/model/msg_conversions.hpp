@@ -1,0 +1,31 @@
+#pragma once
+/// Conversions between the model library's types and the IDL messages, for component adapters
+/// (component.cpp files). The model library itself has no DDS code; this small library is the
+/// bridge, so that every component converts a trajectory or an odometry message the same way.
+#include <string>
+#include <vector>
+
+#include "tabv/model/dynamics.hpp"
+#include "tabv/model/trajectory.hpp"
+#include "tabv/msgs.hpp"
+
+namespace tabv::model {
+
+/// Builds a model::Trajectory from a trajectory message. Throws std::invalid_argument naming the
+/// piece and field at fault (no pieces, bad duration, non-finite coefficient, direction not +-1,
+/// unknown mode or yaw policy).
+Trajectory trajectory_from_msg(const tabv_msgs_Trajectory& msg, const VehicleParams& vehicle,
+                               const FlatnessParams& flatness = FlatnessParams());
+
+/// Fills a trajectory message (sequence memory owned by the message; see tabv::Message).
+void trajectory_to_msg(const std::vector<TrajectoryPiece>& pieces, YawPolicy yaw_policy, double yaw_rad,
+                       tabv_msgs_Trajectory* msg);
+
+/// State x = [p, q, v, w] from an odometry message; false (and *why) if a value is not finite or
+/// the quaternion is degenerate. The quaternion is normalised.
+bool state_from_odometry(const tabv_msgs_Odometry& msg, State* x, Mode* mode, std::string* why = nullptr);
+
+Mode mode_from_msg(tabv_msgs_Mode mode);
+tabv_msgs_Mode mode_to_msg(Mode mode);
+
+}  // namespace tabv::model

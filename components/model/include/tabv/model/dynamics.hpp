@@ -23,12 +23,12 @@
 ///   c3 = e3 . y_B = 0                  no roll on flat ground (y_B horizontal; = cos(pitch) sin(roll))
 /// Differentiating to the acceleration level (c1 twice, c2 once, c3 twice), with Baumgarte terms that
 /// vanish on the constraint manifold and pull a perturbed state back to it (rate k = constraint
-/// stabilization rate; k = 0 gives the pure paper model, where off-manifold errors persist unchanged):
+/// stabilization rate; k = 0 gives the pure paper model, where an off-manifold error is never corrected):
 ///   e3 . v_dot = b1 = -2 k v_z - k^2 c1
 ///   y_B . v_dot = b2 = -v . R (w_B x e2) - k c2
 ///   n_B . w_dot = b3 = -e3 . R (w_B x (w_B x e2)) - 2 k c3_dot - k^2 c3,
-///   where c3_dot = e3 . R (w_B x e2) and n_B = e2 x R^T e3 (the roll axis x_C expressed in B, times
-///   cos(pitch)). The normal force acts along e3 (the gradient of c1), the lateral force along y_B
+///   where c3_dot = e3 . R (w_B x e2) and n_B = e2 x R^T e3 (on the manifold the unit roll axis x_C
+///   expressed in B, [cos(pitch), 0, sin(pitch)]; its norm is sqrt(1 - c3^2)). The normal force acts along e3 (the gradient of c1), the lateral force along y_B
 ///   (= y_C, the horizontal axle direction, when the roll is zero) and the roll reaction is a pure
 ///   couple about n_B (the two wheels' normal forces differ; it adds no net force).
 /// Solved for: with a0 = (T z_B - m g e3) / m, s = e3 . y_B (0 on the manifold):

@@ -23,3 +23,6 @@ tabv_add_gtest(test_indi_closed_loop LABEL indi
   SOURCES test/indi_closed_loop_test.cpp
   LIBS tabv::indi tabv::sim
   TIMEOUT 300)
+
+# The DDS component (the only file with runtime/DDS code): build/lib/libtabv_indi_component.so.
+tabv_add_component(tabv_indi_component SOURCES component.cpp LIBS tabv::indi tabv::model tabv::model_msgs)

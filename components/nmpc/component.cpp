@@ -1,0 +1,159 @@
+// The NMPC component: a thin adapter over tabv::nmpc::Controller (paper Sec. V-A, eqs. 30-33).
+//
+// Ports
+// | port        | dir | IDL type                   | rate                        | QoS      |
+// |-------------|-----|----------------------------|-----------------------------|----------|
+// | odom        | in  | tabv::msgs::Odometry       | >= control_rate_hz (drives) | reliable |
+// | trajectory  | in  | tabv::msgs::Trajectory     | on each new plan            | latched  |
+// | control_cmd | out | tabv::msgs::ControlCommand | control_rate_hz (200 Hz)    | reliable |
+// | ~/status    | out | tabv::msgs::Status         | status_period_s (10 Hz)     | reliable |
+//
+// A tick runs when an odometry sample arrives at least one control period after the previous tick:
+// the feedback phase computes the command from that state (stamped with the state's time, which
+// the simulator's lockstep waits for), publishes it, then runs the preparation phase for the next
+// tick. On the wall clock a watchdog timer at the control rate keeps commands coming when odometry
+// stops, and the controller's stale-state fallback takes over (the command says so in the status).
+#include <Eigen/Core>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tabv/model/msg_conversions.hpp"
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/nmpc/controller.hpp"
+#include "tabv/nmpc/trajectory_reference.hpp"
+#include "tabv/runtime/component.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/message.hpp"
+#include "tabv/runtime/status.hpp"
+
+namespace tabv::nmpc {
+
+namespace {
+// Maps NmpcParams::VisitFields onto typed runtime params (Eigen vectors as lists of numbers).
+struct ParamLoader {
+  ParamSet& set;
+  void operator()(const char* key, int& field) { field = set.get(key, field); }
+  void operator()(const char* key, double& field) { field = set.get(key, field); }
+  void operator()(const char* key, bool& field) { field = set.get(key, field); }
+  template <int N>
+  void operator()(const char* key, Eigen::Matrix<double, N, 1>& field) {
+    const std::vector<double> v = set.get(key, std::vector<double>(field.data(), field.data() + N));
+    if (static_cast<int>(v.size()) != N) {
+      throw Error(set.where(key) + " needs " + std::to_string(N) + " numbers, got " + std::to_string(v.size()));
+    }
+    for (int i = 0; i < N; ++i) field(i) = v[static_cast<size_t>(i)];
+  }
+};
+
+NmpcParams load_params(ParamSet& set) {
+  NmpcParams p;
+  p.VisitFields(ParamLoader{set});
+  std::string error;
+  if (!p.IsValid(&error)) throw Error("component '" + set.owner() + "': NMPC params: " + error);
+  return p;
+}
+}  // namespace
+
+class NmpcComponent final : public Component {
+ public:
+  explicit NmpcComponent(Context& ctx)
+      : ctx_(ctx),
+        vehicle_(model::load_vehicle_params(
+            ctx.resolve_path(ctx.params().get("vehicle_file", "config/vehicle.yaml", {"", {}, {}, "vehicle params"})))),
+        params_(load_params(ctx.params())),
+        status_period_s_(ctx.params().get("status_period_s", 0.1, {"s", 0.001, 3600.0, "status period"})),
+        controller_(params_, vehicle_),
+        period_s_(1.0 / params_.control_rate_hz),
+        cmd_pub_(ctx.advertise<tabv_msgs_ControlCommand>("control_cmd")),
+        status_(ctx) {
+    flatness_.terrestrial_thrust_N = ctx.params().get("terrestrial_thrust_N", flatness_.terrestrial_thrust_N,
+                                                      {"N", 0.0, 100.0, "constant ground reference thrust"});
+    set_string(cmd_->header.frame_id, "body");
+    ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
+                                        [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
+    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
+                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+    if (ctx.clock().type() == ClockType::kWall) {
+      ctx.add_timer(period_s_, [this] {
+        const double now = ctx_.clock().now_s();
+        if (have_state_ && now - last_tick_s_ > 1.5 * period_s_) tick(now);
+      });
+    }
+  }
+
+ private:
+  void on_trajectory(const tabv_msgs_Trajectory& m) {
+    try {
+      auto trajectory = std::make_shared<const model::Trajectory>(model::trajectory_from_msg(m, vehicle_, flatness_));
+      controller_.set_reference(
+          std::make_shared<TrajectoryReference>(trajectory, static_cast<double>(m.start_time_ns) * 1e-9));
+      ctx_.log().info("trajectory %llu: %zu pieces, %.2f s", static_cast<unsigned long long>(m.id),
+                      trajectory->num_pieces(), trajectory->duration_s());
+    } catch (const std::exception& e) {
+      ctx_.log().error("trajectory %llu rejected: %s", static_cast<unsigned long long>(m.id), e.what());
+      status_.publish(StatusLevel::kError, std::string("trajectory rejected: ") + e.what());
+    }
+  }
+
+  void on_odometry(const tabv_msgs_Odometry& m) {
+    std::string why;
+    if (!model::state_from_odometry(m, &estimate_.x, &estimate_.mode, &why)) {
+      // Keep the old estimate; the controller's stale-state fallback handles a lasting gap.
+      if (bad_odometry_++ < 10) ctx_.log().warn("odometry ignored: %s", why.c_str());
+      return;
+    }
+    estimate_.stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
+    have_state_ = true;
+    // Sim time: the tick time is the sample's time (lockstep). Wall time: the clock's now.
+    const double now = ctx_.clock().type() == ClockType::kSim ? estimate_.stamp_s : ctx_.clock().now_s();
+    if (now - last_tick_s_ >= period_s_ - 1e-6) tick(now, m.header.stamp_ns);
+  }
+
+  void tick(double t_now_s, int64_t stamp_ns = -1) {
+    last_tick_s_ = t_now_s;
+    const Command c = controller_.compute(estimate_, t_now_s, &summary_);
+    cmd_->header.stamp_ns = stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9));
+    cmd_->thrust_N = c.thrust_N;
+    cmd_->torque_B = {c.torque_B_Nm.x(), c.torque_B_Nm.y(), c.torque_B_Nm.z()};
+    cmd_->alpha_B = {c.alpha_B_radps2.x(), c.alpha_B_radps2.y(), c.alpha_B_radps2.z()};
+    cmd_->mode = model::mode_to_msg(c.mode);
+    cmd_pub_.publish(*cmd_);
+    controller_.prepare(t_now_s + period_s_);
+    if (t_now_s >= next_status_s_) {
+      next_status_s_ = t_now_s + status_period_s_;
+      const bool ok = summary_.fallback == FallbackLevel::kNone;
+      status_.publish(ok ? StatusLevel::kInfo : StatusLevel::kWarn,
+                      std::string(ToString(summary_.status)) + ", fallback " + ToString(summary_.fallback),
+                      {{"solve_ms", summary_.feedback_time_s * 1e3},
+                       {"preparation_ms", summary_.preparation_time_s * 1e3},
+                       {"qp_iterations", static_cast<double>(summary_.qp_iterations)},
+                       {"cost", summary_.cost},
+                       {"active_bounds", static_cast<double>(summary_.active_bounds)},
+                       {"active_constraints", static_cast<double>(summary_.active_constraints)},
+                       {"fallback", static_cast<double>(static_cast<int>(summary_.fallback))}});
+    }
+  }
+
+  Context& ctx_;
+  model::VehicleParams vehicle_;
+  NmpcParams params_;
+  model::FlatnessParams flatness_;
+  double status_period_s_;
+  Controller controller_;
+  double period_s_;
+  Publisher<tabv_msgs_ControlCommand> cmd_pub_;
+  StatusPublisher status_;
+  Message<tabv_msgs_ControlCommand> cmd_;
+  StateEstimate estimate_;
+  ControlSummary summary_;
+  bool have_state_ = false;
+  double last_tick_s_ = -1e18;
+  double next_status_s_ = 0.0;
+  int bad_odometry_ = 0;
+};
+
+}  // namespace tabv::nmpc
+
+TABV_REGISTER_COMPONENT(tabv::nmpc::NmpcComponent, "tabv::nmpc::NmpcComponent")

@@ -1,0 +1,66 @@
+// The trajectory player: publishes a trajectory read from a file once simulated (or wall) time has
+// started, as the planner would, starting `start_delay_s` later. A scripted mission for demos,
+// tests and benchmarks.
+//
+// Ports
+// | port       | dir | IDL type               | rate            | QoS     |
+// |------------|-----|------------------------|-----------------|---------|
+// | trajectory | out | tabv::msgs::Trajectory | once (latched)  | latched |
+#include <string>
+
+#include "tabv/mission/trajectory_file.hpp"
+#include "tabv/model/msg_conversions.hpp"
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/runtime/component.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/message.hpp"
+
+namespace tabv::mission {
+
+class TrajectoryPlayer final : public Component {
+ public:
+  explicit TrajectoryPlayer(Context& ctx)
+      : ctx_(ctx),
+        file_(load(ctx.resolve_path(
+            ctx.params().get("trajectory_file", "", {"", {}, {}, "trajectory YAML (see trajectory_file.hpp)"})))),
+        start_delay_s_(ctx.params().get("start_delay_s", 0.5, {"s", 0.0, 3600.0, "delay before the first piece"})),
+        pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())) {
+    // Validate the pieces now (a bad file fails the graph load, not the flight).
+    model::Trajectory check(file_.pieces, file_.yaw_policy, file_.yaw_rad, model::VehicleParams());
+    model::trajectory_to_msg(file_.pieces, file_.yaw_policy, file_.yaw_rad, &*msg_);
+    set_string(msg_->header.frame_id, "world");
+    ctx.add_timer(0.01, [this] { publish_once(); });
+  }
+
+ private:
+  static TrajectoryFile load(const std::string& path) {
+    if (path.empty()) throw Error("param 'trajectory_file' is required");
+    try {
+      return load_trajectory_file(path);
+    } catch (const std::exception& e) {
+      throw Error(e.what());
+    }
+  }
+
+  void publish_once() {
+    if (published_) return;
+    const int64_t now = ctx_.clock().now_ns();
+    msg_->header.stamp_ns = now;
+    msg_->id = 1;
+    msg_->start_time_ns = now + static_cast<int64_t>(start_delay_s_ * 1e9);
+    pub_.publish(*msg_);
+    published_ = true;
+    ctx_.log().info("published %u pieces starting at %.3f s", msg_->pieces._length, msg_->start_time_ns * 1e-9);
+  }
+
+  Context& ctx_;
+  TrajectoryFile file_;
+  double start_delay_s_;
+  Publisher<tabv_msgs_Trajectory> pub_;
+  Message<tabv_msgs_Trajectory> msg_;
+  bool published_ = false;
+};
+
+}  // namespace tabv::mission
+
+TABV_REGISTER_COMPONENT(tabv::mission::TrajectoryPlayer, "tabv::mission::TrajectoryPlayer")

@@ -1,0 +1,22 @@
+# Closed loop in simulation: the vehicle starts hovering at 1 m and holds it.
+# sim -> (odom) -> nmpc -> (control_cmd) -> indi -> (rotor_thrust_cmd) -> sim, in sim-time lockstep.
+#   build/bin/tabv run config/graphs/hover.yaml --duration 10 [--realtime]
+graph: hover
+clock: sim
+components:
+  - name: sim
+    library: tabv_sim_component
+    params:
+      start_hovering: true
+      start_z_m: 1.0
+      world_file: config/worlds/empty.yaml
+      wait_control_command: true
+  - name: mission
+    library: tabv_trajectory_player
+    params:
+      trajectory_file: config/trajectories/hover_1m.yaml
+      start_delay_s: 0.0
+  - name: nmpc
+    library: tabv_nmpc_component
+  - name: indi
+    library: tabv_indi_component

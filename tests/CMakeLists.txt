@@ -10,3 +10,11 @@ tabv_add_gtest(test_cli_errors LABEL tools TIMEOUT 120
   LIBS tabv::runtime)
 target_compile_definitions(test_cli_errors PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_cli_errors tabv tabv_components)
+
+# The control loop through the graph (needs the sim, nmpc, indi and mission components).
+if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi_component AND TARGET tabv_trajectory_player)
+  tabv_add_gtest(test_closed_loop LABEL graph TIMEOUT 180
+    SOURCES test_closed_loop.cpp
+    LIBS tabv::runtime)
+  add_dependencies(test_closed_loop tabv_components)
+endif()

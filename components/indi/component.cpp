@@ -12,7 +12,15 @@
 // Each IMU sample produces one rotor command stamped with the IMU sample's time (the simulator's
 // lockstep waits for exactly that stamp). Before using the sample the component polls the control
 // command and rotor speed inputs, so it always acts on the newest of each whatever order the
-// executor served them in (deterministic lockstep runs). Times are the message stamps.
+// executor served them in (deterministic lockstep runs). A control command stamped later than the
+// IMU sample (the NMPC may answer a newer state while INDI still works on an older sample) is kept
+// until an IMU sample of its time arrives. Times are the message stamps.
+//
+// Lockstep (`lockstep_control_period_s` > 0, sim graphs): the controller above answers states at
+// multiples of that period. An IMU sample at t is then answered only once the control command
+// stamped floor(t / period) * period is here (at most `lockstep_timeout_s` of wall time later),
+// so that a run does not depend on which of two threads was faster.
+#include <chrono>
 #include <cstdio>
 #include <string>
 
@@ -34,6 +42,11 @@ class IndiComponent final : public Component {
             ctx.resolve_path(ctx.params().get("vehicle_file", "config/vehicle.yaml", {"", {}, {}, "vehicle params"})))),
         params_(ctx.params().load<IndiParams>()),
         status_period_s_(ctx.params().get("status_period_s", 0.1, {"s", 0.001, 3600.0, "status period"})),
+        lockstep_period_ns_(static_cast<int64_t>(
+            1e9 * ctx.params().get("lockstep_control_period_s", 0.0,
+                                   {"s", 0.0, 1.0, "period of the control commands to wait for; 0: do not wait"}))),
+        lockstep_timeout_ns_(static_cast<int64_t>(
+            1e9 * ctx.params().get("lockstep_timeout_s", 0.05, {"s", 1e-4, 10.0, "longest wait for a command"}))),
         indi_(make_indi(vehicle_, params_)),
         cmd_pub_(ctx.advertise<tabv_msgs_RotorThrustCommand>("rotor_thrust_cmd")),
         status_(ctx) {
@@ -46,6 +59,14 @@ class IndiComponent final : public Component {
           measurement_.rotor_speed_stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
         });
     ctx.subscribe<tabv_msgs_Imu>("imu", QosProfile::reliable(), [this](const tabv_msgs_Imu& m) { on_imu(m); });
+    if (lockstep_period_ns_ > 0) {
+      ctx.add_wall_timer(0.001, [this] {
+        if (imu_waiting_ && steady_ns() - imu_wait_since_ns_ > lockstep_timeout_ns_) {
+          if (timeouts_++ < 10) ctx_.log().warn("lockstep: no control command for the IMU sample; going on without");
+          answer_imu();
+        }
+      });
+    }
   }
 
  private:
@@ -55,21 +76,66 @@ class IndiComponent final : public Component {
     return Indi(vehicle, params);
   }
 
+  static int64_t steady_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
   void on_control(const tabv_msgs_ControlCommand& m) {
-    IndiCommand c;
+    newest_command_ns_ = std::max(newest_command_ns_, m.header.stamp_ns);
+    if (pending_count_ == kPending) {  // full: drop the oldest
+      for (int i = 1; i < kPending; ++i) pending_[i - 1] = pending_[i];
+      --pending_count_;
+    }
+    Pending& p = pending_[pending_count_++];
+    p.stamp_ns = m.header.stamp_ns;
+    IndiCommand& c = p.command;
     c.thrust_N = m.thrust_N;
     c.torque_B_Nm = {m.torque_B.x, m.torque_B.y, m.torque_B.z};
     c.alpha_B_radps2 = {m.alpha_B.x, m.alpha_B.y, m.alpha_B.z};
     c.mode = m.mode == tabv_msgs_MODE_TERRESTRIAL ? model::Mode::kTerrestrial : model::Mode::kAerial;
-    const CommandCheck check = indi_.set_command(c, static_cast<double>(m.header.stamp_ns) * 1e-9);
-    if (check != CommandCheck::kAccepted && rejected_logged_++ < 10) {
-      ctx_.log().warn("control command rejected: %s", ToString(check));
+    if (imu_waiting_ && command_is_here()) answer_imu();
+  }
+
+  // In lockstep: the command the controller owes for the waiting IMU sample has arrived. The first
+  // state the controller answers is at one period (the simulator's odometry starts there).
+  bool command_is_here() const {
+    if (lockstep_period_ns_ <= 0) return true;
+    const int64_t expected = (imu_->header.stamp_ns / lockstep_period_ns_) * lockstep_period_ns_;
+    return expected <= 0 || newest_command_ns_ >= expected;
+  }
+
+  // Hands INDI every pending command not newer than the IMU sample at t_ns, oldest first.
+  void apply_commands_up_to(int64_t t_ns) {
+    int used = 0;
+    while (used < pending_count_ && pending_[used].stamp_ns <= t_ns) {
+      const CommandCheck check =
+          indi_.set_command(pending_[used].command, static_cast<double>(pending_[used].stamp_ns) * 1e-9);
+      if (check != CommandCheck::kAccepted && rejected_logged_++ < 10) {
+        ctx_.log().warn("control command rejected: %s", ToString(check));
+      }
+      ++used;
     }
+    for (int i = used; i < pending_count_; ++i) pending_[i - used] = pending_[i];
+    pending_count_ -= used;
   }
 
   void on_imu(const tabv_msgs_Imu& m) {
+    if (imu_waiting_) answer_imu();  // a newer sample: the older one is answered as it is
+    imu_->header.stamp_ns = m.header.stamp_ns;
+    imu_->gyro_B = m.gyro_B;
+    imu_waiting_ = true;
+    imu_wait_since_ns_ = steady_ns();
+    control_sub_.poll();  // may answer already (on_control)
+    if (imu_waiting_ && command_is_here()) answer_imu();
+  }
+
+  void answer_imu() {
+    imu_waiting_ = false;
+    const tabv_msgs_Imu& m = *imu_;
     control_sub_.poll();
     speed_sub_.poll();
+    apply_commands_up_to(m.header.stamp_ns);
     measurement_.t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
     measurement_.gyro_B_radps = {m.gyro_B.x, m.gyro_B.y, m.gyro_B.z};
     indi_.update(measurement_, &out_);
@@ -95,12 +161,26 @@ class IndiComponent final : public Component {
   model::VehicleParams vehicle_;
   IndiParams params_;
   double status_period_s_;
+  int64_t lockstep_period_ns_;
+  int64_t lockstep_timeout_ns_;
   Indi indi_;
   Publisher<tabv_msgs_RotorThrustCommand> cmd_pub_;
   StatusPublisher status_;
   Subscription control_sub_;
   Subscription speed_sub_;
   Message<tabv_msgs_RotorThrustCommand> cmd_;
+  Message<tabv_msgs_Imu> imu_;  // the sample being answered
+  bool imu_waiting_ = false;
+  int64_t imu_wait_since_ns_ = 0;
+  int64_t newest_command_ns_ = -1;
+  int timeouts_ = 0;
+  struct Pending {
+    int64_t stamp_ns = 0;
+    IndiCommand command;
+  };
+  static constexpr int kPending = 8;
+  Pending pending_[kPending];
+  int pending_count_ = 0;
   IndiMeasurement measurement_;
   IndiOutput out_;
   double next_status_s_ = 0.0;

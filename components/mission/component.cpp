@@ -1,6 +1,7 @@
-// The trajectory player: publishes a trajectory read from a file once simulated (or wall) time has
-// started, as the planner would, starting `start_delay_s` later. A scripted mission for demos,
-// tests and benchmarks.
+// The trajectory player: publishes a trajectory read from a file, as the planner would, when the
+// graph is built (latched, so every subscriber gets it whenever it joins). The trajectory starts
+// `start_delay_s` after the clock's time at that moment: on sim time that is t = start_delay_s, so
+// runs are repeatable. A scripted mission for demos, tests and benchmarks.
 //
 // Ports
 // | port       | dir | IDL type               | rate            | QoS     |
@@ -29,7 +30,13 @@ class TrajectoryPlayer final : public Component {
     model::Trajectory check(file_.pieces, file_.yaw_policy, file_.yaw_rad, model::VehicleParams());
     model::trajectory_to_msg(file_.pieces, file_.yaw_policy, file_.yaw_rad, &*msg_);
     set_string(msg_->header.frame_id, "world");
-    ctx.add_timer(0.01, [this] { publish_once(); });
+    const int64_t now = ctx_.clock().now_ns();  // 0 on a sim clock that has not started
+    msg_->header.stamp_ns = now;
+    msg_->id = 1;
+    msg_->start_time_ns = now + static_cast<int64_t>(start_delay_s_ * 1e9);
+    std::string error;
+    if (!pub_.publish(*msg_, &error)) throw Error("cannot publish the trajectory: " + error);
+    ctx.log().info("published %u pieces starting at %.3f s", msg_->pieces._length, msg_->start_time_ns * 1e-9);
   }
 
  private:
@@ -42,23 +49,11 @@ class TrajectoryPlayer final : public Component {
     }
   }
 
-  void publish_once() {
-    if (published_) return;
-    const int64_t now = ctx_.clock().now_ns();
-    msg_->header.stamp_ns = now;
-    msg_->id = 1;
-    msg_->start_time_ns = now + static_cast<int64_t>(start_delay_s_ * 1e9);
-    pub_.publish(*msg_);
-    published_ = true;
-    ctx_.log().info("published %u pieces starting at %.3f s", msg_->pieces._length, msg_->start_time_ns * 1e-9);
-  }
-
   Context& ctx_;
   TrajectoryFile file_;
   double start_delay_s_;
   Publisher<tabv_msgs_Trajectory> pub_;
   Message<tabv_msgs_Trajectory> msg_;
-  bool published_ = false;
 };
 
 }  // namespace tabv::mission

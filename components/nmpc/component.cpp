@@ -11,8 +11,9 @@
 // A tick runs when an odometry sample arrives at least one control period after the previous tick:
 // the feedback phase computes the command from that state (stamped with the state's time, which
 // the simulator's lockstep waits for), publishes it, then runs the preparation phase for the next
-// tick. On the wall clock a watchdog timer at the control rate keeps commands coming when odometry
-// stops, and the controller's stale-state fallback takes over (the command says so in the status).
+// tick. A trajectory that arrived with the state is taken first. On the wall clock a watchdog timer at the control rate
+// keeps commands coming when odometry stops, and the controller's stale-state fallback takes over (the command says so
+// in the status).
 #include <Eigen/Core>
 #include <cmath>
 #include <memory>
@@ -71,8 +72,8 @@ class NmpcComponent final : public Component {
     flatness_.terrestrial_thrust_N = ctx.params().get("terrestrial_thrust_N", flatness_.terrestrial_thrust_N,
                                                       {"N", 0.0, 100.0, "constant ground reference thrust"});
     set_string(cmd_->header.frame_id, "body");
-    ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
-                                        [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
+    trajectory_sub_ = ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
+                                                          [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
     ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
                                       [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
     if (ctx.clock().type() == ClockType::kWall) {
@@ -98,6 +99,7 @@ class NmpcComponent final : public Component {
   }
 
   void on_odometry(const tabv_msgs_Odometry& m) {
+    trajectory_sub_.poll();  // a plan that arrived with this state is used for it (repeatable runs)
     std::string why;
     if (!model::state_from_odometry(m, &estimate_.x, &estimate_.mode, &why)) {
       // Keep the old estimate; the controller's stale-state fallback handles a lasting gap.
@@ -145,6 +147,7 @@ class NmpcComponent final : public Component {
   double period_s_;
   Publisher<tabv_msgs_ControlCommand> cmd_pub_;
   StatusPublisher status_;
+  Subscription trajectory_sub_;
   Message<tabv_msgs_ControlCommand> cmd_;
   StateEstimate estimate_;
   ControlSummary summary_;

@@ -22,13 +22,16 @@
 // stamped with the odometry sample's time. Only then does it step again, so a closed loop runs as
 // fast as the computation allows and is repeatable. A missing answer is waited for at most
 // `lockstep_timeout_s` of wall time; then the step goes ahead with the last command and a warning.
-// With `tabv run --realtime` simulated time is also held back to the wall clock.
+// With `tabv run --realtime` simulated time is also held back to the wall clock. Before the first
+// step the component waits `startup_wait_s` (wall) for discovery and latched data to settle, so that
+// the same seed gives the same run.
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <memory>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
 #include "tabv/runtime/error.hpp"
@@ -36,7 +39,6 @@
 #include "tabv/runtime/status.hpp"
 #include "tabv/sim/simulator.hpp"
 #include "tabv/sim/world_file.hpp"
-#include <yaml-cpp/yaml.h>
 
 namespace tabv::sim {
 
@@ -52,6 +54,7 @@ struct SimComponentParams {
   bool lockstep = true;
   double lockstep_timeout_s = 0.05;
   bool wait_control_command = false;
+  double startup_wait_s = 0.3;
   double status_period_s = 1.0;
   std::vector<double> disturbance_torque_B_Nm{0.0, 0.0, 0.0};
   std::vector<double> disturbance_force_W_N{0.0, 0.0, 0.0};
@@ -69,6 +72,8 @@ struct SimComponentParams {
     v("lockstep", lockstep, {"", {}, {}, "wait for the controllers' answer to every tick"});
     v("lockstep_timeout_s", lockstep_timeout_s, {"s", 1e-4, 10.0, "longest wait for an answer (wall time)"});
     v("wait_control_command", wait_control_command, {"", {}, {}, "lockstep also on control_cmd (NMPC)"});
+    v("startup_wait_s", startup_wait_s,
+      {"s", 0.0, 60.0, "wall time to let discovery and latched data settle before the first step"});
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status topic period (sim time)"});
     v("disturbance_torque_B_Nm", disturbance_torque_B_Nm, {"N m", -100.0, 100.0, "constant torque in B"});
     v("disturbance_force_W_N", disturbance_force_W_N, {"N", -1000.0, 1000.0, "constant force in W"});
@@ -107,16 +112,17 @@ class SimComponent final : public Component {
         odom_pub_(ctx.advertise<tabv_msgs_Odometry>("odom")),
         imu_pub_(ctx.advertise<tabv_msgs_Imu>("imu")),
         speed_pub_(ctx.advertise<tabv_msgs_RotorSpeeds>("rotor_speed")),
-        cloud_pub_(ctx.advertise<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2})),
+        cloud_pub_(
+            ctx.advertise<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2})),
         clock_pub_(ctx.advertise<tabv_msgs_Clock>("/clock")),
         status_(ctx) {
     const model::VehicleParams vehicle = model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file));
     const SimParams sim_params = load_sim_params(ctx.resolve_path(p_.sim_file));
     World world = p_.world_file.empty() ? World() : load_world(ctx.resolve_path(p_.world_file), ctx.seed());
     const InitialState initial =
-        p_.start_hovering
-            ? InitialState::hovering(vehicle, Eigen::Vector3d(p_.start_x_m, p_.start_y_m, p_.start_z_m), p_.start_yaw_rad)
-            : InitialState::on_ground(vehicle, p_.start_x_m, p_.start_y_m, p_.start_yaw_rad);
+        p_.start_hovering ? InitialState::hovering(vehicle, Eigen::Vector3d(p_.start_x_m, p_.start_y_m, p_.start_z_m),
+                                                   p_.start_yaw_rad)
+                          : InitialState::on_ground(vehicle, p_.start_x_m, p_.start_y_m, p_.start_yaw_rad);
     try {
       sim_ = std::make_unique<Simulator>(vehicle, sim_params, std::move(world), ctx.seed(), initial);
     } catch (const std::exception& e) {
@@ -136,18 +142,23 @@ class SimComponent final : public Component {
 
     SubscribeOptions optional;
     optional.required = false;  // the simulator also runs alone (it then holds the last command)
-    ctx.subscribe<tabv_msgs_RotorThrustCommand>(
+    command_sub_ = ctx.subscribe<tabv_msgs_RotorThrustCommand>(
         "rotor_thrust_cmd", QosProfile::reliable(), [this](const tabv_msgs_RotorThrustCommand& m) { on_command(m); },
         optional);
     control_sub_ = ctx.subscribe<tabv_msgs_ControlCommand>(
         "control_cmd", QosProfile::reliable(),
-        [this](const tabv_msgs_ControlCommand& m) { last_control_stamp_ns_ = std::max(last_control_stamp_ns_, m.header.stamp_ns); },
+        [this](const tabv_msgs_ControlCommand& m) {
+          last_control_stamp_ns_ = std::max(last_control_stamp_ns_, m.header.stamp_ns);
+          if (started_) run();
+        },
         optional);
     ctx.add_wall_timer(0.001, [this] { pump(); });
   }
 
  private:
   void on_command(const tabv_msgs_RotorThrustCommand& m) {
+    if (!started_) return;                                   // nothing was published yet: an early command has no tick
+    if (m.header.stamp_ns < last_command_stamp_ns_) return;  // older than the one in force
     const std::array<double, 4> t{m.thrust_N[0], m.thrust_N[1], m.thrust_N[2], m.thrust_N[3]};
     const CommandResult r = sim_->set_rotor_thrust_command(t);
     if (r.status != CommandStatus::kAccepted) {
@@ -166,7 +177,8 @@ class SimComponent final : public Component {
     if (!p_.lockstep) return true;
     if (p_.wait_control_command && expect_control_ns_ >= 0) control_sub_.poll();
     const bool rotor_ok = expect_rotor_ns_ < 0 || last_command_stamp_ns_ >= expect_rotor_ns_;
-    const bool control_ok = !p_.wait_control_command || expect_control_ns_ < 0 || last_control_stamp_ns_ >= expect_control_ns_;
+    const bool control_ok =
+        !p_.wait_control_command || expect_control_ns_ < 0 || last_control_stamp_ns_ >= expect_control_ns_;
     return rotor_ok && control_ok;
   }
 
@@ -189,7 +201,25 @@ class SimComponent final : public Component {
     }
   }
 
-  void pump() { run(); }
+  // Before the first step: wait startup_wait_s of wall time (discovery, latched trajectories) and,
+  // in lockstep, until the controllers' commands are connected (bounded by 10 startup waits).
+  bool started() {
+    if (started_) return true;
+    if (first_pump_ns_ < 0) first_pump_ns_ = steady_ns();
+    const int64_t waited = steady_ns() - first_pump_ns_;
+    const auto wait_ns = static_cast<int64_t>(p_.startup_wait_s * 1e9);
+    if (waited < wait_ns) return false;
+    const bool connected =
+        !p_.lockstep || (command_sub_.matched() > 0 && (!p_.wait_control_command || control_sub_.matched() > 0));
+    if (!connected && waited < 10 * wait_ns + 1'000'000'000) return false;
+    if (!connected) ctx_.log().warn("lockstep: no controller connected; stepping on timeouts");
+    started_ = true;
+    return true;
+  }
+
+  void pump() {
+    if (started()) run();
+  }
 
   void step() {
     const StepOutputs& out = sim_->step();
@@ -198,14 +228,6 @@ class SimComponent final : public Component {
     clock_pub_.publish(clock_msg_);
     expect_rotor_ns_ = -1;
     expect_control_ns_ = -1;
-    if (out.imu) {
-      const ImuSample& s = sim_->imu();
-      imu_->header.stamp_ns = s.stamp_ns;
-      imu_->gyro_B = {s.gyro_B.x(), s.gyro_B.y(), s.gyro_B.z()};
-      imu_->accel_B = {s.accel_B.x(), s.accel_B.y(), s.accel_B.z()};
-      imu_pub_.publish(*imu_);
-      expect_rotor_ns_ = s.stamp_ns;
-    }
     if (out.rotor_speeds) {
       const RotorSpeedSample& s = sim_->rotor_speeds();
       speed_->header.stamp_ns = s.stamp_ns;
@@ -230,6 +252,15 @@ class SimComponent final : public Component {
       cloud_->height = static_cast<uint32_t>(f.height);
       borrow_sequence(cloud_->xyz, f.xyz.data(), f.xyz.size());
       cloud_pub_.publish(*cloud_);
+    }
+    // IMU last: it triggers the INDI step, which must find this step's rotor speeds already there.
+    if (out.imu) {
+      const ImuSample& s = sim_->imu();
+      imu_->header.stamp_ns = s.stamp_ns;
+      imu_->gyro_B = {s.gyro_B.x(), s.gyro_B.y(), s.gyro_B.z()};
+      imu_->accel_B = {s.accel_B.x(), s.accel_B.y(), s.accel_B.z()};
+      imu_pub_.publish(*imu_);
+      expect_rotor_ns_ = s.stamp_ns;
     }
     if (out.new_collisions > 0) report_collisions(out.new_collisions);
     if (now >= next_status_ns_) {
@@ -273,7 +304,10 @@ class SimComponent final : public Component {
   Publisher<tabv_msgs_PointCloud> cloud_pub_;
   Publisher<tabv_msgs_Clock> clock_pub_;
   StatusPublisher status_;
+  Subscription command_sub_;
   Subscription control_sub_;
+  bool started_ = false;
+  int64_t first_pump_ns_ = -1;
   Message<tabv_msgs_Odometry> odom_;
   Message<tabv_msgs_Imu> imu_;
   Message<tabv_msgs_RotorSpeeds> speed_;

@@ -20,3 +20,5 @@ components:
     library: tabv_nmpc_component
   - name: indi
     library: tabv_indi_component
+    params:
+      lockstep_control_period_s: 0.005   # the NMPC answers each 200 Hz odometry sample

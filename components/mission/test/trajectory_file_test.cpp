@@ -33,12 +33,16 @@ pieces:
 }
 
 TEST(TrajectoryFile, ErrorsNameLineAndKey) {
-  EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, coeffs: [[0,0,0]], speed: 3}\n"), "t.yaml:2: unknown key 'speed' in a piece");
-  EXPECT_EQ(error_of("pieces:\n  - {duration_s: -1, coeffs: [[0,0,0]]}\n"), "t.yaml:2: key 'duration_s' must be positive");
+  EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, coeffs: [[0,0,0]], speed: 3}\n"),
+            "t.yaml:2: unknown key 'speed' in a piece");
+  EXPECT_EQ(error_of("pieces:\n  - {duration_s: -1, coeffs: [[0,0,0]]}\n"),
+            "t.yaml:2: key 'duration_s' must be positive");
   EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, mode: swim, coeffs: [[0,0,0]]}\n"),
             "t.yaml:2: key 'mode' must be aerial or terrestrial, got 'swim'");
-  EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, coeffs: [[0,0]]}\n"), "t.yaml:2: each of 'coeffs' must be [x, y, z]");
-  EXPECT_EQ(error_of("yaw_policy: up\npieces: []\n"), "t.yaml:1: key 'yaw_policy' must be along_velocity or constant, got 'up'");
+  EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, coeffs: [[0,0]]}\n"),
+            "t.yaml:2: each of 'coeffs' must be [x, y, z]");
+  EXPECT_EQ(error_of("yaw_policy: up\npieces: []\n"),
+            "t.yaml:1: key 'yaw_policy' must be along_velocity or constant, got 'up'");
   EXPECT_EQ(error_of("pieces: []\n"), "t.yaml:1: key 'pieces' must be a non-empty list");
 }
 

@@ -72,8 +72,8 @@ void trajectory_to_msg(const std::vector<TrajectoryPiece>& pieces, YawPolicy yaw
 
 bool state_from_odometry(const tabv_msgs_Odometry& msg, State* x, Mode* mode, std::string* why) {
   State s;
-  s << msg.p_W.x, msg.p_W.y, msg.p_W.z, msg.q_WB.w, msg.q_WB.x, msg.q_WB.y, msg.q_WB.z, msg.v_W.x, msg.v_W.y,
-      msg.v_W.z, msg.w_B.x, msg.w_B.y, msg.w_B.z;
+  s << msg.p_W.x, msg.p_W.y, msg.p_W.z, msg.q_WB.w, msg.q_WB.x, msg.q_WB.y, msg.q_WB.z, msg.v_W.x, msg.v_W.y, msg.v_W.z,
+      msg.w_B.x, msg.w_B.y, msg.w_B.z;
   if (!s.allFinite()) {
     if (why != nullptr) *why = "odometry has a non-finite value";
     return false;

@@ -112,6 +112,12 @@ class Subscription {
   /// it lets a callback act on the newest input of another port first (the INDI step reads the
   /// newest control command before it uses an IMU sample), which keeps lockstep runs deterministic.
   int poll() const { return base_ == nullptr ? 0 : base_->take_and_dispatch(); }
+  /// Number of matched publishers (local and remote).
+  int matched() const {
+    dds_subscription_matched_status_t st{};
+    if (base_ == nullptr || dds_get_subscription_matched_status(base_->reader, &st) < 0) return 0;
+    return static_cast<int>(st.current_count);
+  }
   const std::string& topic() const;
 
  private:

@@ -1,0 +1,95 @@
+// The whole control loop through DDS, in one process: sim -> nmpc -> indi -> sim in sim-time
+// lockstep (config/graphs/hover.yaml). Checks that it holds the hover and that two runs with the
+// same seed give the same trajectory.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "process.hpp"
+#include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/graph.hpp"
+
+namespace tabv::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct OdomSample {
+  int64_t stamp_ns;
+  double x, y, z;
+  bool operator==(const OdomSample& o) const { return stamp_ns == o.stamp_ns && x == o.x && y == o.y && z == o.z; }
+};
+
+// Runs the hover graph until sim time `until_s` and returns the odometry it published.
+std::vector<OdomSample> run_hover(double until_s, uint64_t seed,
+                                  std::string path = std::string(TABV_SOURCE_DIR) + "/config/graphs/hover.yaml") {
+  isolate_dds();
+  GraphSpec spec = load_graph_file(path);
+  RunOptions opts;
+  opts.seed = seed;
+  opts.check_unconnected = false;  // the reduced test graphs leave some inputs open
+  opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
+  const dds_domainid_t domain = dds::resolve_domain_id(std::nullopt, spec.domain_id);
+  dds_entity_t pp = dds::create_participant(domain, "/test_recorder", dds::kUserDataTool);
+  dds_entity_t tp = dds_create_topic(pp, &tabv_msgs_Odometry_desc, "rt/odom", nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_entity_t rd = dds_create_reader(pp, tp, q, nullptr);
+  dds_delete_qos(q);
+  std::vector<OdomSample> out;
+  {
+    Graph g(std::move(spec), opts);
+    for (int i = 0; i < 500; ++i) {  // the recorder must match before the simulator starts
+      dds_subscription_matched_status_t st{};
+      dds_get_subscription_matched_status(rd, &st);
+      if (st.current_count > 0) break;
+      std::this_thread::sleep_for(5ms);
+    }
+    g.start();
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    bool done = false;
+    while (!done && std::chrono::steady_clock::now() < deadline) {
+      void* samples[64] = {nullptr};
+      dds_sample_info_t infos[64];
+      const int n = dds_take(rd, samples, infos, 64, 64);
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto* m = static_cast<const tabv_msgs_Odometry*>(samples[i]);
+        if (m->header.stamp_ns > static_cast<int64_t>(until_s * 1e9)) {
+          done = true;
+          continue;
+        }
+        out.push_back({m->header.stamp_ns, m->p_W.x, m->p_W.y, m->p_W.z});
+      }
+      if (n > 0) dds_return_loan(rd, samples, n);
+      if (n <= 0) std::this_thread::sleep_for(1ms);
+    }
+  }
+  dds_delete(pp);
+  return out;
+}
+
+TEST(ClosedLoop, HoverHoldsThroughTheWholeGraph) {
+  const auto odom = run_hover(3.0, 1);
+  ASSERT_GE(odom.size(), 590u);  // 200 Hz for 3 s
+  for (size_t i = 1; i < odom.size(); ++i) ASSERT_EQ(odom[i].stamp_ns - odom[i - 1].stamp_ns, 5'000'000);
+  for (const auto& s : odom) {
+    EXPECT_NEAR(s.z, 1.0, 0.02) << "at " << s.stamp_ns * 1e-9 << " s";
+    EXPECT_NEAR(s.x, 0.0, 0.02);
+    EXPECT_NEAR(s.y, 0.0, 0.02);
+  }
+}
+
+TEST(ClosedLoop, SameSeedSameTrajectory) {
+  const auto a = run_hover(2.0, 7);
+  const auto b = run_hover(2.0, 7);
+  ASSERT_GE(a.size(), 390u);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "sample " << i;
+}
+
+}  // namespace
+}  // namespace tabv::test

@@ -18,3 +18,9 @@ if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi
     LIBS tabv::runtime)
   add_dependencies(test_closed_loop tabv_components)
 endif()
+
+tabv_add_gtest(test_cli_live LABEL tools TIMEOUT 180
+  SOURCES test_cli_live.cpp
+  LIBS tabv::runtime)
+target_compile_definitions(test_cli_live PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+add_dependencies(test_cli_live tabv tabv_components)

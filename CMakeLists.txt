@@ -51,6 +51,9 @@ target_compile_options(tabv_warnings INTERFACE
 add_custom_target(tabv_components)  # every component module; tests of the graph depend on it
 add_subdirectory(idl)
 add_subdirectory(runtime)
+if(TABV_BUILD_TESTS)
+  add_subdirectory(tests/support)  # test helpers the components' suites share
+endif()
 # Components are added when their folder has a CMakeLists.txt, in dependency order.
 # TABV_PARTS restricts the build to some of them (for working on one part alone).
 set(TABV_ALL_COMPONENTS model examples sim mapping planner nmpc indi baseline mission)

@@ -14,7 +14,7 @@ tabv_add_gtest(test_indi LABEL indi
     test/low_pass_filter_test.cpp
     test/indi_params_test.cpp
     test/indi_test.cpp
-  LIBS tabv::indi)
+  LIBS tabv::indi tabv::test_support)
 
 tabv_add_benchmark(bench_indi SOURCES bench/bench_indi.cpp LIBS tabv::indi)
 

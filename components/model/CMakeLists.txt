@@ -20,7 +20,7 @@ if(TABV_BUILD_TESTS)
       test/flatness_test.cpp
       test/trajectory_test.cpp
       test/no_allocation_test.cpp
-    LIBS tabv::model yaml-cpp)
+    LIBS tabv::model yaml-cpp tabv::test_support)
 endif()
 
 tabv_add_benchmark(bench_model SOURCES bench/bench_model.cpp LIBS tabv::model)

@@ -22,7 +22,7 @@ if(TABV_BUILD_BENCHMARKS)
 endif()
 
 tabv_add_gtest(test_nmpc_controller LABEL nmpc SOURCES test/test_controller.cpp LIBS tabv::nmpc TIMEOUT 300)
-tabv_add_gtest(test_nmpc_no_allocation LABEL nmpc SOURCES test/test_no_allocation.cpp LIBS tabv::nmpc)
+tabv_add_gtest(test_nmpc_no_allocation LABEL nmpc SOURCES test/test_no_allocation.cpp LIBS tabv::nmpc tabv::test_support)
 
 # The DDS component (the only file with runtime/DDS code): build/lib/libtabv_nmpc_component.so.
 tabv_add_component(tabv_nmpc_component SOURCES component.cpp LIBS tabv::nmpc tabv::model tabv::model_msgs)

@@ -35,7 +35,7 @@ if(TABV_BUILD_TESTS)
     LIBS tabv::sim tabv::sim_world tabv::model yaml-cpp)
   tabv_add_gtest(test_sim_no_allocation LABEL sim
     SOURCES test/no_allocation_test.cpp
-    LIBS tabv::sim tabv::sim_world tabv::model)
+    LIBS tabv::sim tabv::sim_world tabv::model tabv::test_support)
 endif()
 
 # bench_sim [--json FILE]: real-time factors and depth frame time (tabv bench sim wraps it).

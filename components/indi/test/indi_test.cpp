@@ -10,22 +10,11 @@
 #include <random>
 
 #include <gtest/gtest.h>
-
-// Counts heap allocations while g_count_allocations is set (for the no-allocation test).
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_count_allocations.load()) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tabv/testing/allocation_counter.hpp"
 
 namespace tabv::indi {
+using ::tabv::testing::g_allocations;
+using ::tabv::testing::g_counting;
 namespace {
 
 using model::Mode;
@@ -522,12 +511,12 @@ TEST(Indi, SetCommandAndUpdateDoNotAllocate) {
   IndiOutput out;
   const auto rpm = SpeedsOf(v, Eigen::Vector4d::Constant(2.0));
   g_allocations = 0;
-  g_count_allocations = true;
+  g_counting = true;
   for (int k = 0; k < 1000; ++k) {
     if (k % 5 == 0) indi.set_command(cmd, k * kDt);
     indi.update(Measure(k * kDt, Eigen::Vector3d(0.1, 0.2, 0.3) * std::sin(k * 0.01), rpm), &out);
   }
-  g_count_allocations = false;
+  g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
 }
 

@@ -4,32 +4,16 @@
 #include <new>
 
 #include <gtest/gtest.h>
+#include "tabv/testing/allocation_counter.hpp"
 
 #include "tabv/model/allocation.hpp"
 #include "tabv/model/dynamics.hpp"
 #include "tabv/model/flatness.hpp"
 #include "tabv/model/trajectory.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace tabv::model {
+using ::tabv::testing::g_allocations;
+using ::tabv::testing::g_counting;
 namespace {
 
 TEST(NoAllocation, HotPathFunctionsDoNotAllocate) {
@@ -58,6 +42,7 @@ TEST(NoAllocation, HotPathFunctionsDoNotAllocate) {
   AllocationResult ar;
   double sink = 0.0;
 
+  g_counting = true;
   const long before = g_allocations.load();
   for (Mode mode : {Mode::kTerrestrial, Mode::kAerial}) {
     x = dyn.rk4_step(x, u, 0.01, mode, &A, &B);
@@ -75,6 +60,7 @@ TEST(NoAllocation, HotPathFunctionsDoNotAllocate) {
   alloc.thrusts_from_wrench(Eigen::Vector4d(30.0, 1.0, 1.0, 1.0), &ar);
   sink += ar.thrusts_N[0];
   const long after = g_allocations.load();
+  g_counting = false;
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }

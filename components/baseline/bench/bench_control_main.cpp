@@ -1,0 +1,119 @@
+// bench_control: the paper's control benchmarks (Sec. VI-B, Figs. 6 and 7) in the full simulator.
+//
+//   bench_control --case lemniscate2d|lemniscate3d [--controller nmpc|cascaded] [--seed S]
+//                 [--mismatch mass=1.1,com_m=0.01,motor_tau=1.5] [--json FILE] [--backend graph|direct]
+//
+// Without --controller both controllers run. Prints the table metric | paper | nmpc | cascaded; with
+// --json writes the run(s) to FILE and a plot of each run next to it (FILE without .json, plus
+// "_<controller>.svg" when both run, else ".svg"). `tabv bench control ...` runs this program.
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "tabv/baseline/bench/control_bench.hpp"
+#include "tabv/baseline/bench/report.hpp"
+
+namespace {
+
+std::string Stem(const std::string& path) {
+  const std::string ext = ".json";
+  if (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0) {
+    return path.substr(0, path.size() - ext.size());
+  }
+  return path;
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  out << text;
+  if (!out) throw std::runtime_error("error writing '" + path + "'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace b = tabv::baseline::bench;
+  CLI::App app{"The paper's control benchmarks (Figs. 6 and 7): NMPC + INDI against the cascaded baseline"};
+  std::string case_name;
+  std::string controller_name;
+  std::uint64_t seed = 1;
+  std::string mismatch_text;
+  std::string json_path;
+  std::string backend_name = b::GraphBackendAvailable() ? "graph" : "direct";
+  app.add_option("--case", case_name, "lemniscate2d (Fig. 6) or lemniscate3d (Fig. 7)")->required();
+  app.add_option("--controller", controller_name, "nmpc or cascaded (default: both)");
+  app.add_option("--seed", seed, "noise seed (default 1)");
+  app.add_option("--mismatch", mismatch_text,
+                 "plant mismatch, e.g. mass=1.1,com_m=0.01,motor_tau=1.5 (keys: mass, inertia, com_m, "
+                 "com_x_m, com_y_m, com_z_m, motor_tau)");
+  app.add_option("--json", json_path, "write the results to FILE (and an SVG plot of each run next to it)");
+  app.add_option("--backend", backend_name, "graph (the DDS graph, default when built) or direct (in-process)");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const b::CaseId case_id = b::ParseCase(case_name);
+    const b::Backend backend = b::ParseBackend(backend_name);
+    const b::Mismatch mismatch = b::ParseMismatch(mismatch_text);
+    std::vector<b::ControllerId> controllers;
+    if (controller_name.empty()) {
+      controllers = {b::ControllerId::kNmpc, b::ControllerId::kCascaded};
+    } else {
+      controllers = {b::ParseController(controller_name)};
+    }
+
+    nlohmann::json results = nlohmann::json::object();
+    b::Metrics metrics[2];
+    bool have[2] = {false, false};
+    for (b::ControllerId controller : controllers) {
+      b::RunConfig config = b::MakeRunConfig(case_id, controller);
+      config.seed = seed;
+      config.mismatch = mismatch;
+      config.backend = backend;
+      const b::BenchCase bench_case = b::MakeCase(config);
+      std::fprintf(stderr, "running %s / %s (seed %llu, mismatch %s, %s back-end, %.1f s of trajectory)...\n",
+                   b::ToString(case_id), b::ToString(controller), static_cast<unsigned long long>(seed),
+                   mismatch.ToString().c_str(), b::ToString(backend), bench_case.trajectory->duration_s());
+      const b::RunRecord record = b::Run(config, bench_case);
+      const b::Metrics m = b::ComputeMetrics(record, config, bench_case);
+      const int slot = controller == b::ControllerId::kNmpc ? 0 : 1;
+      metrics[slot] = m;
+      have[slot] = true;
+      results[b::ToString(controller)] = b::RunToJson(config, bench_case, record, m);
+      if (!json_path.empty()) {
+        const std::string svg =
+            Stem(json_path) + (controllers.size() > 1 ? std::string("_") + b::ToString(controller) : "") + ".svg";
+        WriteFile(svg, b::RunToSvg(config, bench_case, record, m));
+        results[b::ToString(controller)]["plot"] = svg;
+      }
+    }
+    std::printf("%s (%s back-end, seed %llu, mismatch %s)\n", b::ToString(case_id), b::ToString(backend),
+                static_cast<unsigned long long>(seed), mismatch.ToString().c_str());
+    std::printf("%s",
+                b::MetricsTable(case_id, have[0] ? &metrics[0] : nullptr, have[1] ? &metrics[1] : nullptr).c_str());
+
+    if (!json_path.empty()) {
+      nlohmann::json out;
+      if (controllers.size() == 1) {
+        out = results[b::ToString(controllers[0])];  // the run's fields at the top level
+      } else {
+        out["case"] = b::ToString(case_id);
+        out["seed"] = seed;
+        out["mismatch"] = mismatch.ToString();
+        out["backend"] = b::ToString(backend);
+        out["runs"] = results;
+      }
+      WriteFile(json_path, out.dump(2) + "\n");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_control: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,388 @@
+// The graph back-end of the control benchmark: the same case through the real DDS graph
+// (config/bench/control_nmpc.yaml: sim + nmpc + indi; control_cascaded.yaml: sim + cascaded) in
+// sim-time lockstep, the reference published on /trajectory as the planner would (latched), and
+// the vehicle recorded by a subscriber in this process.
+//
+// The run's configuration reaches the graph as params: the bench writes the plant's vehicle file
+// (nominal vehicle with the motor-lag mismatch) and simulator file (noise, mismatch, no depth camera)
+// into a temporary directory and points the sim component at them; the controllers get the nominal
+// vehicle file and every field of their params structs, so both back-ends run the same controllers.
+//
+// What the record holds differs from the direct back-end in one respect: positions, velocities,
+// attitudes and contact come from the odometry topic (the simulator publishes no ground truth), so
+// they carry the odometry noise (1 mm, 0.01 m/s, 0.002 rad by default).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <dds/dds.h>
+#include <yaml-cpp/yaml.h>
+#include <Eigen/Geometry>
+
+#include "tabv/baseline/bench/control_bench.hpp"
+#include "tabv/model/msg_conversions.hpp"
+#include "tabv/msgs.hpp"
+#include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/graph.hpp"
+#include "tabv/runtime/message.hpp"
+#include "tabv/runtime/qos.hpp"
+
+#ifndef TABV_SOURCE_DIR
+#define TABV_SOURCE_DIR "."
+#endif
+#ifndef TABV_COMPONENT_DIR
+#define TABV_COMPONENT_DIR "."
+#endif
+
+namespace tabv::baseline::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using SteadyClock = std::chrono::steady_clock;
+
+std::string ComponentDir() {
+  if (const char* dir = std::getenv("TABV_LIBRARY_PATH")) return dir;
+  return TABV_COMPONENT_DIR;
+}
+
+std::string DefaultGraphFile(ControllerId controller) {
+  return std::string(TABV_SOURCE_DIR) + "/config/bench/control_" + ToString(controller) + ".yaml";
+}
+
+// Vehicle parameters as config/vehicle.yaml writes them.
+std::string VehicleYaml(const model::VehicleParams& v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "mass_kg: " << v.mass_kg << "\n"
+    << "inertia_diag_kgm2: [" << v.inertia_diag_kgm2.x() << ", " << v.inertia_diag_kgm2.y() << ", "
+    << v.inertia_diag_kgm2.z() << "]\n"
+    << "arm_length_m: " << v.arm_length_m << "\n"
+    << "thrust_coeff_N_per_rpm2: " << v.thrust_coeff_N_per_rpm2 << "\n"
+    << "torque_coeff_Nm_per_rpm2: " << v.torque_coeff_Nm_per_rpm2 << "\n"
+    << "rotor_thrust_min_N: " << v.rotor_thrust_min_N << "\n"
+    << "rotor_thrust_max_N: " << v.rotor_thrust_max_N << "\n"
+    << "wheel_radius_m: " << v.wheel_radius_m << "\n"
+    << "track_width_m: " << v.track_width_m << "\n"
+    << "axle_offset_z_m: " << v.axle_offset_z_m << "\n"
+    << "gravity_mps2: " << v.gravity_mps2 << "\n"
+    << "motor_time_constant_up_s: " << v.motor_time_constant_up_s << "\n"
+    << "motor_time_constant_down_s: " << v.motor_time_constant_down_s << "\n"
+    << "rolling_resistance_coeff: " << v.rolling_resistance_coeff << "\n"
+    << "wheel_friction_coeff: " << v.wheel_friction_coeff << "\n";
+  return s.str();
+}
+
+// The simulator parameters the benchmark changes (the rest keep the simulator's defaults, as in the
+// direct back-end, which starts from SimParams{} too).
+std::string SimYaml(const RunConfig& c) {
+  std::ostringstream s;
+  s.precision(17);
+  const sim::OdometryParams& o = c.sim.odometry;
+  s << "depth: {enabled: " << (c.sim.depth.enabled ? "true" : "false") << "}\n"
+    << "odometry: {rate_hz: " << o.rate_hz << ", position_noise_sigma_m: " << o.position_noise_sigma_m
+    << ", velocity_noise_sigma_mps: " << o.velocity_noise_sigma_mps
+    << ", attitude_noise_sigma_rad: " << o.attitude_noise_sigma_rad
+    << ", angular_velocity_noise_sigma_radps: " << o.angular_velocity_noise_sigma_radps << "}\n"
+    << "mismatch: {mass_scale: " << c.mismatch.mass_scale << ", inertia_scale: [" << c.mismatch.inertia_scale << ", "
+    << c.mismatch.inertia_scale << ", " << c.mismatch.inertia_scale << "], com_offset_B_m: ["
+    << c.mismatch.com_offset_B_m.x() << ", " << c.mismatch.com_offset_B_m.y() << ", " << c.mismatch.com_offset_B_m.z()
+    << "]}\n";
+  return s.str();
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error("graph back-end: cannot write '" + path.string() + "'");
+}
+
+// Params structs with visit(v(key, field, spec)) -> YAML map entries.
+struct Spec {
+  std::string unit;
+  std::optional<double> min;
+  std::optional<double> max;
+  std::string doc;
+};
+struct VisitToYaml {
+  YAML::Node* node;
+  template <class T>
+  void operator()(const char* key, const T& value, const Spec&) {
+    (*node)[key] = value;
+  }
+};
+// NmpcParams::VisitFields(name, field) -> YAML (vectors as lists).
+struct FieldsToYaml {
+  YAML::Node* node;
+  template <class T>
+  void operator()(const char* key, const T& value) {
+    if constexpr (std::is_arithmetic_v<T>) {
+      (*node)[key] = value;
+    } else {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (int i = 0; i < value.size(); ++i) list.push_back(value(i));
+      (*node)[key] = list;
+    }
+  }
+};
+
+ComponentSpec* FindComponent(GraphSpec* spec, const std::string& library) {
+  for (ComponentSpec& c : spec->components) {
+    if (c.library == library) return &c;
+  }
+  return nullptr;
+}
+
+// A reader that keeps every sample.
+dds_entity_t MakeReader(dds_entity_t participant, const dds_topic_descriptor_t* desc, const std::string& topic) {
+  const dds_entity_t t = dds_create_topic(participant, desc, dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+  if (t < 0) throw std::runtime_error("graph back-end: cannot create topic " + topic + ": " + dds_strretcode(t));
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  const dds_entity_t r = dds_create_reader(participant, t, q, nullptr);
+  dds_delete_qos(q);
+  if (r < 0) throw std::runtime_error("graph back-end: cannot create a reader on " + topic + ": " + dds_strretcode(r));
+  return r;
+}
+
+bool Matched(dds_entity_t reader) {
+  dds_subscription_matched_status_t st{};
+  dds_get_subscription_matched_status(reader, &st);
+  return st.current_count > 0;
+}
+
+// Takes every available sample of T and calls f on each.
+template <class T, class F>
+int TakeAll(dds_entity_t reader, F&& f) {
+  int total = 0;
+  for (;;) {
+    void* samples[64] = {nullptr};
+    dds_sample_info_t infos[64];
+    const int n = dds_take(reader, samples, infos, 64, 64);
+    if (n <= 0) return total;
+    for (int i = 0; i < n; ++i) {
+      if (infos[i].valid_data) f(*static_cast<const T*>(samples[i]));
+    }
+    dds_return_loan(reader, samples, n);
+    total += n;
+  }
+}
+
+double StatusValue(const tabv_msgs_Status& m, const char* name, double fallback) {
+  for (uint32_t i = 0; i < m.values._length; ++i) {
+    if (m.values._buffer[i].name != nullptr && std::string(m.values._buffer[i].name) == name) {
+      return m.values._buffer[i].value;
+    }
+  }
+  return fallback;
+}
+
+}  // namespace
+
+bool GraphBackendAvailable() {
+  const std::string dir = ComponentDir();
+  for (const char* lib :
+       {"tabv_sim_component", "tabv_nmpc_component", "tabv_indi_component", "tabv_cascaded_component"}) {
+    if (!fs::exists(fs::path(dir) / (std::string("lib") + lib + ".so"))) return false;
+  }
+  return fs::exists(DefaultGraphFile(ControllerId::kNmpc)) && fs::exists(DefaultGraphFile(ControllerId::kCascaded));
+}
+
+RunRecord RunGraph(const RunConfig& config, const BenchCase& bench_case) {
+  const SteadyClock::time_point wall_start = SteadyClock::now();
+  // This run's own discovery scope, so that concurrent benchmarks or graphs never see each other.
+  const std::string tag = "bench-control-" + std::to_string(getpid());
+  setenv("TABV_DDS_TAG", tag.c_str(), 1);
+
+  // Files for the sim component.
+  const fs::path dir = fs::temp_directory_path() / tag;
+  fs::create_directories(dir);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{dir};
+  model::VehicleParams plant_vehicle = config.vehicle;
+  plant_vehicle.motor_time_constant_up_s *= config.mismatch.motor_tau_scale;
+  plant_vehicle.motor_time_constant_down_s *= config.mismatch.motor_tau_scale;
+  WriteText(dir / "plant_vehicle.yaml", VehicleYaml(plant_vehicle));
+  WriteText(dir / "vehicle.yaml", VehicleYaml(config.vehicle));
+  WriteText(dir / "sim.yaml", SimYaml(config));
+
+  const std::string graph_file = config.graph_file.empty() ? DefaultGraphFile(config.controller) : config.graph_file;
+  GraphSpec spec = load_graph_file(graph_file);
+  ComponentSpec* sim_c = FindComponent(&spec, "tabv_sim_component");
+  if (sim_c == nullptr) throw std::runtime_error(graph_file + ": no tabv_sim_component in the graph");
+  const Eigen::Vector3d p0 = bench_case.trajectory->evaluate(0.0).ref.x.segment<3>(model::kPos);
+  sim_c->params["vehicle_file"] = (dir / "plant_vehicle.yaml").string();
+  sim_c->params["sim_file"] = (dir / "sim.yaml").string();
+  sim_c->params["start_x_m"] = p0.x();
+  sim_c->params["start_y_m"] = p0.y();
+  sim_c->params["start_yaw_rad"] = bench_case.lemniscate->initial_heading_rad();
+  std::string status_topic;
+  if (config.controller == ControllerId::kNmpc) {
+    ComponentSpec* nmpc_c = FindComponent(&spec, "tabv_nmpc_component");
+    ComponentSpec* indi_c = FindComponent(&spec, "tabv_indi_component");
+    if (nmpc_c == nullptr || indi_c == nullptr) {
+      throw std::runtime_error(graph_file + ": the nmpc graph needs tabv_nmpc_component and tabv_indi_component");
+    }
+    nmpc_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
+    nmpc_c->params["status_period_s"] = 1.0 / config.nmpc.control_rate_hz;  // a status per tick: solve times
+    config.nmpc.VisitFields(FieldsToYaml{&nmpc_c->params});
+    indi_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
+    indi::IndiParams indi_params = config.indi;
+    VisitToYaml indi_yaml{&indi_c->params};
+    indi_params.visit(indi_yaml);
+    status_topic = nmpc_c->full_name() + "/status";
+  } else {
+    ComponentSpec* casc_c = FindComponent(&spec, "tabv_cascaded_component");
+    if (casc_c == nullptr) throw std::runtime_error(graph_file + ": the cascaded graph needs tabv_cascaded_component");
+    casc_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
+    casc_c->params["status_period_s"] = 1.0 / config.sim.odometry.rate_hz;
+    CascadedParams cascaded = config.cascaded;
+    VisitToYaml to_yaml{&casc_c->params};
+    cascaded.visit(to_yaml);
+    status_topic = casc_c->full_name() + "/status";
+  }
+  const std::string sim_status_topic = sim_c->full_name() + "/status";
+
+  RunOptions opts;
+  opts.seed = config.seed;
+  opts.library_dirs = {ComponentDir()};
+  opts.check_unconnected = false;  // /trajectory comes from this process, not from a graph component
+  const dds_domainid_t domain = dds::resolve_domain_id(std::nullopt, spec.domain_id);
+  dds::ensure_domain(domain, spec.dds_config);
+  const dds_entity_t pp = dds::create_participant(domain, "/bench_control", dds::kUserDataTool);
+  if (pp < 0) throw std::runtime_error(std::string("graph back-end: no DDS participant: ") + dds_strretcode(pp));
+  struct Participant {
+    dds_entity_t pp;
+    ~Participant() { dds_delete(pp); }
+  } participant{pp};
+  const dds_entity_t odom_rd = MakeReader(pp, &tabv_msgs_Odometry_desc, "/odom");
+  const dds_entity_t thrust_rd = MakeReader(pp, &tabv_msgs_RotorThrustCommand_desc, "/rotor_thrust_cmd");
+  const dds_entity_t status_rd = MakeReader(pp, &tabv_msgs_Status_desc, status_topic);
+  const dds_entity_t sim_status_rd = MakeReader(pp, &tabv_msgs_Status_desc, sim_status_topic);
+  // The planner's output: the trajectory, latched, starting settle_s into sim time.
+  const dds_entity_t traj_tp =
+      dds_create_topic(pp, &tabv_msgs_Trajectory_desc, dds::to_dds_topic_name("/trajectory").c_str(), nullptr, nullptr);
+  dds_qos_t* latched = QosProfile::latched().to_dds();
+  const dds_entity_t traj_wr = dds_create_writer(pp, traj_tp, latched, nullptr);
+  dds_delete_qos(latched);
+  if (traj_wr < 0)
+    throw std::runtime_error(std::string("graph back-end: trajectory writer: ") + dds_strretcode(traj_wr));
+  Message<tabv_msgs_Trajectory> traj_msg;
+  model::trajectory_to_msg(bench_case.trajectory->pieces(), bench_case.trajectory->yaw_policy(),
+                           bench_case.trajectory->yaw_rad(), &traj_msg.get());
+  traj_msg->id = 1;
+  traj_msg->start_time_ns = static_cast<int64_t>(std::llround(config.settle_s * 1e9));
+  traj_msg->header.stamp_ns = 0;
+  set_string(traj_msg->header.frame_id, "world");
+
+  const double start_s = config.settle_s;
+  const model::Trajectory& trajectory = *bench_case.trajectory;
+  const double end_s = start_s + bench_case.evaluated_duration_s +
+                       (bench_case.evaluated_duration_s < trajectory.duration_s() ? 0.0 : config.tail_s);
+  RunRecord rec;
+  {
+    Graph graph(std::move(spec), opts);
+    // The recorder and the trajectory must be connected before the simulator starts stepping.
+    const SteadyClock::time_point wait_until = SteadyClock::now() + std::chrono::seconds(10);
+    auto writer_matched = [&] {
+      dds_publication_matched_status_t st{};
+      dds_get_publication_matched_status(traj_wr, &st);
+      return st.current_count > 0;
+    };
+    while (SteadyClock::now() < wait_until && !(Matched(odom_rd) && Matched(thrust_rd) && writer_matched())) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    if (!writer_matched()) throw std::runtime_error("graph back-end: no controller subscribed to /trajectory");
+    const dds_return_t rc = dds_write(traj_wr, &traj_msg.get());
+    if (rc < 0) throw std::runtime_error(std::string("graph back-end: trajectory not written: ") + dds_strretcode(rc));
+    graph.start();
+
+    model::TrajectorySample sample;
+    double thrust_max = 0.0;
+    bool done = false;
+    // Generous: the lockstep graph runs several times faster than real time on this machine.
+    const SteadyClock::time_point deadline =
+        SteadyClock::now() + std::chrono::seconds(static_cast<int>(60 + 4 * end_s));
+    while (!done && !rec.crashed && SteadyClock::now() < deadline) {
+      int got = 0;
+      got += TakeAll<tabv_msgs_RotorThrustCommand>(thrust_rd, [&](const tabv_msgs_RotorThrustCommand& m) {
+        thrust_max = std::max(thrust_max, m.thrust_N[0] + m.thrust_N[1] + m.thrust_N[2] + m.thrust_N[3]);
+      });
+      got += TakeAll<tabv_msgs_Status>(status_rd, [&](const tabv_msgs_Status& m) {
+        const double ms = StatusValue(m, "solve_ms", 0.0) + StatusValue(m, "preparation_ms", 0.0);
+        if (static_cast<double>(m.header.stamp_ns) * 1e-9 >= start_s) rec.solve_ms.push_back(ms);
+        const double fallback = StatusValue(m, "fallback", 0.0);
+        if (fallback > 0.0) ++rec.fallback_ticks;
+        rec.controller_mode_switches =
+            static_cast<int>(StatusValue(m, "mode_switches", static_cast<double>(rec.controller_mode_switches)));
+      });
+      got += TakeAll<tabv_msgs_Status>(sim_status_rd, [&](const tabv_msgs_Status& m) {
+        const std::string text = m.message != nullptr ? m.message : "";
+        if (text.rfind("collision:", 0) == 0 && text.find("the ground") != std::string::npos &&
+            text.find("wheel") == std::string::npos) {
+          rec.crashed = true;
+          rec.crash_reason = "ground strike (" + text + ")";
+        }
+        rec.sim_commands_clamped = static_cast<int>(StatusValue(m, "bad_commands", rec.sim_commands_clamped));
+      });
+      got += TakeAll<tabv_msgs_Odometry>(odom_rd, [&](const tabv_msgs_Odometry& m) {
+        if (done) return;
+        const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
+        if (t > end_s + 1e-9) {
+          done = true;
+          return;
+        }
+        trajectory.evaluate(t - start_s, &sample);
+        const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
+        const Eigen::Quaterniond q(m.q_WB.w, m.q_WB.x, m.q_WB.y, m.q_WB.z);
+        const Eigen::Vector3d v(m.v_W.x, m.v_W.y, m.v_W.z);
+        rec.t_s.push_back(t);
+        rec.traj_t_s.push_back(t - start_s);
+        rec.p_W.push_back(p);
+        rec.p_ref_W.push_back(sample.ref.x.segment<3>(model::kPos));
+        rec.on_ground.push_back(m.mode == tabv_msgs_MODE_TERRESTRIAL ? 1 : 0);
+        rec.ref_aerial.push_back(sample.mode == model::Mode::kAerial ? 1 : 0);
+        const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+        rec.lateral_speed_mps.push_back(std::abs(v.dot(R.col(1))));
+        rec.thrust_cmd_max_N.push_back(thrust_max);
+        thrust_max = 0.0;
+        if (!p.allFinite() || !q.coeffs().allFinite()) {
+          rec.crashed = true;
+          rec.crash_reason = "non-finite state";
+        } else if (R(2, 2) < std::cos(80.0 * 3.14159265358979323846 / 180.0)) {
+          rec.crashed = true;
+          rec.crash_reason = "tilt above 80 deg";
+        } else if ((p - sample.ref.x.segment<3>(model::kPos)).norm() > 3.0) {
+          rec.crashed = true;
+          rec.crash_reason = "tracking error above 3 m";
+        }
+      });
+      if (got == 0) std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    if (!done && !rec.crashed) {
+      throw std::runtime_error("graph back-end: the run did not reach its end within the wall-time limit (" +
+                               std::to_string(rec.t_s.empty() ? 0.0 : rec.t_s.back()) + " s of " +
+                               std::to_string(end_s) + " s simulated)");
+    }
+    graph.stop();
+  }
+  rec.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+  return rec;
+}
+
+}  // namespace tabv::baseline::bench

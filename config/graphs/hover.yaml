@@ -22,3 +22,8 @@ components:
     library: tabv_indi_component
     params:
       lockstep_control_period_s: 0.005   # the NMPC answers each 200 Hz odometry sample
+# Split over two processes (or hosts): tabv run config/graphs/hover.yaml --only plant
+#                                  and tabv run config/graphs/hover.yaml --only control
+processes:
+  - {name: plant, components: [sim, mission]}
+  - {name: control, components: [nmpc, indi]}

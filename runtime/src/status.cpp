@@ -20,12 +20,13 @@ void StatusPublisher::publish(StatusLevel level, const std::string& message,
   m.level = static_cast<tabv_msgs_StatusLevel>(static_cast<int>(level));
   if (m.message == nullptr || message != m.message) set_string(m.message, message);
   const auto n = static_cast<uint32_t>(values.size());
-  // Keep name strings allocated across calls; replace only those that change.
-  if (n > m.values._maximum) {
-    const uint32_t old = m.values._length;
-    resize_sequence(m.values, n);
-    for (uint32_t i = old; i < n; ++i) m.values._buffer[i].name = nullptr;
+  // Names are kept allocated for the elements in use; elements past the length hold none (so
+  // nothing leaks whether the sample is freed up to its length or its capacity).
+  for (uint32_t i = n; i < m.values._length; ++i) {
+    dds_string_free(m.values._buffer[i].name);
+    m.values._buffer[i].name = nullptr;
   }
+  if (n > m.values._length) resize_sequence(m.values, n);  // new elements are zeroed (name = null)
   m.values._length = n;
   uint32_t i = 0;
   for (const auto& [name, value] : values) {

@@ -11,6 +11,7 @@ components:
       start_z_m: 1.0
       world_file: config/worlds/empty.yaml
       wait_control_command: true
+      lockstep_timeout_s: 0.5            # only a dead controller takes this long; keeps runs repeatable on a loaded machine
   - name: mission
     library: tabv_trajectory_player
     params:
@@ -22,6 +23,7 @@ components:
     library: tabv_indi_component
     params:
       lockstep_control_period_s: 0.005   # the NMPC answers each 200 Hz odometry sample
+      lockstep_timeout_s: 0.5
 # Split over two processes (or hosts): tabv run config/graphs/hover.yaml --only plant
 #                                  and tabv run config/graphs/hover.yaml --only control
 processes:

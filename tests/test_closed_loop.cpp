@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -89,6 +91,78 @@ TEST(ClosedLoop, SameSeedSameTrajectory) {
   ASSERT_GE(a.size(), 390u);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "sample " << i;
+}
+
+}  // namespace
+}  // namespace tabv::test
+
+namespace tabv::test {
+namespace {
+
+// A NaN rotor command sent over DDS to the simulator component is rejected with a status message
+// and never reaches the physics: the state stays finite.
+TEST(SimComponent, RejectsNanRotorCommandsWithAStatus) {
+  isolate_dds();
+  GraphSpec spec = parse_graph(R"(
+clock: sim
+components:
+  - name: sim
+    library: tabv_sim_component
+    params: {start_hovering: true, start_z_m: 1.0, lockstep: false, startup_wait_s: 0.1}
+)",
+                               "<test>");
+  RunOptions opts;
+  opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
+  opts.realtime = true;  // paced, so that the test's commands arrive while it runs
+  const dds_domainid_t domain = dds::resolve_domain_id(std::nullopt, std::nullopt);
+  dds_entity_t pp = dds::create_participant(domain, "/test_bad_commands", dds::kUserDataTool);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_entity_t status_rd = dds_create_reader(
+      pp, dds_create_topic(pp, &tabv_msgs_Status_desc, "rt/sim/status", nullptr, nullptr), q, nullptr);
+  dds_entity_t odom_rd =
+      dds_create_reader(pp, dds_create_topic(pp, &tabv_msgs_Odometry_desc, "rt/odom", nullptr, nullptr), q, nullptr);
+  dds_entity_t cmd_wr = dds_create_writer(
+      pp, dds_create_topic(pp, &tabv_msgs_RotorThrustCommand_desc, "rt/rotor_thrust_cmd", nullptr, nullptr), q,
+      nullptr);
+  dds_delete_qos(q);
+  Graph g(std::move(spec), opts);
+  g.start();
+  std::this_thread::sleep_for(300ms);
+  tabv_msgs_RotorThrustCommand cmd{};
+  for (int i = 0; i < 4; ++i) cmd.thrust_N[i] = std::nan("");
+  cmd.header.stamp_ns = 1'000'000'000'000;
+  dds_write(cmd_wr, &cmd);
+  bool rejected = false, all_finite = true;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (!rejected && std::chrono::steady_clock::now() < deadline) {
+    void* samples[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    const int n = dds_take(status_rd, samples, infos, 16, 16);
+    for (int i = 0; i < n; ++i) {
+      const auto* s = static_cast<const tabv_msgs_Status*>(samples[i]);
+      if (infos[i].valid_data && std::string(s->message).find("rotor command rejected") != std::string::npos) {
+        rejected = s->level == tabv_msgs_STATUS_WARN;
+      }
+    }
+    if (n > 0) dds_return_loan(status_rd, samples, n);
+    std::this_thread::sleep_for(10ms);
+  }
+  std::this_thread::sleep_for(200ms);
+  void* samples[256] = {nullptr};
+  dds_sample_info_t infos[256];
+  const int n = dds_take(odom_rd, samples, infos, 256, 256);
+  for (int i = 0; i < n; ++i) {
+    const auto* o = static_cast<const tabv_msgs_Odometry*>(samples[i]);
+    all_finite = all_finite && std::isfinite(o->p_W.z) && std::isfinite(o->v_W.z) && std::isfinite(o->q_WB.w);
+  }
+  if (n > 0) dds_return_loan(odom_rd, samples, n);
+  g.stop();
+  dds_delete(pp);
+  EXPECT_TRUE(rejected) << "no 'rotor command rejected' warning on /sim/status";
+  EXPECT_GT(n, 10);
+  EXPECT_TRUE(all_finite);
 }
 
 }  // namespace

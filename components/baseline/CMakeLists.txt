@@ -49,5 +49,9 @@ tabv_add_gtest(test_bench_control LABEL bench
 add_executable(tune_cascaded bench/tune_cascaded_main.cpp)
 target_link_libraries(tune_cascaded PRIVATE tabv::baseline_bench CLI11::CLI11 tabv::warnings)
 
-# The graph back-end of bench_control loads these components.
+# The graph back-end of bench_control (and its test) loads these components.
 add_dependencies(bench_control tabv_sim_component tabv_nmpc_component tabv_indi_component tabv_cascaded_component)
+if(TABV_BUILD_TESTS)
+  add_dependencies(test_bench_control tabv_sim_component tabv_nmpc_component tabv_indi_component
+                   tabv_cascaded_component)
+endif()

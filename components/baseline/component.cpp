@@ -45,8 +45,10 @@ class CascadedComponent final : public Component {
     flatness_.terrestrial_thrust_N = ctx.params().get("terrestrial_thrust_N", flatness_.terrestrial_thrust_N,
                                                       {"N", 0.0, 100.0, "constant ground reference thrust"});
     set_string(cmd_->header.frame_id, "body");
-    trajectory_sub_ = ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
-                                                          [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
+    SubscribeOptions optional;
+    optional.required = false;  // without a plan the controller holds the first measured position
+    trajectory_sub_ = ctx.subscribe<tabv_msgs_Trajectory>(
+        "trajectory", QosProfile::latched(), [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); }, optional);
     odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
                                                   [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
     ctx.subscribe<tabv_msgs_Imu>("imu", QosProfile::reliable(), [this](const tabv_msgs_Imu& m) { on_imu(m); });

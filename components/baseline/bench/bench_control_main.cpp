@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
       controllers = {b::ParseController(controller_name)};
     }
 
+    if (!json_path.empty()) {
+      // Fail before the runs, not after them, when the output cannot be written.
+      std::ofstream probe(json_path, std::ios::app);
+      if (!probe) throw std::runtime_error("--json: cannot write '" + json_path + "'");
+    }
     nlohmann::json results = nlohmann::json::object();
     b::Metrics metrics[2];
     bool have[2] = {false, false};

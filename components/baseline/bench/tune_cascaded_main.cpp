@@ -1,6 +1,6 @@
 // tune_cascaded: the tuning of the cascaded baseline, reproducible (components/baseline/README.md).
 //
-//   tune_cascaded [--seed S] [--passes N] [--from-px4ctrl] [--allow-feedforward]
+//   tune_cascaded [--seed S] [--passes N] [--from-px4ctrl] [--allow-feedforward] [--report-seeds 1 2 3]
 //
 // Coordinate descent on the 2-D lemniscate (the paper's comparison case, full simulator, direct
 // back-end), scored by the RMSE averaged over two tuning seeds the benchmark does not report (100 and
@@ -18,7 +18,8 @@
 // The start is px4ctrl / PX4's defaults (--from-px4ctrl; px4ctrl's Kp = Kv = 1.5 is damped 0.61 and
 // starts at 0.7) or the current CascadedParams defaults. The rate feed-forward switches are not
 // part of px4ctrl's attitude-setpoint interface; --allow-feedforward tunes them too (README reports
-// both). The result is then checked on the 3-D lemniscate.
+// both). The result is then evaluated on the benchmark's seeds (1-3) for both cases; with
+// --passes 0 the start point is only evaluated.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -130,7 +131,10 @@ int main(int argc, char** argv) {
   app.add_flag("--from-px4ctrl", from_px4ctrl, "start from px4ctrl / PX4 defaults instead of the current defaults");
   app.add_flag("--allow-feedforward", allow_feedforward,
                "also tune the rate feed-forward switches (not part of px4ctrl's attitude-setpoint interface)");
+  std::vector<std::uint64_t> report_seeds = {1, 2, 3};
+  app.add_option("--report-seeds", report_seeds, "seeds the result is evaluated on afterwards (default 1 2 3)");
   CLI11_PARSE(app, argc, argv);
+  if (report_seeds.empty()) report_seeds = {1};
 
   const CascadedParams base;
   Design d = from_px4ctrl ? Design() : FromParams(base);
@@ -191,8 +195,20 @@ int main(int argc, char** argv) {
   std::printf("\ntuned (%d evaluations, 2-D rmse %.4f m averaged over seeds %llu, %llu):\n", runs, best_m.rmse_m,
               static_cast<unsigned long long>(seeds[0]), static_cast<unsigned long long>(seeds[1]));
   std::printf("%s", tuned.ToYaml().c_str());
-  const b::Metrics m3 = Evaluate(b::CaseId::kLemniscate3d, tuned, seed);
-  std::printf("3-D check: rmse %.4f m, max %.3f m%s\n", m3.rmse_m, m3.max_error_m,
-              m3.crashed ? (" (crashed: " + m3.crash_reason + ")").c_str() : "");
+  // The result on the benchmark's reported seeds, both cases (median over the seeds).
+  for (b::CaseId id : {b::CaseId::kLemniscate2d, b::CaseId::kLemniscate3d}) {
+    std::vector<double> rmse;
+    std::string crashes;
+    for (std::uint64_t s : report_seeds) {
+      const b::Metrics m = Evaluate(id, tuned, s);
+      rmse.push_back(m.rmse_m);
+      if (m.crashed) crashes += " seed " + std::to_string(s) + " crashed (" + m.crash_reason + ")";
+    }
+    std::sort(rmse.begin(), rmse.end());
+    std::printf("%s on seeds", b::ToString(id));
+    for (std::uint64_t s : report_seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
+    std::printf(": rmse median %.4f m (min %.4f, max %.4f)%s\n", rmse[rmse.size() / 2], rmse.front(), rmse.back(),
+                crashes.c_str());
+  }
   return 0;
 }

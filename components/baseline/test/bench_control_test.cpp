@@ -113,6 +113,29 @@ TEST(BenchControl, DirectBackEndIsDeterministicPerSeed) {
   EXPECT_TRUE(differs) << "another seed must give other noise";
 }
 
+TEST(BenchControl, GraphBackEndRunsTheSameLoopAsTheDirectOne) {
+  ASSERT_TRUE(GraphBackendAvailable()) << "build the component libraries (bench_control depends on them)";
+  for (ControllerId controller : {ControllerId::kNmpc, ControllerId::kCascaded}) {
+    RunConfig c = MakeRunConfig(CaseId::kLemniscate2d, controller);
+    c.seed = 21;
+    c.lobes = 2;
+    c.trajectory_limit_s = 8.0;
+    const BenchCase bc = MakeCase(c);
+    const RunRecord direct = RunDirect(c, bc);
+    c.backend = Backend::kGraph;
+    const RunRecord graph = bench::Run(c, bc);
+    const Metrics md = ComputeMetrics(direct, c, bc);
+    const Metrics mg = ComputeMetrics(graph, c, bc);
+    EXPECT_FALSE(mg.crashed) << mg.crash_reason;
+    EXPECT_EQ(mg.samples, md.samples);
+    // Same plant, noise streams and controllers; the graph's record is the (1 mm noisy) odometry.
+    EXPECT_NEAR(mg.rmse_m, md.rmse_m, 0.002 + 0.1 * md.rmse_m) << ToString(controller);
+    EXPECT_EQ(mg.mode_switches, 0);
+    EXPECT_GT(graph.solve_ms.size(), 1000u);
+    EXPECT_GT(mg.solve_ms.median, 0.0);
+  }
+}
+
 // --- the metrics on hand-made records ----------------------------------------------------------
 
 RunRecord Synthetic(int n, double dt) {

@@ -280,8 +280,8 @@ std::string MetricsTable(CaseId id, const Metrics* nmpc, const Metrics* cascaded
   row("lateral_slip_max_mps", "-", [](const Metrics& m) { return Fmt("%.3f", m.lateral_slip_max_mps); });
   row("mode_switches", "-", [](const Metrics& m) { return std::to_string(m.mode_switches); });
   row("crashed", "no", [](const Metrics& m) { return std::string(m.crashed ? "yes" : "no"); });
-  row("solve_ms median", "-", [](const Metrics& m) { return Fmt("%.3f", m.solve_ms.median); });
-  row("solve_ms p99", "-", [](const Metrics& m) { return Fmt("%.3f", m.solve_ms.p99); });
+  row("solve_ms median", "-", [](const Metrics& m) { return Fmt("%.4f", m.solve_ms.median); });
+  row("solve_ms p99", "-", [](const Metrics& m) { return Fmt("%.4f", m.solve_ms.p99); });
   if (id == CaseId::kLemniscate3d) {
     row("landing_bounce_m", "smooth", [](const Metrics& m) { return Fmt("%.3f", m.landing_bounce_m); });
     row("touchdown_thrust_max_mg", "smooth", [](const Metrics& m) { return Fmt("%.2f", m.touchdown_thrust_max_mg); });

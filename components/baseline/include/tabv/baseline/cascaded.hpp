@@ -21,7 +21,8 @@
 ///     on the ground roll = 0 (the axle holds roll; the lateral part of a_des cannot be produced by
 ///     tilting and is left to the wheels' side friction).
 ///   yaw setpoint = the reference heading, which follows the velocity (eq. 8 of the reference; the
-///     previous planner's traj_server did the same), with its rate psi_dot as feed-forward.
+///     previous planner's traj_server did the same); its rate psi_dot is fed forward only with
+///     yaw_rate_feedforward (off: px4ctrl's attitude-setpoint interface carries no rates).
 ///   q_des = Rz(psi_des) Ry(pitch) Rx(roll).
 /// Hard mode switch (the previous planner's ground_judge = 0.1 m):
 ///   terrestrial -> aerial when the reference is mode_switch_height_m above the contact height;

@@ -8,5 +8,6 @@ components:
     library: tabv_sim_component
     params:
       sim_file: sim_bench.yaml          # bench noise, no depth camera (bench_control replaces it)
+      lockstep_timeout_s: 0.5           # long enough that a loaded machine cannot change the run
   - name: cascaded
     library: tabv_cascaded_component

@@ -12,9 +12,11 @@ components:
     params:
       sim_file: sim_bench.yaml          # bench noise, no depth camera (bench_control replaces it)
       wait_control_command: true        # lockstep on the NMPC's answer too
+      lockstep_timeout_s: 0.5           # long enough that a loaded machine cannot change the run
   - name: nmpc
     library: tabv_nmpc_component
   - name: indi
     library: tabv_indi_component
     params:
       lockstep_control_period_s: 0.005  # the NMPC answers each 200 Hz odometry sample
+      lockstep_timeout_s: 0.5

@@ -131,7 +131,8 @@ TEST(BenchControl, GraphBackEndRunsTheSameLoopAsTheDirectOne) {
     // Same plant, noise streams and controllers; the graph's record is the (1 mm noisy) odometry.
     EXPECT_NEAR(mg.rmse_m, md.rmse_m, 0.002 + 0.1 * md.rmse_m) << ToString(controller);
     EXPECT_EQ(mg.mode_switches, 0);
-    EXPECT_GT(graph.solve_ms.size(), 1000u);
+    // One status per control tick from the trajectory's start: 8 s at 200 Hz.
+    EXPECT_GE(graph.solve_ms.size(), 1595u);
     EXPECT_GT(mg.solve_ms.median, 0.0);
   }
 }

@@ -239,7 +239,8 @@ RunRecord RunGraph(const RunConfig& config, const BenchCase& bench_case) {
       throw std::runtime_error(graph_file + ": the nmpc graph needs tabv_nmpc_component and tabv_indi_component");
     }
     nmpc_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
-    nmpc_c->params["status_period_s"] = 1.0 / config.nmpc.control_rate_hz;  // a status per tick: solve times
+    // A status for every tick (solve times): half a period, so rounding of the sim times never skips one.
+    nmpc_c->params["status_period_s"] = 0.5 / config.nmpc.control_rate_hz;
     config.nmpc.VisitFields(FieldsToYaml{&nmpc_c->params});
     indi_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
     indi::IndiParams indi_params = config.indi;
@@ -250,7 +251,7 @@ RunRecord RunGraph(const RunConfig& config, const BenchCase& bench_case) {
     ComponentSpec* casc_c = FindComponent(&spec, "tabv_cascaded_component");
     if (casc_c == nullptr) throw std::runtime_error(graph_file + ": the cascaded graph needs tabv_cascaded_component");
     casc_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
-    casc_c->params["status_period_s"] = 1.0 / config.sim.odometry.rate_hz;
+    casc_c->params["status_period_s"] = 0.5 / config.sim.odometry.rate_hz;
     CascadedParams cascaded = config.cascaded;
     VisitToYaml to_yaml{&casc_c->params};
     cascaded.visit(to_yaml);

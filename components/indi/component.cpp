@@ -142,7 +142,7 @@ class IndiComponent final : public Component {
     cmd_->header.stamp_ns = m.header.stamp_ns;
     for (int i = 0; i < 4; ++i) cmd_->thrust_N[i] = out_.rotor_thrust_N[static_cast<size_t>(i)];
     cmd_pub_.publish(*cmd_);
-    if (measurement_.t_s >= next_status_s_) {
+    if (measurement_.t_s >= next_status_s_ - 1e-9) {
       next_status_s_ = measurement_.t_s + status_period_s_;
       const IndiStatus& s = out_.status;
       const bool ok = s.state == IndiState::kIndi || s.state == IndiState::kPassThrough;

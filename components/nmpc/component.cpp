@@ -123,7 +123,7 @@ class NmpcComponent final : public Component {
     cmd_->mode = model::mode_to_msg(c.mode);
     cmd_pub_.publish(*cmd_);
     controller_.prepare(t_now_s + period_s_);
-    if (t_now_s >= next_status_s_) {
+    if (t_now_s >= next_status_s_ - 1e-9) {  // tolerance: tick times are sums of rounded periods
       next_status_s_ = t_now_s + status_period_s_;
       const bool ok = summary_.fallback == FallbackLevel::kNone;
       status_.publish(ok ? StatusLevel::kInfo : StatusLevel::kWarn,

@@ -11,6 +11,7 @@
 // | rotor_speed      | out | tabv::msgs::RotorSpeeds        | rotor_speed 1000     | reliable |
 // | cloud            | out | tabv::msgs::PointCloud         | depth.rate_hz 15     | reliable |
 // | /clock           | out | tabv::msgs::Clock              | every physics step   | reliable |
+// | ~/ground_truth   | out | tabv::msgs::Odometry           | with odom, no noise  | reliable |
 // | ~/status         | out | tabv::msgs::Status             | 1 Hz sim + events    | reliable |
 //
 // Frames: odometry p_W, q_WB, v_W in the world frame W (z up), w_B in the body frame; IMU in B;
@@ -115,6 +116,7 @@ class SimComponent final : public Component {
         cloud_pub_(
             ctx.advertise<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2})),
         clock_pub_(ctx.advertise<tabv_msgs_Clock>("/clock")),
+        truth_pub_(ctx.advertise<tabv_msgs_Odometry>("~/ground_truth")),
         status_(ctx) {
     const model::VehicleParams vehicle = model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file));
     const SimParams sim_params = load_sim_params(ctx.resolve_path(p_.sim_file));
@@ -244,6 +246,14 @@ class SimComponent final : public Component {
       odom_->mode = s.on_ground ? tabv_msgs_MODE_TERRESTRIAL : tabv_msgs_MODE_AERIAL;
       odom_pub_.publish(*odom_);
       expect_control_ns_ = s.stamp_ns;
+      // The true state at the same time, for evaluation (slip, bounce, tracking error).
+      const TrueState& t = sim_->true_state();
+      odom_->p_W = {t.p_W.x(), t.p_W.y(), t.p_W.z()};
+      odom_->q_WB = {t.q_WB.w(), t.q_WB.x(), t.q_WB.y(), t.q_WB.z()};
+      odom_->v_W = {t.v_W.x(), t.v_W.y(), t.v_W.z()};
+      odom_->w_B = {t.w_B.x(), t.w_B.y(), t.w_B.z()};
+      odom_->mode = t.on_ground ? tabv_msgs_MODE_TERRESTRIAL : tabv_msgs_MODE_AERIAL;
+      truth_pub_.publish(*odom_);
     }
     if (out.depth) {
       DepthFrame& f = const_cast<DepthFrame&>(sim_->depth_frame());
@@ -303,6 +313,7 @@ class SimComponent final : public Component {
   Publisher<tabv_msgs_RotorSpeeds> speed_pub_;
   Publisher<tabv_msgs_PointCloud> cloud_pub_;
   Publisher<tabv_msgs_Clock> clock_pub_;
+  Publisher<tabv_msgs_Odometry> truth_pub_;
   StatusPublisher status_;
   Subscription command_sub_;
   Subscription control_sub_;

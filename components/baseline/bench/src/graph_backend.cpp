@@ -271,7 +271,8 @@ RunRecord RunGraph(const RunConfig& config, const BenchCase& bench_case) {
     dds_entity_t pp;
     ~Participant() { dds_delete(pp); }
   } participant{pp};
-  const dds_entity_t odom_rd = MakeReader(pp, &tabv_msgs_Odometry_desc, "/odom");
+  // The simulator's true state (not the noisy odometry the controllers get) is what is evaluated.
+  const dds_entity_t odom_rd = MakeReader(pp, &tabv_msgs_Odometry_desc, "/sim/ground_truth");
   const dds_entity_t thrust_rd = MakeReader(pp, &tabv_msgs_RotorThrustCommand_desc, "/rotor_thrust_cmd");
   const dds_entity_t status_rd = MakeReader(pp, &tabv_msgs_Status_desc, status_topic);
   const dds_entity_t sim_status_rd = MakeReader(pp, &tabv_msgs_Status_desc, sim_status_topic);

@@ -20,8 +20,8 @@ struct ComponentConfig {
   std::map<std::string, QosProfile> qos;  ///< port (as written or resolved) -> override
   uint64_t seed = 0;
   bool realtime = false;
-  std::string base_dir;                     ///< directory of the graph file
-  std::string origin;  ///< "graph.yaml:12" for messages
+  std::string base_dir;  ///< directory of the graph file
+  std::string origin;    ///< "graph.yaml:12" for messages
 };
 
 class ComponentRuntime {

@@ -16,8 +16,7 @@ int main(int argc, char** argv) {
   tabv::nmpc::BenchOptions options;
   app.add_option("--json", json_path, "write the results as JSON to this file");
   app.add_option("--rate", options.params.control_rate_hz, "control rate, Hz")->check(CLI::Range(1.0, 10000.0));
-  app.add_option("--duration", options.lemniscate.duration_s, "length of each run, s")
-      ->check(CLI::Range(0.5, 600.0));
+  app.add_option("--duration", options.lemniscate.duration_s, "length of each run, s")->check(CLI::Range(0.5, 600.0));
   app.add_option("--horizon", options.params.horizon_steps, "shooting intervals N")->check(CLI::Range(1, 200));
   app.add_option("--max-speed", options.lemniscate.max_speed_mps, "lemniscate speed at the crossing, m/s")
       ->check(CLI::Range(0.1, 50.0));
@@ -31,11 +30,11 @@ int main(int argc, char** argv) {
     const nlohmann::json result = tabv::nmpc::run_nmpc_benchmark(options);
     for (const char* name : {"aerial_lemniscate", "terrestrial_lemniscate"}) {
       const auto& s = result["scenarios"][name];
-      std::printf("%-24s solve_ms median %.3f p99 %.3f max %.3f | qp_it median %.0f max %.0f | rmse %.4f m | fallback %d\n",
-                  name, s["solve_ms"]["median"].get<double>(), s["solve_ms"]["p99"].get<double>(),
-                  s["solve_ms"]["max"].get<double>(), s["qp_iterations"]["median"].get<double>(),
-                  s["qp_iterations"]["max"].get<double>(), s["rmse_m"].get<double>(),
-                  s["ticks_fallback"].get<int>());
+      std::printf(
+          "%-24s solve_ms median %.3f p99 %.3f max %.3f | qp_it median %.0f max %.0f | rmse %.4f m | fallback %d\n",
+          name, s["solve_ms"]["median"].get<double>(), s["solve_ms"]["p99"].get<double>(),
+          s["solve_ms"]["max"].get<double>(), s["qp_iterations"]["median"].get<double>(),
+          s["qp_iterations"]["max"].get<double>(), s["rmse_m"].get<double>(), s["ticks_fallback"].get<int>());
     }
     if (result.contains("motor_lag")) {
       for (const char* name : {"aerial_lemniscate", "terrestrial_lemniscate"}) {

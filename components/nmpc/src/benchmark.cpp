@@ -95,12 +95,10 @@ nlohmann::json run_nmpc_benchmark(const BenchOptions& options) {
     }
     json["motor_lag"] = lag;
   }
-  json["config"] = {{"horizon_steps", options.params.horizon_steps},
-                    {"step_s", options.params.step_s},
-                    {"control_rate_hz", options.params.control_rate_hz},
-                    {"duration_s", options.lemniscate.duration_s},
-                    {"max_speed_mps", options.lemniscate.max_speed_mps},
-                    {"max_accel_mps2", options.lemniscate.max_accel_mps2}};
+  json["config"] = {
+      {"horizon_steps", options.params.horizon_steps},     {"step_s", options.params.step_s},
+      {"control_rate_hz", options.params.control_rate_hz}, {"duration_s", options.lemniscate.duration_s},
+      {"max_speed_mps", options.lemniscate.max_speed_mps}, {"max_accel_mps2", options.lemniscate.max_accel_mps2}};
   return json;
 }
 

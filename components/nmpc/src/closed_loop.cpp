@@ -37,8 +37,8 @@ void ModelPlant::Step(const Eigen::Vector4d& rotor_thrusts_N, double duration_s)
     Eigen::Vector4d thrusts = rotor_thrusts_N;
     if (options_.motor_dynamics) {
       for (int r = 0; r < 4; ++r) {
-        const double tau = speed_cmd(r) > rotor_speed_rpm_(r) ? vehicle.motor_time_constant_up_s
-                                                               : vehicle.motor_time_constant_down_s;
+        const double tau =
+            speed_cmd(r) > rotor_speed_rpm_(r) ? vehicle.motor_time_constant_up_s : vehicle.motor_time_constant_down_s;
         rotor_speed_rpm_(r) += (1.0 - std::exp(-h / tau)) * (speed_cmd(r) - rotor_speed_rpm_(r));
         thrusts(r) = vehicle.rotor_thrust_from_speed_N(rotor_speed_rpm_(r));
       }
@@ -118,8 +118,8 @@ ClosedLoopResult RunClosedLoop(Controller* controller, const Reference& referenc
         const model::State& xi = controller->predicted_state(i);
         result.max_predicted_contact_error_m =
             std::max(result.max_predicted_contact_error_m, std::abs(xi(model::kPos + 2) - h_c));
-        result.max_predicted_lateral_speed_mps = std::max(
-            result.max_predicted_lateral_speed_mps, std::abs(xi.segment<3>(model::kVel).dot(BodyY(xi))));
+        result.max_predicted_lateral_speed_mps =
+            std::max(result.max_predicted_lateral_speed_mps, std::abs(xi.segment<3>(model::kVel).dot(BodyY(xi))));
         if (i < N) {
           const model::Input ui = M * controller->planned_rotor_thrusts(i);
           result.min_predicted_normal_force_N =

@@ -44,9 +44,7 @@ void NormalizeQuaternion(model::State* x) {
 }
 
 // z_B . z_W = R(q)_33 in the homogeneous form of the model (exact for unit q).
-double VerticalComponent(const Eigen::Vector4d& q) {
-  return q(0) * q(0) - q(1) * q(1) - q(2) * q(2) + q(3) * q(3);
-}
+double VerticalComponent(const Eigen::Vector4d& q) { return q(0) * q(0) - q(1) * q(1) - q(2) * q(2) + q(3) * q(3); }
 
 bool QuaternionUsable(const model::State& x) {
   const double norm = x.segment<4>(model::kQuat).norm();
@@ -118,8 +116,7 @@ Controller::Controller(const NmpcParams& params, const model::VehicleParams& veh
                      params_.weight_torque_z);
   MtWu_ = M_.transpose() * wu.asDiagonal();
   Rt_ = MtWu_ * M_;
-  q_diag_ << params_.weight_position, params_.weight_attitude, params_.weight_velocity,
-      params_.weight_angular_velocity;
+  q_diag_ << params_.weight_position, params_.weight_attitude, params_.weight_velocity, params_.weight_angular_velocity;
   q_terminal_ = params_.terminal_weight_scale * q_diag_;
 
   const size_t n1 = static_cast<size_t>(N_ + 1);
@@ -317,8 +314,7 @@ void Controller::Linearize() {
     const size_t k = static_cast<size_t>(i);
     // Keep neighbouring nodes on the same quaternion sign as the dynamics carry it.
     AlignQuaternionTo(Quat(xbar_[k]), &xbar_[k + 1]);
-    const model::State x_next =
-        dynamics_.rk4_step(xbar_[k], M_ * tbar_[k], dt_, ref_[k].mode, &A_[k], &B);
+    const model::State x_next = dynamics_.rk4_step(xbar_[k], M_ * tbar_[k], dt_, ref_[k].mode, &A_[k], &B);
     Bt_[k].noalias() = B * M_;
     c_[k] = x_next - xbar_[k + 1];
   }
@@ -413,8 +409,8 @@ Command Controller::Feedback(const StateEstimate& estimate, double t_now_s, Cont
   }
   model::State x = estimate.x;
   if (!x.allFinite() || !QuaternionUsable(x) || !std::isfinite(t_now_s)) {
-    return Fallback(estimate, t_now_s, ControlStatus::kInvalidState, "state is not finite or has a degenerate quaternion",
-                    &summary);
+    return Fallback(estimate, t_now_s, ControlStatus::kInvalidState,
+                    "state is not finite or has a degenerate quaternion", &summary);
   }
   NormalizeQuaternion(&x);
   const double age_s = t_now_s - estimate.stamp_s;
@@ -533,8 +529,7 @@ void Controller::SaveGoodSolution() {
   have_good_ = true;
 }
 
-Command Controller::MakeCommand(const Eigen::Vector4d& rotor_thrusts, const model::State* x,
-                                model::Mode mode) const {
+Command Controller::MakeCommand(const Eigen::Vector4d& rotor_thrusts, const model::State* x, model::Mode mode) const {
   Command command;
   command.rotor_thrusts_N = ClampThrusts(rotor_thrusts);
   const Eigen::Vector4d u = M_ * command.rotor_thrusts_N;
@@ -550,8 +545,8 @@ Command Controller::MakeCommand(const Eigen::Vector4d& rotor_thrusts, const mode
   return command;
 }
 
-Command Controller::Fallback(const StateEstimate& estimate, double t_now_s, ControlStatus status,
-                             const char* message, ControlSummary* summary) {
+Command Controller::Fallback(const StateEstimate& estimate, double t_now_s, ControlStatus status, const char* message,
+                             ControlSummary* summary) {
   if (status != ControlStatus::kStaleState && status != ControlStatus::kNoReference) iterate_valid_ = false;
   prepared_ = false;
   summary->status = status;
@@ -580,7 +575,8 @@ Command Controller::safe_command(const StateEstimate& estimate) const {
     Eigen::Vector4d q = Quat(estimate.x);
     q.normalize();
     const double qw = q(0), qx = q(1), qy = q(2), qz = q(3);
-    const Eigen::Vector3d zw_B(2.0 * (qx * qz - qw * qy), 2.0 * (qy * qz + qw * qx), qw * qw - qx * qx - qy * qy + qz * qz);
+    const Eigen::Vector3d zw_B(2.0 * (qx * qz - qw * qy), 2.0 * (qy * qz + qw * qx),
+                               qw * qw - qx * qx - qy * qy + qz * qz);
     const Eigen::Vector3d w = estimate.x.segment<3>(model::kOmega);
     const Eigen::Vector3d alpha =
         params_.safe_attitude_gain_radps2 * Eigen::Vector3d::UnitZ().cross(zw_B) - params_.safe_rate_gain_radps * w;

@@ -142,8 +142,7 @@ bool DenseQp::Factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
 
 double DenseQp::Residual(const Constraint& c, const Eigen::Ref<const Eigen::MatrixXd>& A,
                          const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub,
-                         const Eigen::Ref<const Eigen::VectorXd>& lbA,
-                         const Eigen::Ref<const Eigen::VectorXd>& ubA,
+                         const Eigen::Ref<const Eigen::VectorXd>& lbA, const Eigen::Ref<const Eigen::VectorXd>& ubA,
                          const Eigen::Ref<const Eigen::VectorXd>& x) const {
   if (c.id < n_) {
     const int j = c.id;
@@ -225,8 +224,8 @@ void DenseQp::DropFromActiveSet(int k) {
 
 QpSummary DenseQp::Solve(const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::VectorXd>& lb,
                          const Eigen::Ref<const Eigen::VectorXd>& ub, const Eigen::Ref<const Eigen::MatrixXd>& A,
-                         const Eigen::Ref<const Eigen::VectorXd>& lbA,
-                         const Eigen::Ref<const Eigen::VectorXd>& ubA, Eigen::Ref<Eigen::VectorXd> x) {
+                         const Eigen::Ref<const Eigen::VectorXd>& lbA, const Eigen::Ref<const Eigen::VectorXd>& ubA,
+                         Eigen::Ref<Eigen::VectorXd> x) {
   QpSummary summary;
   lambda_bounds_.setZero();
   lambda_general_.setZero();

@@ -98,16 +98,15 @@ CurvePoint LemniscatePoint(const LemniscateOptions& o, double z_m, double t_s) {
 std::shared_ptr<const model::Trajectory> MakeLemniscate(const LemniscateOptions& options, model::Mode mode,
                                                         const model::VehicleParams& vehicle) {
   const double z = mode == model::Mode::kTerrestrial ? vehicle.contact_height_m() : options.height_m;
-  auto pieces = FitPieces([&](double t) { return LemniscatePoint(options, z, t); }, options.duration_s,
-                          options.piece_s, [mode](double) { return mode; });
-  return std::make_shared<const model::Trajectory>(std::move(pieces), model::YawPolicy::kAlongVelocity, 0.0,
-                                                   vehicle);
+  auto pieces = FitPieces([&](double t) { return LemniscatePoint(options, z, t); }, options.duration_s, options.piece_s,
+                          [mode](double) { return mode; });
+  return std::make_shared<const model::Trajectory>(std::move(pieces), model::YawPolicy::kAlongVelocity, 0.0, vehicle);
 }
 
 std::shared_ptr<const model::Trajectory> MakeTakeoffLanding(const HopOptions& o, const model::VehicleParams& vehicle) {
   const double h_c = vehicle.contact_height_m();
   const double c = o.cruise_mps;
-  const double ta = 2.0;                        // acceleration / braking time
+  const double ta = 2.0;                           // acceleration / braking time
   const double t_brake = o.duration_s - ta - 1.0;  // stop 1 s before the end
   auto curve = [=](double t) {
     CurvePoint p;
@@ -146,8 +145,7 @@ std::shared_ptr<const model::Trajectory> MakeTakeoffLanding(const HopOptions& o,
     return t > o.takeoff_s && t < o.landing_s ? model::Mode::kAerial : model::Mode::kTerrestrial;
   };
   auto pieces = FitPieces(curve, o.duration_s, o.piece_s, mode);
-  return std::make_shared<const model::Trajectory>(std::move(pieces), model::YawPolicy::kAlongVelocity, 0.0,
-                                                   vehicle);
+  return std::make_shared<const model::Trajectory>(std::move(pieces), model::YawPolicy::kAlongVelocity, 0.0, vehicle);
 }
 
 std::shared_ptr<const model::Trajectory> MakeHover(const Eigen::Vector3d& p_W, double yaw_rad, double duration_s,

@@ -408,7 +408,8 @@ TEST(NmpcConstraints, NormalForceRowsKeepThePredictionOnItsWheels) {
   double min_fn_free = 1e9;
   for (int i = 0; i < free_controller.horizon_steps(); ++i) {
     const model::Input u = free_controller.allocation().M() * free_controller.planned_rotor_thrusts(i);
-    min_fn_free = std::min(min_fn_free, free_controller.dynamics().normal_force_N(free_controller.predicted_state(i), u));
+    min_fn_free =
+        std::min(min_fn_free, free_controller.dynamics().normal_force_N(free_controller.predicted_state(i), u));
   }
   EXPECT_LT(min_fn_free, -0.5);
 }
@@ -453,7 +454,7 @@ TEST(NmpcQuaternion, SignFlipInReferenceOrEstimateDoesNotChangeTheCommand) {
 TEST(NmpcBounds, NeverViolatedWhenTheReferenceIsInfeasible) {
   const model::VehicleParams vehicle;
   LemniscateOptions fast;
-  fast.max_speed_mps = 12.0;     // far beyond what 2.3 thrust-to-weight can follow
+  fast.max_speed_mps = 12.0;  // far beyond what 2.3 thrust-to-weight can follow
   fast.max_accel_mps2 = 40.0;
   fast.duration_s = 4.0;
   fast.ramp_s = 0.3;
@@ -474,8 +475,8 @@ TEST(NmpcBounds, NeverViolatedWhenTheReferenceIsInfeasible) {
   controller.set_reference(step);
   ClosedLoopOptions options;
   options.duration_s = 2.0;
-  const ClosedLoopResult r = RunClosedLoop(&controller, *step, HoverState(Eigen::Vector3d(0, 0, 1)), Mode::kAerial,
-                                           options);
+  const ClosedLoopResult r =
+      RunClosedLoop(&controller, *step, HoverState(Eigen::Vector3d(0, 0, 1)), Mode::kAerial, options);
   EXPECT_TRUE(r.all_commands_finite);
   EXPECT_LE(r.max_bound_violation_N, 0.0);
 }
@@ -485,9 +486,7 @@ TEST(NmpcBounds, NeverViolatedWhenTheReferenceIsInfeasible) {
 
 class NmpcFailure : public ::testing::Test {
  protected:
-  void SetUp() override {
-    reference_ = MakeReference(MakeHover(Eigen::Vector3d(0.0, 0.0, 1.5), 0.0, 100.0, vehicle_));
-  }
+  void SetUp() override { reference_ = MakeReference(MakeHover(Eigen::Vector3d(0.0, 0.0, 1.5), 0.0, 100.0, vehicle_)); }
   // Runs good ticks up to t_s and returns the last good command.
   Command Warm(Controller* controller, double until_s) {
     Command c;
@@ -619,7 +618,8 @@ TEST(NmpcSafeCommand, HoverCommandLevelsATiltedVehicle) {
   Controller controller(NmpcParams(), vehicle);
   // Rolled +0.3 rad about x_B: the safe command must produce a negative roll acceleration.
   const double half = 0.15;
-  State x = model::UnifiedDynamics::make_state(Eigen::Vector3d(0, 0, 2), Eigen::Vector4d(std::cos(half), std::sin(half), 0, 0),
+  State x = model::UnifiedDynamics::make_state(Eigen::Vector3d(0, 0, 2),
+                                               Eigen::Vector4d(std::cos(half), std::sin(half), 0, 0),
                                                Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   const Command c = controller.safe_command(StateEstimate{x, 0.0, Mode::kAerial});
   ExpectCommandSafe(c, controller);

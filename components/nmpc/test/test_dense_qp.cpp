@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "tabv/nmpc/dense_qp.hpp"
 
@@ -188,8 +188,8 @@ TEST(DenseQp, MatchesBruteForceOnSmallInstances) {
   int solved = 0;
   int infeasible = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const int n = 2 + trial % 3;   // 2..4 variables
-    const int m = trial % 4;       // 0..3 general rows
+    const int n = 2 + trial % 3;  // 2..4 variables
+    const int m = trial % 4;      // 0..3 general rows
     const QpInstance qp = RandomInstance(n, m, &rng, 1e2, 0.25);
     Eigen::VectorXd x_ref(n);
     const bool feasible = BruteForce(qp, &x_ref);

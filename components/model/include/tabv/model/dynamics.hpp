@@ -28,7 +28,8 @@
 ///   y_B . v_dot = b2 = -v . R (w_B x e2) - k c2
 ///   n_B . w_dot = b3 = -e3 . R (w_B x (w_B x e2)) - 2 k c3_dot - k^2 c3,
 ///   where c3_dot = e3 . R (w_B x e2) and n_B = e2 x R^T e3 (on the manifold the unit roll axis x_C
-///   expressed in B, [cos(pitch), 0, sin(pitch)]; its norm is sqrt(1 - c3^2)). The normal force acts along e3 (the gradient of c1), the lateral force along y_B
+///   expressed in B, [cos(pitch), 0, sin(pitch)]; its norm is sqrt(1 - c3^2)). The normal force acts along e3 (the
+///   gradient of c1), the lateral force along y_B
 ///   (= y_C, the horizontal axle direction, when the roll is zero) and the roll reaction is a pure
 ///   couple about n_B (the two wheels' normal forces differ; it adds no net force).
 /// Solved for: with a0 = (T z_B - m g e3) / m, s = e3 . y_B (0 on the manifold):

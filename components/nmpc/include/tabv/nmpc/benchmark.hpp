@@ -14,9 +14,9 @@ namespace nmpc {
 
 /// Options of the NMPC benchmark.
 struct BenchOptions {
-  NmpcParams params;              ///< controller parameters (paper defaults)
-  model::VehicleParams vehicle;   ///< plant and model (Table I defaults)
-  LemniscateOptions lemniscate;   ///< 20 s, 2.0 m/s, 1.8 m/s^2
+  NmpcParams params;             ///< controller parameters (paper defaults)
+  model::VehicleParams vehicle;  ///< plant and model (Table I defaults)
+  LemniscateOptions lemniscate;  ///< 20 s, 2.0 m/s, 1.8 m/s^2
   /// Also run both scenarios on a plant with rotor lag (adds "motor_lag": {scenario: {rmse_m, ...}}).
   bool with_motor_lag = true;
 };

@@ -53,8 +53,8 @@ class ModelPlant {
 /// Options of RunClosedLoop.
 struct ClosedLoopOptions {
   double duration_s = 20.0;
-  double start_time_s = 0.0;       ///< clock time of the first tick
-  bool split_preparation = true;   ///< call prepare() after each command (RTI split)
+  double start_time_s = 0.0;      ///< clock time of the first tick
+  bool split_preparation = true;  ///< call prepare() after each command (RTI split)
   /// Called before each tick; may modify the estimate handed to the controller (noise, NaN, delay).
   std::function<void(int tick, double t_s, StateEstimate* estimate)> corrupt_estimate;
   /// Check every predicted stage of every solve (terrestrial contact, rotor limits).
@@ -65,24 +65,24 @@ struct ClosedLoopOptions {
 /// What happened in a closed-loop run.
 struct ClosedLoopResult {
   int ticks = 0;
-  double rmse_m = 0.0;           ///< position RMSE over all ticks (paper eq. 38)
-  double max_error_m = 0.0;      ///< largest position error
+  double rmse_m = 0.0;       ///< position RMSE over all ticks (paper eq. 38)
+  double max_error_m = 0.0;  ///< largest position error
   double final_error_m = 0.0;
-  std::vector<double> solve_ms;      ///< feedback + preparation per tick
+  std::vector<double> solve_ms;  ///< feedback + preparation per tick
   std::vector<double> feedback_ms;
   std::vector<double> preparation_ms;
   std::vector<int> qp_iterations;
   std::vector<double> position_error_m;
   std::vector<double> time_s;
   std::vector<model::Mode> plant_mode;
-  int num_ok = 0;          ///< ticks with ControlStatus::kOk
+  int num_ok = 0;  ///< ticks with ControlStatus::kOk
   int num_relaxed = 0;
-  int num_fallback = 0;    ///< ticks with a fallback command
+  int num_fallback = 0;  ///< ticks with a fallback command
   int num_reinitialized = 0;
   double max_bound_violation_N = 0.0;  ///< worst rotor command outside [t_min, t_max] (0 = none)
   bool all_commands_finite = true;
   // Predictions, over terrestrial stages of every successful solve:
-  double max_predicted_contact_error_m = 0.0;  ///< |p_z - contact height|
+  double max_predicted_contact_error_m = 0.0;    ///< |p_z - contact height|
   double max_predicted_lateral_speed_mps = 0.0;  ///< |v . y_B|
   double min_predicted_normal_force_N = 0.0;     ///< min F_n (with the planned input)
   int lift_offs = 0;

@@ -43,8 +43,8 @@ namespace nmpc {
 
 /// The state estimate handed to compute().
 struct StateEstimate {
-  model::State x = model::State::Zero();  ///< [p_W, q_WB (w x y z), v_W, w_B]
-  double stamp_s = 0.0;                    ///< time of the estimate (same clock as t_now_s), s
+  model::State x = model::State::Zero();    ///< [p_W, q_WB (w x y z), v_W, w_B]
+  double stamp_s = 0.0;                     ///< time of the estimate (same clock as t_now_s), s
   model::Mode mode = model::Mode::kAerial;  ///< measured locomotion mode (used by the safe command)
 };
 
@@ -59,14 +59,14 @@ struct Command {
 
 /// Why the command is what it is.
 enum class ControlStatus {
-  kOk,                   ///< the RTI step succeeded
-  kConstraintsRelaxed,   ///< the normal-force rows were infeasible; solved with the rotor bounds only
-  kNoReference,          ///< no reference set
-  kInvalidState,         ///< non-finite state or degenerate quaternion
-  kStaleState,           ///< state older than stale_state_timeout_s (or from the future)
-  kInvalidReference,     ///< the reference returned non-finite values over the horizon
-  kQpFailed,             ///< the QP failed (numerical error, iteration limit)
-  kCostDiverged,         ///< cost above max_cost or not finite
+  kOk,                  ///< the RTI step succeeded
+  kConstraintsRelaxed,  ///< the normal-force rows were infeasible; solved with the rotor bounds only
+  kNoReference,         ///< no reference set
+  kInvalidState,        ///< non-finite state or degenerate quaternion
+  kStaleState,          ///< state older than stale_state_timeout_s (or from the future)
+  kInvalidReference,    ///< the reference returned non-finite values over the horizon
+  kQpFailed,            ///< the QP failed (numerical error, iteration limit)
+  kCostDiverged,        ///< cost above max_cost or not finite
 };
 
 /// Which command source was used.
@@ -86,12 +86,12 @@ struct ControlSummary {
   const char* message = "";  ///< static text
   QpStatus qp_status = QpStatus::kNotFactorized;
   int qp_iterations = 0;
-  int active_bounds = 0;       ///< rotor-thrust bounds active in the QP solution
-  int active_constraints = 0;  ///< normal-force rows active in the QP solution
-  int num_constraint_rows = 0;  ///< normal-force rows in the QP
-  double cost = 0.0;           ///< cost of eq. 30 at the new iterate (linear prediction)
-  double feedback_time_s = 0.0;     ///< time spent in compute() without the preparation
-  double preparation_time_s = 0.0;  ///< time of the preparation phase used by this tick
+  int active_bounds = 0;             ///< rotor-thrust bounds active in the QP solution
+  int active_constraints = 0;        ///< normal-force rows active in the QP solution
+  int num_constraint_rows = 0;       ///< normal-force rows in the QP
+  double cost = 0.0;                 ///< cost of eq. 30 at the new iterate (linear prediction)
+  double feedback_time_s = 0.0;      ///< time spent in compute() without the preparation
+  double preparation_time_s = 0.0;   ///< time of the preparation phase used by this tick
   bool prepared_in_compute = false;  ///< compute() had to prepare (no prepare() for this time)
   bool reinitialized = false;        ///< the iterate was re-initialised from the reference
 };
@@ -167,20 +167,20 @@ class Controller {
   double dt_;
   double t_min_, t_max_;
   Eigen::Matrix4d M_;
-  Eigen::Matrix4d Rt_;  // M' W_u M, input weight in rotor-thrust coordinates
-  Eigen::Matrix4d MtWu_;  // M' W_u
+  Eigen::Matrix4d Rt_;       // M' W_u M, input weight in rotor-thrust coordinates
+  Eigen::Matrix4d MtWu_;     // M' W_u
   model::State q_diag_;      // stage weight W_x
   model::State q_terminal_;  // W_N
 
   // Iterate and reference (stages 0..N).
   std::vector<model::State> xbar_;
   std::vector<Eigen::Vector4d> tbar_;
-  std::vector<model::State> xshift_;     // scratch for shifting
+  std::vector<model::State> xshift_;  // scratch for shifting
   std::vector<Eigen::Vector4d> tshift_;
   std::vector<ReferencePoint> ref_;
   std::vector<model::StateJacobian> A_;
   std::vector<Matrix13x4> Bt_;
-  std::vector<model::State> c_;  // defects F(x_i, u_i) - x_{i+1}
+  std::vector<model::State> c_;           // defects F(x_i, u_i) - x_{i+1}
   std::vector<model::StateJacobian> Lc_;  // condensing recursion L_i
   std::vector<Matrix13x4> D_;
   std::vector<Eigen::Vector4d> gu_;  // input part of the gradient

@@ -25,11 +25,11 @@ struct DenseQpOptions {
 
 /// Result status of DenseQp::Solve.
 enum class QpStatus {
-  kSolved,           ///< KKT point found (unique: the Hessian is positive definite).
-  kInfeasible,       ///< The constraints have no common point (a dual ray was found).
-  kMaxIterations,    ///< max_iterations reached before convergence.
-  kNotFactorized,    ///< Solve called before a successful Factorize.
-  kNumericalError,   ///< Non-finite data or breakdown of the factorisation.
+  kSolved,          ///< KKT point found (unique: the Hessian is positive definite).
+  kInfeasible,      ///< The constraints have no common point (a dual ray was found).
+  kMaxIterations,   ///< max_iterations reached before convergence.
+  kNotFactorized,   ///< Solve called before a successful Factorize.
+  kNumericalError,  ///< Non-finite data or breakdown of the factorisation.
 };
 
 /// Human-readable name of a status ("solved", "infeasible", ...).
@@ -38,7 +38,7 @@ const char* ToString(QpStatus status);
 /// What one solve did.
 struct QpSummary {
   QpStatus status = QpStatus::kNotFactorized;
-  const char* message = "";   ///< static text, never allocated
+  const char* message = "";    ///< static text, never allocated
   int iterations = 0;          ///< active-set changes (adds + drops)
   double objective = 0.0;      ///< 1/2 x'Hx + g'x at the returned x
   int num_active_bounds = 0;   ///< active variable bounds at the solution
@@ -107,24 +107,24 @@ class DenseQp {
   DenseQpOptions options_;
   bool factorized_ = false;
 
-  Eigen::MatrixXd H_;      // copy of the factorised Hessian (objective, lower triangle mirrored)
-  Eigen::MatrixXd J_;      // L^-T Q
-  Eigen::MatrixXd R_;      // upper triangular, top-left q x q used
-  Eigen::MatrixXd L_;      // Cholesky factor
-  Eigen::MatrixXd X_;      // L^-1
-  Eigen::MatrixXd W_;      // workspace of the triangular inversion
-  Eigen::VectorXd d_;      // J' n of the constraint being added
-  Eigen::VectorXd z_;      // primal step direction
-  Eigen::VectorXd r_;      // dual step direction
-  Eigen::VectorXd u_;      // multipliers of the active set (+ the one being added)
+  Eigen::MatrixXd H_;  // copy of the factorised Hessian (objective, lower triangle mirrored)
+  Eigen::MatrixXd J_;  // L^-T Q
+  Eigen::MatrixXd R_;  // upper triangular, top-left q x q used
+  Eigen::MatrixXd L_;  // Cholesky factor
+  Eigen::MatrixXd X_;  // L^-1
+  Eigen::MatrixXd W_;  // workspace of the triangular inversion
+  Eigen::VectorXd d_;  // J' n of the constraint being added
+  Eigen::VectorXd z_;  // primal step direction
+  Eigen::VectorXd r_;  // dual step direction
+  Eigen::VectorXd u_;  // multipliers of the active set (+ the one being added)
   Eigen::VectorXd row_norm_;
   Eigen::VectorXd lambda_bounds_;
   Eigen::VectorXd lambda_general_;
-  std::vector<Constraint> active_;      // [n] active constraints, in the order of R's columns
+  std::vector<Constraint> active_;  // [n] active constraints, in the order of R's columns
   std::vector<char> active_is_equality_;
   std::vector<signed char> bound_state_;  // 0 free, +1 lower active, -1 upper, 2 equality
   std::vector<signed char> row_state_;    // same for general rows, 3 = zero row (ignored)
-  int q_ = 0;                          // number of active constraints
+  int q_ = 0;                             // number of active constraints
 };
 
 }  // namespace nmpc

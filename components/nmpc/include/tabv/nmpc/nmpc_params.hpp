@@ -14,18 +14,18 @@ namespace nmpc {
 /// eq. 30; they are given per component, as in Table II.
 struct NmpcParams {
   // --- horizon and rate -----------------------------------------------------------------------
-  int horizon_steps = 20;         ///< N, shooting intervals (paper: 20)
-  double step_s = 0.07;           ///< dt, length of one interval, s (paper: 70 ms)
+  int horizon_steps = 20;          ///< N, shooting intervals (paper: 20)
+  double step_s = 0.07;            ///< dt, length of one interval, s (paper: 70 ms)
   double control_rate_hz = 200.0;  ///< tick rate; the preparation phase targets t + 1 / rate
 
   // --- cost of eq. 30, weights of Table II -----------------------------------------------------
-  Eigen::Vector3d weight_position = Eigen::Vector3d(8000.0, 8000.0, 300.0);      ///< W_x,p
+  Eigen::Vector3d weight_position = Eigen::Vector3d(8000.0, 8000.0, 300.0);       ///< W_x,p
   Eigen::Vector4d weight_attitude = Eigen::Vector4d(400.0, 400.0, 400.0, 400.0);  ///< W_x,q (w x y z)
-  Eigen::Vector3d weight_velocity = Eigen::Vector3d(100.0, 100.0, 100.0);        ///< W_x,v
-  Eigen::Vector3d weight_angular_velocity = Eigen::Vector3d(10.0, 10.0, 50.0);   ///< W_x,w
-  double weight_thrust = 0.5;     ///< W_u,T
-  double weight_torque_xy = 0.1;  ///< W_u,tau_xy
-  double weight_torque_z = 0.2;   ///< W_u,tau_z
+  Eigen::Vector3d weight_velocity = Eigen::Vector3d(100.0, 100.0, 100.0);         ///< W_x,v
+  Eigen::Vector3d weight_angular_velocity = Eigen::Vector3d(10.0, 10.0, 50.0);    ///< W_x,w
+  double weight_thrust = 0.5;                                                     ///< W_u,T
+  double weight_torque_xy = 0.1;                                                  ///< W_u,tau_xy
+  double weight_torque_z = 0.2;                                                   ///< W_u,tau_z
   /// Terminal weight W_N = terminal_weight_scale * W_x (the paper uses W_x, i.e. 1).
   double terminal_weight_scale = 1.0;
 
@@ -44,7 +44,7 @@ struct NmpcParams {
   bool enable_normal_force_constraint = true;  ///< add the F_n rows in terrestrial stages
 
   // --- solver ----------------------------------------------------------------------------------
-  int max_qp_iterations = 500;        ///< active-set changes per QP
+  int max_qp_iterations = 500;  ///< active-set changes per QP
   /// Re-run the preparation inside compute() when the tick time differs from the prepared time by
   /// more than this, s.
   double prepare_time_tolerance_s = 0.001;
@@ -93,9 +93,8 @@ struct NmpcParams {
   /// Const overload of VisitFields (fields passed as const references).
   template <typename Visitor>
   void VisitFields(Visitor&& visitor) const {
-    const_cast<NmpcParams*>(this)->VisitFields([&visitor](const char* name, const auto& field) {
-      visitor(name, field);
-    });
+    const_cast<NmpcParams*>(this)->VisitFields(
+        [&visitor](const char* name, const auto& field) { visitor(name, field); });
   }
 };
 

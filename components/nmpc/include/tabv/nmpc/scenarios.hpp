@@ -30,11 +30,11 @@ std::vector<model::TrajectoryPiece> FitPieces(const std::function<CurvePoint(dou
 
 /// Lemniscate of Gerono x = a sin(th), y = a/2 sin(2 th) with th(t) ramped up smoothly from rest.
 struct LemniscateOptions {
-  double max_speed_mps = 2.0;     ///< speed at the crossing (paper: 2.0 m/s)
-  double max_accel_mps2 = 1.8;    ///< largest acceleration at full speed (paper: 1.8 m/s^2)
+  double max_speed_mps = 2.0;   ///< speed at the crossing (paper: 2.0 m/s)
+  double max_accel_mps2 = 1.8;  ///< largest acceleration at full speed (paper: 1.8 m/s^2)
   double duration_s = 20.0;
-  double ramp_s = 2.0;            ///< smooth start from rest
-  double height_m = 1.5;          ///< aerial flight height (terrestrial: contact height)
+  double ramp_s = 2.0;    ///< smooth start from rest
+  double height_m = 1.5;  ///< aerial flight height (terrestrial: contact height)
   double piece_s = 0.2;
 };
 

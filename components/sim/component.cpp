@@ -116,7 +116,9 @@ class SimComponent final : public Component {
         cloud_pub_(
             ctx.advertise<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2})),
         clock_pub_(ctx.advertise<tabv_msgs_Clock>("/clock")),
-        truth_pub_(ctx.advertise<tabv_msgs_Odometry>("~/ground_truth")),
+        // Evaluation topic: deep history so that a recorder falling behind loses nothing.
+        truth_pub_(ctx.advertise<tabv_msgs_Odometry>("~/ground_truth",
+                                                     QosProfile{Reliability::kReliable, Durability::kVolatile, 2000})),
         status_(ctx) {
     const model::VehicleParams vehicle = model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file));
     const SimParams sim_params = load_sim_params(ctx.resolve_path(p_.sim_file));

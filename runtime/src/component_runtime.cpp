@@ -66,9 +66,14 @@ ComponentRuntime::ComponentRuntime(ComponentConfig config, dds_domainid_t domain
       full_name_(full_component_name(config_.ns, config_.name)),
       context_(this) {
   participant_ = dds::create_participant(domain, full_name_, dds::kUserDataComponent);
-  waitset_ = dds_check(dds_create_waitset(participant_), "create waitset for " + full_name_);
-  guard_ = dds_check(dds_create_guardcondition(participant_), "create guard condition for " + full_name_);
-  dds_check(dds_waitset_attach(waitset_, guard_, 0), "attach guard condition for " + full_name_);
+  try {
+    waitset_ = dds_check(dds_create_waitset(participant_), "create waitset for " + full_name_);
+    guard_ = dds_check(dds_create_guardcondition(participant_), "create guard condition for " + full_name_);
+    dds_check(dds_waitset_attach(waitset_, guard_, 0), "attach guard condition for " + full_name_);
+  } catch (...) {
+    dds_delete(participant_);  // the destructor does not run for a throwing constructor
+    throw;
+  }
   if (clock.type() == ClockType::kSim) {
     auto* sim = static_cast<SimClock*>(&clock);
     dds_entity_t guard = guard_;
@@ -162,7 +167,7 @@ void ComponentRuntime::add_timer(double period_s, std::function<void()> callback
 }
 
 int64_t ComponentRuntime::timer_now(bool wall) const {
-  if (!wall) {
+  if (!wall && clock.type() == ClockType::kSim) {
     const auto& sim = static_cast<const SimClock&>(clock);
     return sim.started() ? sim.now_ns() : -1;
   }

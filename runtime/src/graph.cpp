@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <climits>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -50,8 +52,10 @@ struct Parser {
   int integer(const YAML::Node& node, const std::string& what) const {
     const std::string s = scalar(node, what);
     char* end = nullptr;
-    long v = std::strtol(s.c_str(), &end, 10);
+    errno = 0;
+    const long v = std::strtol(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0') fail(node, what + " must be an integer, got '" + s + "'");
+    if (errno == ERANGE || v < INT_MIN || v > INT_MAX) fail(node, what + " is out of range, got '" + s + "'");
     return static_cast<int>(v);
   }
 

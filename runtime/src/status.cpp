@@ -4,9 +4,9 @@
 
 namespace tabv {
 
-StatusPublisher::StatusPublisher(Context& ctx, const std::string& port)
+StatusPublisher::StatusPublisher(Context& ctx, const std::string& port, const QosProfile& qos)
     : ctx_(&ctx),
-      pub_(ctx.advertise<tabv_msgs_Status>(port, QosProfile::reliable())),
+      pub_(ctx.advertise<tabv_msgs_Status>(port, qos)),
       msg_(std::make_shared<Message<tabv_msgs_Status>>()) {
   set_string((*msg_)->component, ctx.name());
   set_string((*msg_)->header.frame_id, "");

@@ -117,6 +117,8 @@ TEST(GraphLoad, BadNamesAndValues) {
             "g.yaml:2: namespace 'ns': a namespace starts with '/'");
   EXPECT_EQ(graph_error("clock: fast\ncomponents: []\n"), "g.yaml:1: clock must be wall or sim, got 'fast'");
   EXPECT_EQ(graph_error("domain_id: 300\ncomponents: []\n"), "g.yaml:1: domain_id must be in 0..232, got 300");
+  EXPECT_EQ(graph_error("domain_id: 4294967296\ncomponents: []\n"),
+            "g.yaml:1: domain_id is out of range, got '4294967296'");
   EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, qos: {ping: quick}}\n"),
             "g.yaml:2: qos of port 'ping': unknown QoS profile 'quick' (known: sensor, reliable, latched)");
   EXPECT_EQ(graph_error("components:\n  - {name: a}\n"), "g.yaml:2: component 'a' has no 'library'");

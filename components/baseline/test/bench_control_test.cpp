@@ -128,7 +128,7 @@ TEST(BenchControl, GraphBackEndRunsTheSameLoopAsTheDirectOne) {
     const Metrics mg = ComputeMetrics(graph, c, bc);
     EXPECT_FALSE(mg.crashed) << mg.crash_reason;
     EXPECT_EQ(mg.samples, md.samples);
-    // Same plant, noise streams and controllers; the graph's record is the (1 mm noisy) odometry.
+    // Same plant, noise streams and controllers; both record the true state.
     EXPECT_NEAR(mg.rmse_m, md.rmse_m, 0.002 + 0.1 * md.rmse_m) << ToString(controller);
     EXPECT_EQ(mg.mode_switches, 0);
     // One status per control tick from the trajectory's start: 8 s at 200 Hz.

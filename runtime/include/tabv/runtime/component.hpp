@@ -100,6 +100,7 @@ struct SubscriptionBase {
   dds_entity_t reader = 0;
   dds_entity_t condition = 0;
   std::string topic;
+  bool dispatching = false;  ///< inside take_and_dispatch (only the executor thread touches it)
 };
 }  // namespace detail
 
@@ -181,19 +182,33 @@ class Context {
     std::function<void(const T&)> callback;
     int max_batch = 16;
     int take_and_dispatch() override {
+      // A poll() from inside this reader's own callback would deliver newer samples before the
+      // rest of the batch (out of order): it does nothing instead.
+      if (dispatching) return 0;
       constexpr int kMax = 64;
       void* samples[kMax] = {nullptr};
       dds_sample_info_t infos[kMax];
       int n = dds_take(condition, samples, infos, static_cast<size_t>(std::min(kMax, max_batch)),
                        static_cast<uint32_t>(std::min(kMax, max_batch)));
       if (n <= 0) return 0;
+      // Return the loan whatever the callback does (a throwing callback must not leak the batch).
+      struct Loan {
+        dds_entity_t reader;
+        void** samples;
+        int n;
+        bool* dispatching;
+        ~Loan() {
+          dds_return_loan(reader, samples, n);
+          *dispatching = false;
+        }
+      } loan{reader, samples, n, &dispatching};
+      dispatching = true;
       int delivered = 0;
       for (int i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
         callback(*static_cast<const T*>(samples[i]));
         ++delivered;
       }
-      dds_return_loan(reader, samples, n);
       return delivered;
     }
   };

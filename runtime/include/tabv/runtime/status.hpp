@@ -16,7 +16,10 @@ enum class StatusLevel { kDebug, kInfo, kWarn, kError };
 class StatusPublisher {
  public:
   StatusPublisher() = default;
-  explicit StatusPublisher(Context& ctx, const std::string& port = "~/status");
+  /// Keeps the last 200 statuses for slow subscribers (a recorder on a loaded machine loses none
+  /// unless it falls that far behind).
+  explicit StatusPublisher(Context& ctx, const std::string& port = "~/status",
+                           const QosProfile& qos = QosProfile{Reliability::kReliable, Durability::kVolatile, 200});
 
   /// Publishes one status. Reuses its sample; allocates only when a message or a value list grows.
   void publish(StatusLevel level, const std::string& message,

@@ -1,40 +1,15 @@
 #include "tabv/baseline/cascaded_params.hpp"
 
-#include <cmath>
-#include <optional>
 #include <sstream>
 #include <type_traits>
+
+#include "tabv/model/param_check.hpp"
 
 namespace tabv::baseline {
 namespace {
 
-// Same shape as tabv::ParamSpec (the runtime's), so visit() initialises either from one braced list.
-struct Spec {
-  std::string unit;
-  std::optional<double> min;
-  std::optional<double> max;
-  std::string doc;
-};
-
-// Checks each numeric field against its range; keeps the first violation.
-struct RangeChecker {
-  std::string error;
-  template <class T>
-  void operator()(const char* key, const T& value, const Spec& spec) {
-    if (!error.empty()) return;
-    if constexpr (std::is_floating_point_v<T>) {
-      std::ostringstream s;
-      if (!std::isfinite(value)) {
-        s << key << ": must be a finite number (got " << value << ")";
-      } else if (spec.min && value < *spec.min) {
-        s << key << ": must be >= " << *spec.min << " " << spec.unit << " (got " << value << ")";
-      } else if (spec.max && value > *spec.max) {
-        s << key << ": must be <= " << *spec.max << " " << spec.unit << " (got " << value << ")";
-      }
-      error = s.str();
-    }
-  }
-};
+using model::RangeChecker;
+using Spec = model::RangeSpec;
 
 // Writes "key: value  # unit: doc" lines.
 struct YamlWriter {

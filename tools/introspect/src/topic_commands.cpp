@@ -146,6 +146,17 @@ std::vector<EndpointInfo> wait_for_publishers(Discovery& discovery, const TopicA
   }
 }
 
+/// wait_for_publishers(), printing the one-line "no publisher" error when none is found.
+std::vector<EndpointInfo> find_publishers(Discovery& discovery, const TopicArg& topic, double wait_s,
+                                          const char* command, dds_domainid_t domain, Streams s) {
+  std::vector<EndpointInfo> pubs = wait_for_publishers(discovery, topic, wait_s);
+  if (pubs.empty()) {
+    s.err << command << ": no publisher of '" << topic.display << "' found on domain " << domain << " within "
+          << seconds_text(wait_s) << " s" << std::endl;
+  }
+  return pubs;
+}
+
 /// Reader QoS compatible with every publisher: reliable only if all are, transient-local (when
 /// `durable`) only if all are, so that latched topics deliver their last sample.
 dds_qos_t* mirror_qos(const std::vector<EndpointInfo>& pubs, bool durable, int32_t depth) {
@@ -340,12 +351,8 @@ int topic_echo(const EchoOptions& o, Streams s) {
     const TopicArg topic(o.topic);
     ToolParticipant tool(o, command);
     Discovery discovery(tool.get());
-    const std::vector<EndpointInfo> pubs = wait_for_publishers(discovery, topic, o.wait_s);
-    if (pubs.empty()) {
-      s.err << command << ": no publisher of '" << topic.display << "' found on domain " << tool.domain() << " within "
-            << seconds_text(o.wait_s) << " s" << std::endl;
-      return 1;
-    }
+    const std::vector<EndpointInfo> pubs = find_publishers(discovery, topic, o.wait_s, command, tool.domain(), s);
+    if (pubs.empty()) return 1;
     DynamicTopic dynamic(tool.get(), pubs.front(), kTypeLookupTimeout);
     std::optional<SamplePrinter> printer;
     try {
@@ -386,12 +393,8 @@ int topic_hz(const HzOptions& o, Streams s) {
     const TopicArg topic(o.topic);
     ToolParticipant tool(o, command);
     Discovery discovery(tool.get());
-    const std::vector<EndpointInfo> pubs = wait_for_publishers(discovery, topic, o.wait_s);
-    if (pubs.empty()) {
-      s.err << command << ": no publisher of '" << topic.display << "' found on domain " << tool.domain() << " within "
-            << seconds_text(o.wait_s) << " s" << std::endl;
-      return 1;
-    }
+    const std::vector<EndpointInfo> pubs = find_publishers(discovery, topic, o.wait_s, command, tool.domain(), s);
+    if (pubs.empty()) return 1;
     DynamicTopic dynamic(tool.get(), pubs.front(), kTypeLookupTimeout);
     // Volatile on purpose: a burst of historical samples would distort the rate.
     const ReaderSet rs(tool.get(), dynamic.topic(), mirror_qos(pubs, false, 1000), topic.display);

@@ -50,17 +50,21 @@ void BM_FlatnessTerrestrial(benchmark::State& state) {
 }
 BENCHMARK(BM_FlatnessTerrestrial);
 
-// One reference sample from a trajectory: piece lookup, polynomial, heading table, thrust blend, flatness.
-void BM_TrajectoryEvaluate(benchmark::State& state) {
-  const VehicleParams vp;
+// A 10 s terrestrial trajectory of ten 1 s pieces (the same arc repeated).
+std::vector<TrajectoryPiece> TenGroundPieces(const VehicleParams& vp) {
   TrajectoryPiece ground;
   ground.duration_s = 1.0;
   ground.mode = Mode::kTerrestrial;
   ground.coeffs[0] = Eigen::Vector3d(0, 0, vp.contact_height_m());
   ground.coeffs[1] = Eigen::Vector3d(1.0, 0.2, 0.0);
   ground.coeffs[2] = Eigen::Vector3d(0.1, 0.3, 0.0);
-  std::vector<TrajectoryPiece> pieces;
-  for (int i = 0; i < 10; ++i) pieces.push_back(ground);
+  return std::vector<TrajectoryPiece>(10, ground);
+}
+
+// One reference sample from a trajectory: piece lookup, polynomial, heading table, thrust blend, flatness.
+void BM_TrajectoryEvaluate(benchmark::State& state) {
+  const VehicleParams vp;
+  const std::vector<TrajectoryPiece> pieces = TenGroundPieces(vp);
   const Trajectory traj(pieces, YawPolicy::kAlongVelocity, 0.0, vp);
   TrajectorySample out;
   double t = 0.0;
@@ -75,14 +79,7 @@ BENCHMARK(BM_TrajectoryEvaluate);
 // Construction of a 10 s, 10-piece trajectory (heading table and transitions), once per new plan.
 void BM_TrajectoryConstruct(benchmark::State& state) {
   const VehicleParams vp;
-  TrajectoryPiece ground;
-  ground.duration_s = 1.0;
-  ground.mode = Mode::kTerrestrial;
-  ground.coeffs[0] = Eigen::Vector3d(0, 0, vp.contact_height_m());
-  ground.coeffs[1] = Eigen::Vector3d(1.0, 0.2, 0.0);
-  ground.coeffs[2] = Eigen::Vector3d(0.1, 0.3, 0.0);
-  std::vector<TrajectoryPiece> pieces;
-  for (int i = 0; i < 10; ++i) pieces.push_back(ground);
+  const std::vector<TrajectoryPiece> pieces = TenGroundPieces(vp);
   for (auto _ : state) {
     const Trajectory traj(pieces, YawPolicy::kAlongVelocity, 0.0, vp);
     benchmark::DoNotOptimize(traj.duration_s());

@@ -1,3 +1,5 @@
+add_subdirectory(config)  # libtabv_config, below everything else
+
 # libtabv_runtime: component API, DDS wrappers, executor, clock, params, graph loader.
 add_library(tabv_runtime SHARED
   src/error.cpp
@@ -16,7 +18,7 @@ add_library(tabv::runtime ALIAS tabv_runtime)
 target_compile_definitions(tabv_runtime PRIVATE TABV_SOURCE_DIR_FOR_RUNTIME="${PROJECT_SOURCE_DIR}")
 target_include_directories(tabv_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tabv_runtime
-  PUBLIC tabv::msgs CycloneDDS::ddsc yaml-cpp Threads::Threads
+  PUBLIC tabv::config tabv::msgs CycloneDDS::ddsc yaml-cpp Threads::Threads
   PRIVATE tabv::warnings ${CMAKE_DL_LIBS})
 
 if(TABV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)

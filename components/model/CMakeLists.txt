@@ -9,7 +9,7 @@ add_library(tabv_model SHARED
 )
 add_library(tabv::model ALIAS tabv_model)
 target_include_directories(tabv_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tabv_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp tabv::warnings)
+target_link_libraries(tabv_model PUBLIC Eigen3::Eigen tabv::config PRIVATE tabv::warnings)
 
 if(TABV_BUILD_TESTS)
   tabv_add_gtest(test_model LABEL model
@@ -20,7 +20,7 @@ if(TABV_BUILD_TESTS)
       test/flatness_test.cpp
       test/trajectory_test.cpp
       test/no_allocation_test.cpp
-    LIBS tabv::model yaml-cpp tabv::test_support)
+    LIBS tabv::model tabv::test_support)
 endif()
 
 tabv_add_benchmark(bench_model SOURCES bench/bench_model.cpp LIBS tabv::model)

@@ -32,25 +32,8 @@
 namespace tabv::nmpc {
 
 namespace {
-// Maps NmpcParams::VisitFields onto typed runtime params (Eigen vectors as lists of numbers).
-struct ParamLoader {
-  ParamSet& set;
-  void operator()(const char* key, int& field) { field = set.get(key, field); }
-  void operator()(const char* key, double& field) { field = set.get(key, field); }
-  void operator()(const char* key, bool& field) { field = set.get(key, field); }
-  template <int N>
-  void operator()(const char* key, Eigen::Matrix<double, N, 1>& field) {
-    const std::vector<double> v = set.get(key, std::vector<double>(field.data(), field.data() + N));
-    if (static_cast<int>(v.size()) != N) {
-      throw Error(set.where(key) + " needs " + std::to_string(N) + " numbers, got " + std::to_string(v.size()));
-    }
-    for (int i = 0; i < N; ++i) field(i) = v[static_cast<size_t>(i)];
-  }
-};
-
 NmpcParams load_params(ParamSet& set) {
-  NmpcParams p;
-  p.VisitFields(ParamLoader{set});
+  const NmpcParams p = set.load<NmpcParams>();
   std::string error;
   if (!p.IsValid(&error)) throw Error("component '" + set.owner() + "': NMPC params: " + error);
   return p;

@@ -6,7 +6,7 @@ add_library(tabv_sim_world SHARED
 )
 add_library(tabv::sim_world ALIAS tabv_sim_world)
 target_include_directories(tabv_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tabv_sim_world PUBLIC Eigen3::Eigen PRIVATE yaml-cpp tabv::warnings)
+target_link_libraries(tabv_sim_world PUBLIC Eigen3::Eigen tabv::config PRIVATE tabv::warnings)
 
 # tabv::sim — the plant simulator core on MuJoCo (Debian libmujoco-dev 2.2.2) + sensors.
 # (mujoco is found by the top-level CMakeLists.txt with the other dependencies)
@@ -21,7 +21,7 @@ add_library(tabv::sim ALIAS tabv_sim)
 target_include_directories(tabv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tabv_sim
   PUBLIC tabv::sim_world tabv::model Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE mujoco::mujoco yaml-cpp tabv::warnings)
+  PRIVATE mujoco::mujoco tabv::warnings)
 
 if(TABV_BUILD_TESTS)
   tabv_add_gtest(test_sim LABEL sim
@@ -32,7 +32,7 @@ if(TABV_BUILD_TESTS)
       test/sim_params_test.cpp
       test/physics_test.cpp
       test/simulator_test.cpp
-    LIBS tabv::sim tabv::sim_world tabv::model yaml-cpp)
+    LIBS tabv::sim tabv::sim_world tabv::model)
   tabv_add_gtest(test_sim_no_allocation LABEL sim
     SOURCES test/no_allocation_test.cpp
     LIBS tabv::sim tabv::sim_world tabv::model tabv::test_support)
@@ -44,4 +44,4 @@ target_link_libraries(bench_sim PRIVATE tabv::sim CLI11::CLI11 tabv::warnings)
 target_compile_definitions(bench_sim PRIVATE TABV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The DDS component (the only file with runtime/DDS code): build/lib/libtabv_sim_component.so.
-tabv_add_component(tabv_sim_component SOURCES component.cpp LIBS tabv::sim tabv::model yaml-cpp)
+tabv_add_component(tabv_sim_component SOURCES component.cpp LIBS tabv::sim tabv::model)

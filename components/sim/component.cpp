@@ -32,7 +32,6 @@
 #include <memory>
 #include <string>
 
-#include <yaml-cpp/yaml.h>
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
 #include "tabv/runtime/error.hpp"
@@ -57,8 +56,8 @@ struct SimComponentParams {
   bool wait_control_command = false;
   double startup_wait_s = 0.3;
   double status_period_s = 1.0;
-  std::vector<double> disturbance_torque_B_Nm{0.0, 0.0, 0.0};
-  std::vector<double> disturbance_force_W_N{0.0, 0.0, 0.0};
+  Eigen::Vector3d disturbance_torque_B_Nm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d disturbance_force_W_N = Eigen::Vector3d::Zero();
   double disturbance_start_s = 0.0;
   template <class V>
   void visit(V& v) {
@@ -83,21 +82,6 @@ struct SimComponentParams {
 };
 
 namespace {
-SimParams load_sim_params(const std::string& path) {
-  if (path.empty()) return SimParams{};
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw Error("sim_file '" + path + "': " + e.what());
-  }
-  return sim_params_from_yaml(node, path);
-}
-
-Eigen::Vector3d vec3(const std::vector<double>& v, const char* name) {
-  if (v.size() != 3) throw Error(std::string("param '") + name + "' needs 3 numbers");
-  return {v[0], v[1], v[2]};
-}
 
 int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -121,7 +105,7 @@ class SimComponent final : public Component {
                                                      QosProfile{Reliability::kReliable, Durability::kVolatile, 2000})),
         status_(ctx) {
     const model::VehicleParams vehicle = model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file));
-    const SimParams sim_params = load_sim_params(ctx.resolve_path(p_.sim_file));
+    const SimParams sim_params = p_.sim_file.empty() ? SimParams{} : load_sim_params(ctx.resolve_path(p_.sim_file));
     World world = p_.world_file.empty() ? World() : load_world(ctx.resolve_path(p_.world_file), ctx.seed());
     const InitialState initial =
         p_.start_hovering ? InitialState::hovering(vehicle, Eigen::Vector3d(p_.start_x_m, p_.start_y_m, p_.start_z_m),
@@ -133,9 +117,9 @@ class SimComponent final : public Component {
       throw Error(std::string("cannot build the simulator: ") + e.what());
     }
     ExternalDisturbance d;
-    d.torque_B_Nm.offset = vec3(p_.disturbance_torque_B_Nm, "disturbance_torque_B_Nm");
+    d.torque_B_Nm.offset = p_.disturbance_torque_B_Nm;
     d.torque_B_Nm.start_s = p_.disturbance_start_s;
-    d.force_W_N.offset = vec3(p_.disturbance_force_W_N, "disturbance_force_W_N");
+    d.force_W_N.offset = p_.disturbance_force_W_N;
     d.force_W_N.start_s = p_.disturbance_start_s;
     sim_->set_external_disturbance(d);
 

@@ -56,7 +56,7 @@ TEST(Params, WrongTypeNamesFileLineComponentAndKey) {
             "graph.yaml:1: component '/comp': param 'on' expects true or false, got 'maybe'");
   ParamSet s = make("g: [1, x]\n");
   EXPECT_EQ(error_of([&] { s.get("g", std::vector<double>{}); }),
-            "graph.yaml:1: component '/comp': param 'g' expects a list of numbers, got the element 'x'");
+            "graph.yaml:1: component '/comp': param 'g[1]' expects a number, got 'x'");
   ParamSet t = make("name: {a: 1}\n");
   EXPECT_EQ(error_of([&] { t.get("name", "x"); }),
             "graph.yaml:1: component '/comp': param 'name' expects a string, got a map");

@@ -32,18 +32,26 @@ pieces:
   EXPECT_EQ(f.pieces[1].direction, -1);
 }
 
+// Texts of the config loader (the full key path, e.g. 'pieces[0].speed', instead of the old
+// "unknown key 'speed' in a piece").
 TEST(TrajectoryFile, ErrorsNameLineAndKey) {
   EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, coeffs: [[0,0,0]], speed: 3}\n"),
-            "t.yaml:2: unknown key 'speed' in a piece");
+            "t.yaml:2: key 'pieces[0].speed' is unknown (known keys: duration_s, mode, direction, coeffs)");
   EXPECT_EQ(error_of("pieces:\n  - {duration_s: -1, coeffs: [[0,0,0]]}\n"),
-            "t.yaml:2: key 'duration_s' must be positive");
+            "t.yaml:2: key 'pieces[0].duration_s' = -1 is below its minimum 1e-06 s");
   EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, mode: swim, coeffs: [[0,0,0]]}\n"),
-            "t.yaml:2: key 'mode' must be aerial or terrestrial, got 'swim'");
+            "t.yaml:2: key 'pieces[0].mode' expects aerial or terrestrial, got 'swim'");
   EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, coeffs: [[0,0]]}\n"),
-            "t.yaml:2: each of 'coeffs' must be [x, y, z]");
+            "t.yaml:2: key 'pieces[0].coeffs[0]' expects a list of 3 numbers, got a list");
+  EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, coeffs: []}\n"),
+            "t.yaml:2: key 'pieces[0].coeffs' must be a list of 1 to 6 [x, y, z] triples");
+  EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1, direction: 0, coeffs: [[0,0,0]]}\n"),
+            "t.yaml:2: key 'pieces[0].direction' must be 1 or -1");
+  EXPECT_EQ(error_of("pieces:\n  - {duration_s: 1}\n"), "t.yaml:2: key 'pieces[0].coeffs' is required");
   EXPECT_EQ(error_of("yaw_policy: up\npieces: []\n"),
-            "t.yaml:1: key 'yaw_policy' must be along_velocity or constant, got 'up'");
+            "t.yaml:1: key 'yaw_policy' expects along_velocity or constant, got 'up'");
   EXPECT_EQ(error_of("pieces: []\n"), "t.yaml:1: key 'pieces' must be a non-empty list");
+  EXPECT_EQ(error_of("yaw_rad: 1\n"), "t.yaml:1: key 'pieces' is required");
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
+#include "tabv/config/config.hpp"
 
 namespace tabv::model {
 namespace {
@@ -119,7 +119,7 @@ TEST(VehicleParams, ConfigFileLoadsAndMatchesDefaults) {
   EXPECT_DOUBLE_EQ(p.rolling_resistance_coeff, d.rolling_resistance_coeff);
   EXPECT_DOUBLE_EQ(p.wheel_friction_coeff, d.wheel_friction_coeff);
   // Every field is present in the file (so the file documents all of them).
-  const YAML::Node root = YAML::LoadFile(path);
+  const YAML::Node root = config::parse_file(path);
   EXPECT_EQ(root.size(), 15u);
 }
 
@@ -133,24 +133,24 @@ TEST(VehicleParams, LoadsOverridesAndKeepsDefaultsForMissingKeys) {
 
 TEST(VehicleParams, UnknownKeyNamesFileLineAndKey) {
   const std::string path = WriteTemp("unknown", "mass_kg: 0.91\n# comment\nmass_g: 910\n");
-  EXPECT_EQ(LoadError(path).rfind(path + ":3: mass_g: unknown key", 0), 0u) << LoadError(path);
+  EXPECT_EQ(LoadError(path).rfind(path + ":3: key 'mass_g' is unknown (known keys: mass_kg, inertia_diag_kgm2,", 0), 0u) << LoadError(path);
 }
 
 TEST(VehicleParams, WrongTypeNamesFileLineAndKey) {
   const std::string path = WriteTemp("wrong_type", "mass_kg: 0.91\narm_length_m: long\n");
-  EXPECT_EQ(LoadError(path).rfind(path + ":2: arm_length_m: expected a number", 0), 0u) << LoadError(path);
+  EXPECT_EQ(LoadError(path).rfind(path + ":2: key 'arm_length_m' expects a number, got 'long'", 0), 0u) << LoadError(path);
   const std::string path2 = WriteTemp("wrong_type2", "inertia_diag_kgm2: 0.01\n");
-  EXPECT_EQ(LoadError(path2).rfind(path2 + ":1: inertia_diag_kgm2: expected a list of 3 numbers", 0), 0u)
+  EXPECT_EQ(LoadError(path2).rfind(path2 + ":1: key 'inertia_diag_kgm2' expects a list of 3 numbers", 0), 0u)
       << LoadError(path2);
   const std::string path3 = WriteTemp("wrong_type3", "gravity_mps2: [9.81]\n");
-  EXPECT_EQ(LoadError(path3).rfind(path3 + ":1: gravity_mps2: expected a number", 0), 0u) << LoadError(path3);
+  EXPECT_EQ(LoadError(path3).rfind(path3 + ":1: key 'gravity_mps2' expects a number, got a list", 0), 0u) << LoadError(path3);
 }
 
 TEST(VehicleParams, ImpossibleValueNamesFileLineAndKey) {
   const std::string path = WriteTemp("impossible", "mass_kg: 0.91\n\nwheel_radius_m: -0.1\n");
-  EXPECT_EQ(LoadError(path).rfind(path + ":3: wheel_radius_m: must be", 0), 0u) << LoadError(path);
+  EXPECT_EQ(LoadError(path).rfind(path + ":3: key 'wheel_radius_m' = -0.1 is below its minimum 0.005 m", 0), 0u) << LoadError(path);
   const std::string path2 = WriteTemp("duplicate", "mass_kg: 0.91\nmass_kg: 0.95\n");
-  EXPECT_EQ(LoadError(path2).rfind(path2 + ":2: mass_kg: duplicate key", 0), 0u) << LoadError(path2);
+  EXPECT_EQ(LoadError(path2).rfind(path2 + ":2: key 'mass_kg' is given twice", 0), 0u) << LoadError(path2);
 }
 
 TEST(VehicleParams, MissingOrBrokenFileNamesTheFile) {
@@ -158,7 +158,7 @@ TEST(VehicleParams, MissingOrBrokenFileNamesTheFile) {
   const std::string path = WriteTemp("syntax", "mass_kg: [0.91\n");
   EXPECT_EQ(LoadError(path).rfind(path + ":", 0), 0u) << LoadError(path);
   const std::string path2 = WriteTemp("not_map", "- 1\n- 2\n");
-  EXPECT_NE(LoadError(path2).find("expected a mapping"), std::string::npos) << LoadError(path2);
+  EXPECT_NE(LoadError(path2).find("expects a map, got a list"), std::string::npos) << LoadError(path2);
 }
 
 TEST(VehicleParams, FromYamlNodeUsesSourceName) {
@@ -167,7 +167,7 @@ TEST(VehicleParams, FromYamlNodeUsesSourceName) {
     vehicle_params_from_yaml(node, "graph.yaml/sim.vehicle");
     FAIL() << "expected a throw";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("graph.yaml/sim.vehicle:2: foo: unknown key", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("graph.yaml/sim.vehicle:2: key 'foo' is unknown", 0), 0u) << e.what();
   }
 }
 

@@ -90,7 +90,7 @@ const char* ToString(FallbackLevel level) {
 namespace {
 NmpcParams CheckedParams(const NmpcParams& params) {
   std::string error;
-  if (!params.IsValid(&error)) throw std::invalid_argument(error);
+  if (!params.IsValid(&error)) throw std::invalid_argument("NmpcParams: " + error);
   return params;
 }
 }  // namespace

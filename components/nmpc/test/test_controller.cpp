@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tabv/config/config.hpp"
+
 #include "tabv/model/dynamics.hpp"
 #include "tabv/nmpc/benchmark.hpp"
 #include "tabv/nmpc/closed_loop.hpp"
@@ -668,7 +670,7 @@ TEST(NmpcParams, IsValidNamesTheFieldAndConstructorThrows) {
   p.step_s = -1.0;
   std::string error;
   EXPECT_FALSE(p.IsValid(&error));
-  EXPECT_NE(error.find("NmpcParams.step_s"), std::string::npos) << error;
+  EXPECT_EQ(error, "step_s: -1 is below its minimum 0.0001 s");
   p = NmpcParams();
   p.weight_torque_z = 0.0;
   EXPECT_FALSE(p.IsValid(&error));
@@ -680,26 +682,19 @@ TEST(NmpcParams, IsValidNamesTheFieldAndConstructorThrows) {
   EXPECT_THROW(Controller(p, model::VehicleParams()), std::invalid_argument);
 }
 
-TEST(NmpcParams, VisitFieldsListsEveryFieldOnceAndCanWrite) {
-  NmpcParams p;
+TEST(NmpcParams, VisitListsEveryFieldOnceWithADocAndItsDefaultInRange) {
   std::set<std::string> names;
-  int count = 0;
-  p.VisitFields([&](const char* name, auto& field) {
-    names.insert(name);
-    ++count;
-    using T = std::decay_t<decltype(field)>;
-    if constexpr (std::is_same_v<T, double>) field = field;  // writable
-  });
-  EXPECT_EQ(count, 22);
-  EXPECT_EQ(names.size(), 22u);
+  for (const config::Field& f : config::describe<NmpcParams>()) {
+    EXPECT_TRUE(names.insert(f.path).second) << "duplicate " << f.path;
+    EXPECT_FALSE(f.spec.doc.empty()) << f.path;
+  }
+  EXPECT_EQ(names.size(), 22u);  // every field of the struct
   EXPECT_TRUE(names.count("stale_state_timeout_s"));
-  p.VisitFields([](const char* name, auto& field) {
-    using T = std::decay_t<decltype(field)>;
-    if constexpr (std::is_same_v<T, int>) {
-      if (std::string(name) == "horizon_steps") field = 10;
-    }
-  });
+  std::string error;
+  EXPECT_TRUE(NmpcParams().IsValid(&error)) << error;
+  const NmpcParams p = config::load_text<NmpcParams>("horizon_steps: 10\nweight_position: [1, 2, 3]\n", "n.yaml");
   EXPECT_EQ(p.horizon_steps, 10);
+  EXPECT_EQ(p.weight_position, Eigen::Vector3d(1, 2, 3));
 }
 
 TEST(NmpcBenchmark, JsonHasTheIssueFields) {

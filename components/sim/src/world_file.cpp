@@ -1,12 +1,11 @@
 #include "tabv/sim/world_file.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "tabv/sim/random.hpp"
-#include "yaml_util.hpp"
+#include "tabv/config/config.hpp"
 
 namespace tabv::sim {
 namespace {
@@ -32,7 +31,7 @@ double fence_x(const ForestParams& p, const WorldInfo& info, int k) {
 
 std::string validate(const ForestParams& p, const WorldInfo& info) {
   std::ostringstream e;
-  if (!info.start_xy_m || !info.goal_xy_m) return "start_xy_m and goal_xy_m are required by forest";
+  if (!info.start_xy_m || !info.goal_xy_m) return info.start_xy_m ? "goal_xy_m: is required with forest" : "start_xy_m: is required with forest";
   if (!(p.pillar_density_per_m2 >= 0.0) || !std::isfinite(p.pillar_density_per_m2)) {
     return "pillar_density_per_m2: must be >= 0";
   }
@@ -159,76 +158,94 @@ World generate_forest(const WorldInfo& info, const ForestParams& p, std::optiona
 
 namespace {
 
-Range read_range(const detail::YamlContext& ctx, const YAML::Node& n, const std::string& key) {
-  const Eigen::Vector2d v = ctx.as_vector<2>(n, key);
-  if (v.x() > v.y()) ctx.fail(n, key, "min must not exceed max");
-  return {v.x(), v.y()};
-}
+// The world file's keys, read by the config loader; parse_root turns them into a WorldFile.
+struct BoundsSpec {
+  Eigen::Vector2d min_xy = Eigen::Vector2d::Zero();
+  Eigen::Vector2d max_xy = Eigen::Vector2d::Zero();
+  template <class V>
+  void visit(V& v) {
+    v("min_xy", min_xy, {"m", {}, {}, "lower corner (x, y)", config::kRequired});
+    v("max_xy", max_xy, {"m", {}, {}, "upper corner (x, y)", config::kRequired});
+  }
+  bool check_consistency(std::string* error) const {
+    if ((max_xy - min_xy).minCoeff() > 0.0) return true;
+    *error = "max_xy: must exceed bounds_m.min_xy in x and y";
+    return false;
+  }
+};
 
-void positive(const detail::YamlContext& ctx, const YAML::Node& n, const std::string& key, double v) {
-  if (!(v > 0.0)) ctx.fail(n, key, "must be > 0");
-}
+struct BoxSpec {
+  Eigen::Vector2d center_xy_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d size_xy_m = Eigen::Vector2d::Zero();
+  double height_m = 0.0;
+  double yaw_rad = 0.0;
+  double base_z_m = 0.0;
+  template <class V>
+  void visit(V& v) {
+    v("center_xy_m", center_xy_m, {"m", {}, {}, "centre (x, y)", config::kRequired});
+    v("size_xy_m", size_xy_m, {"m", 1e-3, 1e4, "full size along its own x and y", config::kRequired});
+    v("height_m", height_m, {"m", 1e-3, 1e4, "height above base_z_m", config::kRequired});
+    v("yaw_rad", yaw_rad, {"rad", -100.0, 100.0, "rotation about z"});
+    v("base_z_m", base_z_m, {"m", 0.0, 1e4, "bottom above the ground"});
+  }
+};
 
-Obstacle read_obstacle(const detail::YamlContext& ctx, const YAML::Node& n, const std::string& key,
-                       Obstacle::Shape shape) {
-  Obstacle o;
-  o.shape = shape;
-  if (shape == Obstacle::Shape::kBox) {
-    ctx.check_keys(n, key, {"center_xy_m", "size_xy_m", "height_m", "yaw_rad", "base_z_m"});
-  } else {
-    ctx.check_keys(n, key, {"center_xy_m", "radius_m", "height_m", "base_z_m"});
+struct CylinderSpec {
+  Eigen::Vector2d center_xy_m = Eigen::Vector2d::Zero();
+  double radius_m = 0.0;
+  double height_m = 0.0;
+  double base_z_m = 0.0;
+  template <class V>
+  void visit(V& v) {
+    v("center_xy_m", center_xy_m, {"m", {}, {}, "centre (x, y)", config::kRequired});
+    v("radius_m", radius_m, {"m", 1e-3, 1e4, "radius", config::kRequired});
+    v("height_m", height_m, {"m", 1e-3, 1e4, "height above base_z_m", config::kRequired});
+    v("base_z_m", base_z_m, {"m", 0.0, 1e4, "bottom above the ground"});
   }
-  auto required = [&](const char* k) {
-    if (!n[k]) ctx.fail(n, detail::YamlContext::join(key, k), "is required");
-    return n[k];
-  };
-  o.center_xy_m = ctx.as_vector<2>(required("center_xy_m"), key + ".center_xy_m");
-  o.height_m = ctx.as_double(required("height_m"), key + ".height_m");
-  positive(ctx, n["height_m"], key + ".height_m", o.height_m);
-  if (n["base_z_m"]) {
-    o.base_z_m = ctx.as_double(n["base_z_m"], key + ".base_z_m");
-    if (o.base_z_m < 0.0) ctx.fail(n["base_z_m"], key + ".base_z_m", "must be >= 0 (above the ground)");
-  }
-  if (shape == Obstacle::Shape::kBox) {
-    const Eigen::Vector2d size = ctx.as_vector<2>(required("size_xy_m"), key + ".size_xy_m");
-    if (size.minCoeff() <= 0.0) ctx.fail(n["size_xy_m"], key + ".size_xy_m", "must be > 0 in x and y");
-    o.half_size_xy_m = 0.5 * size;
-    if (n["yaw_rad"]) o.yaw_rad = ctx.as_double(n["yaw_rad"], key + ".yaw_rad");
-  } else {
-    o.radius_m = ctx.as_double(required("radius_m"), key + ".radius_m");
-    positive(ctx, n["radius_m"], key + ".radius_m", o.radius_m);
-  }
-  return o;
-}
+};
 
-ForestParams read_forest(const detail::YamlContext& ctx, const YAML::Node& n) {
-  const std::string k = "forest";
-  ctx.check_keys(
-      n, k,
-      {"seed", "pillar_density_per_m2", "pillar_width_m", "cylinder_fraction", "low_pillar_fraction", "low_height_m",
-       "tall_height_m", "fence_count", "fence_height_m", "fence_thickness_m", "clear_radius_m", "min_gap_m"});
-  ForestParams p;
-  auto key = [&](const char* name) { return k + "." + name; };
-  if (n["seed"]) p.seed = ctx.as_uint64(n["seed"], key("seed"));
-  if (n["pillar_density_per_m2"])
-    p.pillar_density_per_m2 = ctx.as_double(n["pillar_density_per_m2"], key("pillar_density_per_m2"));
-  if (n["pillar_width_m"]) p.pillar_width_m = read_range(ctx, n["pillar_width_m"], key("pillar_width_m"));
-  if (n["cylinder_fraction"]) p.cylinder_fraction = ctx.as_double(n["cylinder_fraction"], key("cylinder_fraction"));
-  if (n["low_pillar_fraction"])
-    p.low_pillar_fraction = ctx.as_double(n["low_pillar_fraction"], key("low_pillar_fraction"));
-  if (n["low_height_m"]) p.low_height_m = read_range(ctx, n["low_height_m"], key("low_height_m"));
-  if (n["tall_height_m"]) p.tall_height_m = read_range(ctx, n["tall_height_m"], key("tall_height_m"));
-  if (n["fence_count"]) {
-    const long long c = ctx.as_int(n["fence_count"], key("fence_count"));
-    if (c < 0 || c > 100) ctx.fail(n["fence_count"], key("fence_count"), "must be in [0, 100]");
-    p.fence_count = static_cast<int>(c);
+struct WorldFileSpec {
+  std::string name;
+  BoundsSpec bounds_m;
+  double ceiling_m = WorldInfo{}.ceiling_m;
+  std::optional<Eigen::Vector2d> start_xy_m;
+  std::optional<Eigen::Vector2d> goal_xy_m;
+  double grid_cell_m = 1.0;
+  std::vector<BoxSpec> boxes;
+  std::vector<CylinderSpec> cylinders;
+  std::optional<ForestParams> forest;
+  template <class V>
+  void visit(V& v) {
+    v("name", name, {"", {}, {}, "world name (default: the file stem)"});
+    v("bounds_m", bounds_m, {"", {}, {}, "the map rectangle", config::kRequired});
+    v("ceiling_m", ceiling_m, {"m", 1e-3, 1e4, "flight ceiling"});
+    v("start_xy_m", start_xy_m, {"m", {}, {}, "start (required with forest)"});
+    v("goal_xy_m", goal_xy_m, {"m", {}, {}, "goal (required with forest)"});
+    v("grid_cell_m", grid_cell_m, {"m", 1e-3, 1e4, "cell of the obstacle query index"});
+    v("boxes", boxes, {"", {}, {}, "box obstacles"});
+    v("cylinders", cylinders, {"", {}, {}, "vertical cylinder obstacles"});
+    v("forest", forest, {"", {}, {}, "seeded random forest added to the listed obstacles"});
   }
-  if (n["fence_height_m"]) p.fence_height_m = ctx.as_double(n["fence_height_m"], key("fence_height_m"));
-  if (n["fence_thickness_m"]) p.fence_thickness_m = ctx.as_double(n["fence_thickness_m"], key("fence_thickness_m"));
-  if (n["clear_radius_m"]) p.clear_radius_m = ctx.as_double(n["clear_radius_m"], key("clear_radius_m"));
-  if (n["min_gap_m"]) p.min_gap_m = ctx.as_double(n["min_gap_m"], key("min_gap_m"));
-  return p;
-}
+  WorldInfo info() const {
+    WorldInfo i;
+    i.name = name;
+    i.bounds.min_xy_m = bounds_m.min_xy;
+    i.bounds.max_xy_m = bounds_m.max_xy;
+    i.ceiling_m = ceiling_m;
+    i.start_xy_m = start_xy_m;
+    i.goal_xy_m = goal_xy_m;
+    return i;
+  }
+  bool check_consistency(std::string* error) const {
+    if (!forest) return true;
+    const std::string e = validate(*forest, info());
+    if (e.empty()) return true;
+    // validate() names forest fields, or start_xy_m / goal_xy_m at the top level.
+    const bool top = e.rfind("start_xy_m", 0) == 0 || e.rfind("goal_xy_m", 0) == 0;
+    *error = top ? e : "forest." + e;
+    return false;
+  }
+};
 
 std::string file_stem(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
@@ -238,76 +255,43 @@ std::string file_stem(const std::string& path) {
 }
 
 WorldFile parse_root(const YAML::Node& root, const std::string& where) {
-  const detail::YamlContext ctx(where);
-  ctx.check_keys(
-      root, "",
-      {"name", "bounds_m", "ceiling_m", "start_xy_m", "goal_xy_m", "grid_cell_m", "boxes", "cylinders", "forest"});
+  const WorldFileSpec spec = config::load_node<WorldFileSpec>(root, config::Source(where));
   WorldFile f;
   f.path = where;
-  f.info.name = root["name"] ? ctx.as_string(root["name"], "name") : file_stem(where);
-  if (!root["bounds_m"]) ctx.fail(root, "bounds_m", "is required");
-  {
-    const YAML::Node b = root["bounds_m"];
-    ctx.check_keys(b, "bounds_m", {"min_xy", "max_xy"});
-    if (!b["min_xy"]) ctx.fail(b, "bounds_m.min_xy", "is required");
-    if (!b["max_xy"]) ctx.fail(b, "bounds_m.max_xy", "is required");
-    f.info.bounds.min_xy_m = ctx.as_vector<2>(b["min_xy"], "bounds_m.min_xy");
-    f.info.bounds.max_xy_m = ctx.as_vector<2>(b["max_xy"], "bounds_m.max_xy");
-    if ((f.info.bounds.max_xy_m - f.info.bounds.min_xy_m).minCoeff() <= 0.0) {
-      ctx.fail(b["max_xy"], "bounds_m.max_xy", "must exceed bounds_m.min_xy in x and y");
-    }
+  f.info = spec.info();
+  if (f.info.name.empty()) f.info.name = file_stem(where);
+  f.grid_cell_m = spec.grid_cell_m;
+  for (const BoxSpec& b : spec.boxes) {
+    Obstacle o;
+    o.shape = Obstacle::Shape::kBox;
+    o.center_xy_m = b.center_xy_m;
+    o.half_size_xy_m = 0.5 * b.size_xy_m;
+    o.height_m = b.height_m;
+    o.yaw_rad = b.yaw_rad;
+    o.base_z_m = b.base_z_m;
+    f.obstacles.push_back(o);
   }
-  if (root["ceiling_m"]) {
-    f.info.ceiling_m = ctx.as_double(root["ceiling_m"], "ceiling_m");
-    positive(ctx, root["ceiling_m"], "ceiling_m", f.info.ceiling_m);
+  for (const CylinderSpec& c : spec.cylinders) {
+    Obstacle o;
+    o.shape = Obstacle::Shape::kCylinder;
+    o.center_xy_m = c.center_xy_m;
+    o.radius_m = c.radius_m;
+    o.height_m = c.height_m;
+    o.base_z_m = c.base_z_m;
+    f.obstacles.push_back(o);
   }
-  if (root["start_xy_m"]) f.info.start_xy_m = ctx.as_vector<2>(root["start_xy_m"], "start_xy_m");
-  if (root["goal_xy_m"]) f.info.goal_xy_m = ctx.as_vector<2>(root["goal_xy_m"], "goal_xy_m");
-  if (root["grid_cell_m"]) {
-    f.grid_cell_m = ctx.as_double(root["grid_cell_m"], "grid_cell_m");
-    positive(ctx, root["grid_cell_m"], "grid_cell_m", f.grid_cell_m);
-  }
-  for (const auto& [key, shape] :
-       {std::make_pair("boxes", Obstacle::Shape::kBox), std::make_pair("cylinders", Obstacle::Shape::kCylinder)}) {
-    const YAML::Node list = root[key];
-    if (!list) continue;
-    if (!list.IsSequence()) ctx.fail(list, key, "must be a list");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      f.obstacles.push_back(read_obstacle(ctx, list[i], std::string(key) + "[" + std::to_string(i) + "]", shape));
-    }
-  }
-  if (root["forest"]) {
-    const YAML::Node n = root["forest"];
-    f.forest = read_forest(ctx, n);
-    const std::string err = validate(*f.forest, f.info);
-    if (!err.empty()) {
-      // Messages start with the field name; point at that key's line when it is in the file.
-      const std::string field = err.substr(0, err.find(':'));
-      if (n[field]) ctx.fail(n[field], "forest." + field, err.substr(err.find(':') + 2));
-      ctx.fail(n, "forest", err);
-    }
-  }
+  f.forest = spec.forest;
   return f;
 }
 
 }  // namespace
 
 WorldFile parse_world_yaml(const std::string& yaml_text, const std::string& name_for_errors) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(name_for_errors + ": YAML syntax error: " + e.what());
-  }
-  return parse_root(root, name_for_errors);
+  return parse_root(config::parse_text(yaml_text, name_for_errors), name_for_errors);
 }
 
 WorldFile parse_world_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open world file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_world_yaml(ss.str(), path);
+  return parse_root(config::parse_file(path, "world file"), path);
 }
 
 World build_world(const WorldFile& file, std::optional<std::uint64_t> seed_override) {

@@ -1,6 +1,6 @@
 // SimParams validation and strict YAML loading.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
+#include "tabv/config/config.hpp"
 
 #include "tabv/sim/sim_params.hpp"
 
@@ -49,10 +49,11 @@ TEST(SimParams, InvalidFieldsAreNamed) {
 }
 
 TEST(SimParams, YamlLoadsNestedKeys) {
-  const YAML::Node n = YAML::Load(
+  const YAML::Node n = config::parse_text(
       "timestep_s: 0.0005\nintegrator: euler\nimu: {rate_hz: 500}\n"
       "depth: {width_px: 80, height_px: 60, rate_hz: 30, points_in_world_frame: false}\n"
-      "mismatch: {com_offset_B_m: [0.01, 0, 0]}\n");
+      "mismatch: {com_offset_B_m: [0.01, 0, 0]}\n",
+      "sim.yaml");
   const SimParams p = sim_params_from_yaml(n, "sim.yaml");
   EXPECT_DOUBLE_EQ(p.timestep_s, 0.0005);
   EXPECT_EQ(p.integrator, Integrator::kEuler);
@@ -66,7 +67,7 @@ TEST(SimParams, YamlLoadsNestedKeys) {
 TEST(SimParams, YamlErrorsNameSourceLineAndKey) {
   auto message = [](const std::string& yaml) {
     try {
-      sim_params_from_yaml(YAML::Load(yaml), "graph.yaml");
+      sim_params_from_yaml(config::parse_text(yaml, "graph.yaml"), "graph.yaml");
     } catch (const std::runtime_error& e) {
       return std::string(e.what());
     }

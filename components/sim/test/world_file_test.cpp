@@ -128,14 +128,14 @@ TEST(ForestGenerator, SameSeedSameWorldOtherSeedOtherWorld) {
 }
 
 TEST(WorldFile, UnknownKeysAreErrorsNamingTheKey) {
-  expect_error("bounds_m: {min_xy: [0, 0], max_xy: [1, 1]}\ncolour: red\n", {"colour", "unknown key", ":2"});
+  expect_error("bounds_m: {min_xy: [0, 0], max_xy: [1, 1]}\ncolour: red\n", {"colour", "is unknown", ":2"});
   expect_error(
       "bounds_m: {min_xy: [0, 0], max_xy: [1, 1]}\nboxes:\n  - {center_xy_m: [0, 0], size_xy_m: [1, 1], height_m: 1, "
       "hight_m: 2}\n",
-      {"boxes[0].hight_m", "unknown key"});
+      {"boxes[0].hight_m", "is unknown"});
   expect_error(
       "bounds_m: {min_xy: [-10, -10], max_xy: [10, 10]}\nstart_xy_m: [-8, 0]\ngoal_xy_m: [8, 0]\nforest:\n  sed: 3\n",
-      {"forest.sed", "unknown key"});
+      {"forest.sed", "is unknown"});
 }
 
 TEST(WorldFile, ImpossibleValuesAreErrorsNamingTheKey) {
@@ -143,7 +143,7 @@ TEST(WorldFile, ImpossibleValuesAreErrorsNamingTheKey) {
       "bounds_m: {min_xy: [-10, -10], max_xy: [10, 10]}\nceiling_m: 2.5\n"
       "start_xy_m: [-8, 0]\ngoal_xy_m: [8, 0]\n";
   expect_error(head + "cylinders:\n  - {center_xy_m: [0, 0], radius_m: -1, height_m: 1}\n",
-               {"cylinders[0].radius_m", "> 0"});
+               {"cylinders[0].radius_m", "= -1 is below its minimum"});
   expect_error(head + "boxes:\n  - {center_xy_m: [0, 0], size_xy_m: [1, 1], height_m: 0}\n", {"boxes[0].height_m"});
   expect_error(head + "forest:\n  tall_height_m: [2.0, 4.0]\n", {"forest.tall_height_m", "ceiling_m"});
   expect_error(head + "forest:\n  low_height_m: [1.0, 3.0]\n", {"forest.low_height_m", "ceiling_m"});

@@ -4,13 +4,11 @@
 // the vehicle recorded by a subscriber in this process.
 //
 // The run's configuration reaches the graph as params: the bench writes the plant's vehicle file
-// (nominal vehicle with the motor-lag mismatch) and simulator file (noise, mismatch, no depth camera)
-// into a temporary directory and points the sim component at them; the controllers get the nominal
-// vehicle file and every field of their params structs, so both back-ends run the same controllers.
-//
-// What the record holds differs from the direct back-end in one respect: positions, velocities,
-// attitudes and contact come from the odometry topic (the simulator publishes no ground truth), so
-// they carry the odometry noise (1 mm, 0.01 m/s, 0.002 rad by default).
+// (nominal vehicle with the motor-lag mismatch) and simulator file (every SimParams field of the
+// run, with the mismatch) into a temporary directory and points the sim component at them; the
+// controllers get the nominal vehicle file and every field of their params structs, so both
+// back-ends run the same plant and the same controllers. The record comes from the simulator's
+// /sim/ground_truth topic (the true state), not from the noisy odometry the controllers get.
 #include <unistd.h>
 
 #include <chrono>
@@ -26,10 +24,10 @@
 #include <thread>
 
 #include <dds/dds.h>
-#include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
 
 #include "tabv/baseline/bench/control_bench.hpp"
+#include "tabv/config/config.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/msgs.hpp"
 #include "tabv/runtime/dds.hpp"
@@ -59,45 +57,22 @@ std::string DefaultGraphFile(ControllerId controller) {
   return std::string(TABV_SOURCE_DIR) + "/config/bench/control_" + ToString(controller) + ".yaml";
 }
 
-// Vehicle parameters as config/vehicle.yaml writes them.
-std::string VehicleYaml(const model::VehicleParams& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "mass_kg: " << v.mass_kg << "\n"
-    << "inertia_diag_kgm2: [" << v.inertia_diag_kgm2.x() << ", " << v.inertia_diag_kgm2.y() << ", "
-    << v.inertia_diag_kgm2.z() << "]\n"
-    << "arm_length_m: " << v.arm_length_m << "\n"
-    << "thrust_coeff_N_per_rpm2: " << v.thrust_coeff_N_per_rpm2 << "\n"
-    << "torque_coeff_Nm_per_rpm2: " << v.torque_coeff_Nm_per_rpm2 << "\n"
-    << "rotor_thrust_min_N: " << v.rotor_thrust_min_N << "\n"
-    << "rotor_thrust_max_N: " << v.rotor_thrust_max_N << "\n"
-    << "wheel_radius_m: " << v.wheel_radius_m << "\n"
-    << "track_width_m: " << v.track_width_m << "\n"
-    << "axle_offset_z_m: " << v.axle_offset_z_m << "\n"
-    << "gravity_mps2: " << v.gravity_mps2 << "\n"
-    << "motor_time_constant_up_s: " << v.motor_time_constant_up_s << "\n"
-    << "motor_time_constant_down_s: " << v.motor_time_constant_down_s << "\n"
-    << "rolling_resistance_coeff: " << v.rolling_resistance_coeff << "\n"
-    << "wheel_friction_coeff: " << v.wheel_friction_coeff << "\n";
-  return s.str();
+// A params struct as a YAML file, every field (numbers with enough digits to read back exactly).
+template <class P>
+std::string YamlText(const P& params) {
+  YAML::Emitter out;
+  out << config::to_yaml(params);
+  return std::string(out.c_str()) + "\n";
 }
 
-// The simulator parameters the benchmark changes (the rest keep the simulator's defaults, as in the
-// direct back-end, which starts from SimParams{} too).
+// The plant's simulator file: the run's whole SimParams with the benchmark's mismatch, so that
+// both back-ends simulate the same plant.
 std::string SimYaml(const RunConfig& c) {
-  std::ostringstream s;
-  s.precision(17);
-  const sim::OdometryParams& o = c.sim.odometry;
-  s << "depth: {enabled: " << (c.sim.depth.enabled ? "true" : "false") << "}\n"
-    << "odometry: {rate_hz: " << o.rate_hz << ", position_noise_sigma_m: " << o.position_noise_sigma_m
-    << ", velocity_noise_sigma_mps: " << o.velocity_noise_sigma_mps
-    << ", attitude_noise_sigma_rad: " << o.attitude_noise_sigma_rad
-    << ", angular_velocity_noise_sigma_radps: " << o.angular_velocity_noise_sigma_radps << "}\n"
-    << "mismatch: {mass_scale: " << c.mismatch.mass_scale << ", inertia_scale: [" << c.mismatch.inertia_scale << ", "
-    << c.mismatch.inertia_scale << ", " << c.mismatch.inertia_scale << "], com_offset_B_m: ["
-    << c.mismatch.com_offset_B_m.x() << ", " << c.mismatch.com_offset_B_m.y() << ", " << c.mismatch.com_offset_B_m.z()
-    << "]}\n";
-  return s.str();
+  sim::SimParams p = c.sim;
+  p.mismatch.mass_scale = c.mismatch.mass_scale;
+  p.mismatch.inertia_scale = Eigen::Vector3d::Constant(c.mismatch.inertia_scale);
+  p.mismatch.com_offset_B_m = c.mismatch.com_offset_B_m;
+  return YamlText(p);
 }
 
 void WriteText(const fs::path& path, const std::string& text) {
@@ -106,34 +81,11 @@ void WriteText(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("graph back-end: cannot write '" + path.string() + "'");
 }
 
-// Params structs with visit(v(key, field, spec)) -> YAML map entries.
-struct Spec {
-  std::string unit;
-  std::optional<double> min;
-  std::optional<double> max;
-  std::string doc;
-};
-struct VisitToYaml {
-  YAML::Node* node;
-  template <class T>
-  void operator()(const char* key, const T& value, const Spec&) {
-    (*node)[key] = value;
-  }
-};
-// NmpcParams::VisitFields(name, field) -> YAML (vectors as lists).
-struct FieldsToYaml {
-  YAML::Node* node;
-  template <class T>
-  void operator()(const char* key, const T& value) {
-    if constexpr (std::is_arithmetic_v<T>) {
-      (*node)[key] = value;
-    } else {
-      YAML::Node list(YAML::NodeType::Sequence);
-      for (int i = 0; i < value.size(); ++i) list.push_back(value(i));
-      (*node)[key] = list;
-    }
-  }
-};
+// Every field of a params struct into a component's params map.
+template <class P>
+void PutParams(const P& params, YAML::Node* node) {
+  for (const auto& kv : config::to_yaml(params)) (*node)[kv.first.Scalar()] = kv.second;
+}
 
 ComponentSpec* FindComponent(GraphSpec* spec, const std::string& library) {
   for (ComponentSpec& c : spec->components) {
@@ -217,8 +169,8 @@ RunRecord RunGraph(const RunConfig& config, const BenchCase& bench_case) {
   model::VehicleParams plant_vehicle = config.vehicle;
   plant_vehicle.motor_time_constant_up_s *= config.mismatch.motor_tau_scale;
   plant_vehicle.motor_time_constant_down_s *= config.mismatch.motor_tau_scale;
-  WriteText(dir / "plant_vehicle.yaml", VehicleYaml(plant_vehicle));
-  WriteText(dir / "vehicle.yaml", VehicleYaml(config.vehicle));
+  WriteText(dir / "plant_vehicle.yaml", YamlText(plant_vehicle));
+  WriteText(dir / "vehicle.yaml", YamlText(config.vehicle));
   WriteText(dir / "sim.yaml", SimYaml(config));
 
   const std::string graph_file = config.graph_file.empty() ? DefaultGraphFile(config.controller) : config.graph_file;
@@ -241,20 +193,16 @@ RunRecord RunGraph(const RunConfig& config, const BenchCase& bench_case) {
     nmpc_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
     // A status for every tick (solve times): half a period, so rounding of the sim times never skips one.
     nmpc_c->params["status_period_s"] = 0.5 / config.nmpc.control_rate_hz;
-    config.nmpc.VisitFields(FieldsToYaml{&nmpc_c->params});
+    PutParams(config.nmpc, &nmpc_c->params);
     indi_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
-    indi::IndiParams indi_params = config.indi;
-    VisitToYaml indi_yaml{&indi_c->params};
-    indi_params.visit(indi_yaml);
+    PutParams(config.indi, &indi_c->params);
     status_topic = nmpc_c->full_name() + "/status";
   } else {
     ComponentSpec* casc_c = FindComponent(&spec, "tabv_cascaded_component");
     if (casc_c == nullptr) throw std::runtime_error(graph_file + ": the cascaded graph needs tabv_cascaded_component");
     casc_c->params["vehicle_file"] = (dir / "vehicle.yaml").string();
     casc_c->params["status_period_s"] = 0.5 / config.sim.odometry.rate_hz;
-    CascadedParams cascaded = config.cascaded;
-    VisitToYaml to_yaml{&casc_c->params};
-    cascaded.visit(to_yaml);
+    PutParams(config.cascaded, &casc_c->params);
     status_topic = casc_c->full_name() + "/status";
   }
   const std::string sim_status_topic = sim_c->full_name() + "/status";

@@ -9,13 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace tabv {
+#include "tabv/config/error.hpp"  // tabv::Error, shared with the config loader and the model library
 
-/// A configuration or load error. The message is complete: it names the file, line or component.
-class Error : public std::runtime_error {
- public:
-  explicit Error(const std::string& what) : std::runtime_error(what) {}
-};
+namespace tabv {
 
 /// Turns a negative DDS return code into tabv::Error. The one place DDS codes become errors.
 /// `what` says what was being done ("create reader for '/odom'").

@@ -16,32 +16,30 @@
 ///       }
 ///     };
 ///     TalkerParams p = ctx.params().load<TalkerParams>();
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "tabv/config/config.hpp"
+
 namespace tabv {
 
-struct ParamSpec {
-  std::string unit;           ///< SI unit ("Hz", "m", "" for none)
-  std::optional<double> min;  ///< inclusive lower bound for numbers (and sizes of lists)
-  std::optional<double> max;  ///< inclusive upper bound
-  std::string doc;            ///< one line for `--help`-style listings
-};
+/// Unit, range and doc of a param (the config loader's field spec).
+using ParamSpec = config::Spec;
 
 /// What was declared, for printing a component's parameters.
 struct DeclaredParam {
   std::string key;
-  std::string type;        ///< "bool", "int", "double", "string", "double[]"
+  std::string type;        ///< "bool", "int", "double", "string", "double[]", ... (config::Field types)
   std::string value;       ///< the value in effect, as text
   bool from_file = false;  ///< true if the graph file set it
   ParamSpec spec;
 };
 
+/// A component's params: the merged map of the graph file's `params` and `params_file`, read
+/// through the config loader (tabv/config/config.hpp) with messages that name the component.
 class ParamSet {
  public:
   /// `values` is a YAML map (or null: no params given); `owner` the component's full name, used in
@@ -51,15 +49,20 @@ class ParamSet {
            std::map<std::string, std::string> key_sources = {});
   ParamSet() : ParamSet(YAML::Node(), "<none>", "<none>") {}
 
-  /// Declares `key` and returns its value, or `default_value` when not given. Throws tabv::Error if
-  /// the value has the wrong type or is out of range.
-  bool get(const std::string& key, bool default_value, const ParamSpec& spec = {});
-  int64_t get(const std::string& key, int64_t default_value, const ParamSpec& spec = {});
-  int get(const std::string& key, int default_value, const ParamSpec& spec = {});
-  double get(const std::string& key, double default_value, const ParamSpec& spec = {});
-  std::string get(const std::string& key, const std::string& default_value, const ParamSpec& spec = {});
-  std::string get(const std::string& key, const char* default_value, const ParamSpec& spec = {});
-  std::vector<double> get(const std::string& key, const std::vector<double>& default_value, const ParamSpec& spec = {});
+  /// Declares `key` and returns its value, or `default_value` when not given. Any config field type
+  /// (bool, int, double, string, lists, Eigen vectors, enums, structs with visit). Throws
+  /// tabv::Error if the value has the wrong type or is out of range.
+  template <class T>
+  T get(const std::string& key, const T& default_value, const ParamSpec& spec = {}) {
+    const YAML::Node node = find(key);
+    T value = default_value;
+    if (node.IsDefined()) config::read_field(source_, node, key, spec, &value);
+    declare(key, config::detail::type_name<T>(), config::detail::value_text(value), node.IsDefined(), spec);
+    return value;
+  }
+  std::string get(const std::string& key, const char* default_value, const ParamSpec& spec = {}) {
+    return get<std::string>(key, default_value, spec);
+  }
 
   /// Loads a params struct with a `visit` member (see the file comment).
   template <class P>
@@ -75,7 +78,7 @@ class ParamSet {
 
   const std::vector<DeclaredParam>& declared() const { return declared_; }
   const std::string& owner() const { return owner_; }
-  const std::string& source() const { return source_; }
+  const std::string& source() const { return source_.file(); }
   /// "file:line: component '/x': param 'key'" — the start of every message about `key`.
   std::string where(const std::string& key) const;
 
@@ -83,19 +86,24 @@ class ParamSet {
   struct Loader {
     ParamSet& set;
     template <class T>
-    void operator()(const std::string& key, T& field, const ParamSpec& spec = {}) {
+    void operator()(const char* key, T& field, const ParamSpec& spec = {}) {
+      if constexpr (config::detail::has_visit<T>::value) {
+        if (key[0] == '\0') {  // a nested struct's fields at this level
+          field.visit(*this);
+          return;
+        }
+      }
       field = set.get(key, field, spec);
     }
   };
-  std::optional<YAML::Node> find(const std::string& key);
+  /// The value node of `key` (undefined when not given); throws if `key` was declared before.
+  YAML::Node find(const std::string& key);
   void declare(const std::string& key, const std::string& type, const std::string& value, bool from_file,
                const ParamSpec& spec);
-  void check_range(const std::string& key, double value, const ParamSpec& spec) const;
 
   YAML::Node values_;
   std::string owner_;
-  std::string source_;
-  std::map<std::string, std::string> key_sources_;
+  config::Source source_;
   std::vector<DeclaredParam> declared_;
 };
 

@@ -10,7 +10,7 @@
 namespace tabv::baseline {
 
 /// Cascaded controller parameters. Every field is listed once in visit() with unit, range and doc
-/// (compatible with the runtime's ParamSet::load()); IsValid() checks the ranges and the cross-field
+/// (for the config loader and the runtime's ParamSet::load()); IsValid() checks the ranges and the cross-field
 /// conditions and names the field at fault.
 ///
 /// Defaults: px4ctrl's structure (attitude and thrust setpoints to a PX4-style attitude/rate loop,
@@ -98,6 +98,8 @@ struct CascadedParams {
 
   /// True if every field is in its range and consistent (d_term_cutoff_hz below the Nyquist
   /// frequency of inner_rate_hz); otherwise writes "<field>: <reason>" to *error (if not null).
+  /// Constraints between fields; writes "<field>: <reason>" and returns false when one fails.
+  bool check_consistency(std::string* error) const;
   bool IsValid(std::string* error) const;
 
   /// Every field as YAML, one "key: value  # unit: doc" line each (for graph files and reports).

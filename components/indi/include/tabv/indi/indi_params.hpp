@@ -7,7 +7,7 @@
 namespace tabv::indi {
 
 /// INDI parameters. Every field is listed once in visit() with its unit, range and a one-line doc;
-/// the runtime's ParamSet::load() and IsValid() both use that list.
+/// the config loader (tabv/config/config.hpp), ParamSet::load() and IsValid() all use that list.
 struct IndiParams {
   /// Rate of update() calls (the IMU rate). The filters are designed for it and the angular
   /// acceleration is the filtered gyro differenced over 1 / rate_hz.
@@ -85,8 +85,10 @@ struct IndiParams {
       {"1/s", 0.0, 100.0, "aerial safe-command rate damping gain"});
   }
 
-  /// True if every field is in its range and the fields are consistent (cutoff below the Nyquist
-  /// frequency of rate_hz, timeouts at least one update period); otherwise writes
+  /// Constraints between fields (cutoff below the Nyquist frequency of rate_hz, timeouts at least
+  /// one update period); writes "<field>: <reason>" and returns false when one fails.
+  bool check_consistency(std::string* error) const;
+  /// True if every field is in its range and the fields are consistent; otherwise writes
   /// "<field>: <reason>" to *error (if not null).
   bool IsValid(std::string* error) const;
 };

@@ -64,17 +64,42 @@ struct VehicleParams {
   /// Inertia matrix diag(inertia_diag_kgm2).
   Eigen::Matrix3d inertia_kgm2() const { return inertia_diag_kgm2.asDiagonal(); }
 
-  /// True if every field is physically possible; otherwise writes "<field>: <reason>" to *error.
+  /// Lists every field once for the config loader (tabv/config/config.hpp): v(key, field, {unit,
+  /// min, max, doc}). The ranges are what a vehicle of this kind can physically have.
+  template <class V>
+  void visit(V& v) {
+    v("mass_kg", mass_kg, {"kg", 0.01, 1000.0, "total mass m (Table I)"});
+    v("inertia_diag_kgm2", inertia_diag_kgm2, {"kg m^2", 1e-7, 100.0, "principal inertia diag(Ixx, Iyy, Izz) in B"});
+    v("arm_length_m", arm_length_m, {"m", 0.01, 10.0, "centre-to-rotor distance L"});
+    v("thrust_coeff_N_per_rpm2", thrust_coeff_N_per_rpm2, {"N/rpm^2", 1e-14, 1e-3, "c_t: thrust = c_t rpm^2"});
+    v("torque_coeff_Nm_per_rpm2", torque_coeff_Nm_per_rpm2,
+      {"N m/rpm^2", 1e-16, 1e-3, "c_m: rotor drag torque = c_m rpm^2"});
+    v("rotor_thrust_min_N", rotor_thrust_min_N, {"N", 0.0, 1000.0, "lowest rotor thrust"});
+    v("rotor_thrust_max_N", rotor_thrust_max_N, {"N", 0.0, 1000.0, "highest rotor thrust"});
+    v("wheel_radius_m", wheel_radius_m, {"m", 0.005, 5.0, "passive wheel radius"});
+    v("track_width_m", track_width_m, {"m", 0.01, 10.0, "distance between the wheel contacts along y_B"});
+    v("axle_offset_z_m", axle_offset_z_m, {"m", 0.0, 5.0, "axle below the body origin along -z_B"});
+    v("gravity_mps2", gravity_mps2, {"m/s^2", 0.1, 100.0, "gravity g"});
+    v("motor_time_constant_up_s", motor_time_constant_up_s, {"s", 1e-5, 10.0, "rotor lag speeding up"});
+    v("motor_time_constant_down_s", motor_time_constant_down_s, {"s", 1e-5, 10.0, "rotor lag slowing down"});
+    v("rolling_resistance_coeff", rolling_resistance_coeff, {"", 0.0, 1.0, "C_rr: F_d = C_rr F_n (simulator)"});
+    v("wheel_friction_coeff", wheel_friction_coeff, {"", 0.01, 10.0, "wheel/ground Coulomb friction (simulator)"});
+  }
+  /// Constraints between fields (rigid-body inertia, thrust range, lift and descent); writes
+  /// "<field>: <reason>" and returns false when one fails. Part of IsValid().
+  bool check_consistency(std::string* error) const;
+  /// True if every field is in range and physically possible; otherwise writes "<field>: <reason>"
+  /// to *error.
   bool IsValid(std::string* error) const;
 };
 
 /// Reads VehicleParams from a YAML mapping whose keys are the field names above (missing keys keep
-/// their defaults). Strict: an unknown key, a value of the wrong type or an impossible value throws
-/// std::runtime_error "<source_name>:<line>: <key>: <reason>".
+/// their defaults), through the config loader: an unknown key, a value of the wrong type or an
+/// impossible value throws tabv::Error "<source_name>:<line>: key '<key>' <reason>".
 VehicleParams vehicle_params_from_yaml(const YAML::Node& node, const std::string& source_name);
 
 /// Loads a YAML file (e.g. config/vehicle.yaml) with vehicle_params_from_yaml(); a missing or
-/// unparsable file throws std::runtime_error naming the file.
+/// unparsable file throws tabv::Error naming the file.
 VehicleParams load_vehicle_params(const std::string& yaml_path);
 
 }  // namespace tabv::model

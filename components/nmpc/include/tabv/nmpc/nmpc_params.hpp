@@ -60,41 +60,38 @@ struct NmpcParams {
   double safe_attitude_gain_radps2 = 60.0;  ///< safe hover command: tilt error -> angular acc, 1/s^2
   double safe_rate_gain_radps = 12.0;       ///< safe hover command: rate damping, 1/s
 
-  /// True if every field is in range; otherwise writes "NmpcParams.<field>: <reason>" to *error.
+  /// True if every field is in range; otherwise writes "<field>: <reason>" to *error.
   bool IsValid(std::string* error) const;
 
-  /// Calls visitor(name, field) for every field, in declaration order, so that loaders (YAML),
-  /// printers and tools see one list. Field types: int, double, bool, Eigen::Vector3d, Eigen::Vector4d.
-  template <typename Visitor>
-  void VisitFields(Visitor&& visitor) {
-    visitor("horizon_steps", horizon_steps);
-    visitor("step_s", step_s);
-    visitor("control_rate_hz", control_rate_hz);
-    visitor("weight_position", weight_position);
-    visitor("weight_attitude", weight_attitude);
-    visitor("weight_velocity", weight_velocity);
-    visitor("weight_angular_velocity", weight_angular_velocity);
-    visitor("weight_thrust", weight_thrust);
-    visitor("weight_torque_xy", weight_torque_xy);
-    visitor("weight_torque_z", weight_torque_z);
-    visitor("terminal_weight_scale", terminal_weight_scale);
-    visitor("max_position_error_m", max_position_error_m);
-    visitor("min_normal_force_N", min_normal_force_N);
-    visitor("enable_normal_force_constraint", enable_normal_force_constraint);
-    visitor("max_qp_iterations", max_qp_iterations);
-    visitor("prepare_time_tolerance_s", prepare_time_tolerance_s);
-    visitor("max_shift_s", max_shift_s);
-    visitor("stale_state_timeout_s", stale_state_timeout_s);
-    visitor("max_cost", max_cost);
-    visitor("fallback_max_age_s", fallback_max_age_s);
-    visitor("safe_attitude_gain_radps2", safe_attitude_gain_radps2);
-    visitor("safe_rate_gain_radps", safe_rate_gain_radps);
-  }
-  /// Const overload of VisitFields (fields passed as const references).
-  template <typename Visitor>
-  void VisitFields(Visitor&& visitor) const {
-    const_cast<NmpcParams*>(this)->VisitFields(
-        [&visitor](const char* name, const auto& field) { visitor(name, field); });
+  /// Lists every field once for the config loader (tabv/config/config.hpp), ParamSet::load(),
+  /// IsValid() and `tabv params`: v(key, field, {unit, min, max, doc}).
+  template <class V>
+  void visit(V& v) {
+    v("horizon_steps", horizon_steps, {"", 1, 200, "N, shooting intervals"});
+    v("step_s", step_s, {"s", 1e-4, 1.0, "dt, length of one interval"});
+    v("control_rate_hz", control_rate_hz, {"Hz", 1.0, 10000.0, "tick rate"});
+    v("weight_position", weight_position, {"1/m^2", 0.0, 1e9, "W_x,p (x, y, z)"});
+    v("weight_attitude", weight_attitude, {"", 0.0, 1e9, "W_x,q (w, x, y, z)"});
+    v("weight_velocity", weight_velocity, {"s^2/m^2", 0.0, 1e9, "W_x,v"});
+    v("weight_angular_velocity", weight_angular_velocity, {"s^2/rad^2", 0.0, 1e9, "W_x,w"});
+    // The input weights make the QP Hessian positive definite: they must be strictly positive.
+    v("weight_thrust", weight_thrust, {"1/N^2", 1e-9, 1e9, "W_u,T (> 0: QP Hessian positive definite)"});
+    v("weight_torque_xy", weight_torque_xy, {"1/(N m)^2", 1e-9, 1e9, "W_u,tau_xy (> 0)"});
+    v("weight_torque_z", weight_torque_z, {"1/(N m)^2", 1e-9, 1e9, "W_u,tau_z (> 0)"});
+    v("terminal_weight_scale", terminal_weight_scale, {"", 0.0, 1e6, "W_N = scale * W_x"});
+    v("max_position_error_m", max_position_error_m, {"m", 1e-3, 100.0, "largest tracked stage-0 position error"});
+    v("min_normal_force_N", min_normal_force_N, {"N", 0.0, 1000.0, "normal-force margin of terrestrial stages"});
+    v("enable_normal_force_constraint", enable_normal_force_constraint,
+      {"", {}, {}, "add the F_n rows in terrestrial stages"});
+    v("max_qp_iterations", max_qp_iterations, {"", 1, 100000, "active-set changes per QP"});
+    v("prepare_time_tolerance_s", prepare_time_tolerance_s,
+      {"s", 0.0, 1.0, "tick-time difference that re-runs the preparation"});
+    v("max_shift_s", max_shift_s, {"s", 1e-4, 10.0, "shift above which the iterate is re-initialised"});
+    v("stale_state_timeout_s", stale_state_timeout_s, {"s", 1e-4, 10.0, "state age that counts as stale"});
+    v("max_cost", max_cost, {"", 1.0, 1e300, "cost above which a solve counts as diverged"});
+    v("fallback_max_age_s", fallback_max_age_s, {"s", 0.0, 10.0, "longest use of the shifted previous solution"});
+    v("safe_attitude_gain_radps2", safe_attitude_gain_radps2, {"1/s^2", 0.0, 1e4, "safe hover: tilt gain"});
+    v("safe_rate_gain_radps", safe_rate_gain_radps, {"1/s", 0.0, 1e4, "safe hover: rate damping"});
   }
 };
 

@@ -6,10 +6,15 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <utility>
 
 namespace YAML {
 class Node;
 }  // namespace YAML
+namespace tabv::config {
+template <class E>
+struct EnumNames;
+}  // namespace tabv::config
 
 namespace tabv::sim {
 
@@ -22,6 +27,13 @@ struct PlantMismatch {
   Eigen::Vector3d inertia_scale = Eigen::Vector3d::Ones();
   /// True centre of mass in B (B's origin stays the nominal centre of mass), m.
   Eigen::Vector3d com_offset_B_m = Eigen::Vector3d::Zero();
+
+  template <class V>
+  void visit(V& v) {
+    v("mass_scale", mass_scale, {"", 0.01, 100.0, "true mass / nominal mass"});
+    v("inertia_scale", inertia_scale, {"", 0.01, 100.0, "true inertia / nominal, per axis"});
+    v("com_offset_B_m", com_offset_B_m, {"m", -1.0, 1.0, "true centre of mass in B"});
+  }
 };
 
 /// IMU noise model: white noise plus a bias random walk per axis and a random turn-on bias
@@ -37,6 +49,24 @@ struct ImuParams {
   double accel_turn_on_bias_sigma_mps2 = 0.196;
   /// IMU position in B (the accelerometer then also measures rotational acceleration terms).
   Eigen::Vector3d position_B_m = Eigen::Vector3d::Zero();
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled, {"", {}, {}, "publish the IMU"});
+    v("rate_hz", rate_hz, {"Hz", 0.01, 1e6, "sample rate (at most 1 / timestep_s)"});
+    v("gyro_noise_density_radps_per_sqrt_hz", gyro_noise_density_radps_per_sqrt_hz,
+      {"rad/s/sqrt(Hz)", 0.0, 1e3, "gyro white noise density"});
+    v("gyro_bias_random_walk_radps2_per_sqrt_hz", gyro_bias_random_walk_radps2_per_sqrt_hz,
+      {"rad/s^2/sqrt(Hz)", 0.0, 1e3, "gyro bias random walk"});
+    v("gyro_turn_on_bias_sigma_radps", gyro_turn_on_bias_sigma_radps, {"rad/s", 0.0, 1e3, "gyro turn-on bias sigma"});
+    v("accel_noise_density_mps2_per_sqrt_hz", accel_noise_density_mps2_per_sqrt_hz,
+      {"m/s^2/sqrt(Hz)", 0.0, 1e3, "accelerometer white noise density"});
+    v("accel_bias_random_walk_mps3_per_sqrt_hz", accel_bias_random_walk_mps3_per_sqrt_hz,
+      {"m/s^3/sqrt(Hz)", 0.0, 1e3, "accelerometer bias random walk"});
+    v("accel_turn_on_bias_sigma_mps2", accel_turn_on_bias_sigma_mps2,
+      {"m/s^2", 0.0, 1e3, "accelerometer turn-on bias sigma"});
+    v("position_B_m", position_B_m, {"m", -10.0, 10.0, "IMU position in B"});
+  }
 };
 
 /// Odometry: the true body pose and velocity with optional white noise.
@@ -47,6 +77,17 @@ struct OdometryParams {
   double velocity_noise_sigma_mps = 0.0;
   double attitude_noise_sigma_rad = 0.0;  ///< per axis, as a small rotation applied in B
   double angular_velocity_noise_sigma_radps = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled, {"", {}, {}, "publish odometry"});
+    v("rate_hz", rate_hz, {"Hz", 0.01, 1e6, "rate (at most 1 / timestep_s)"});
+    v("position_noise_sigma_m", position_noise_sigma_m, {"m", 0.0, 1e3, "position white noise sigma"});
+    v("velocity_noise_sigma_mps", velocity_noise_sigma_mps, {"m/s", 0.0, 1e3, "velocity white noise sigma"});
+    v("attitude_noise_sigma_rad", attitude_noise_sigma_rad, {"rad", 0.0, 1e3, "attitude noise sigma per axis"});
+    v("angular_velocity_noise_sigma_radps", angular_velocity_noise_sigma_radps,
+      {"rad/s", 0.0, 1e3, "angular velocity white noise sigma"});
+  }
 };
 
 /// Measured rotor speeds (ESC telemetry / encoders) with white noise.
@@ -54,6 +95,13 @@ struct RotorSpeedParams {
   bool enabled = true;
   double rate_hz = 1000.0;
   double noise_sigma_rpm = 20.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled, {"", {}, {}, "publish rotor speeds"});
+    v("rate_hz", rate_hz, {"Hz", 0.01, 1e6, "rate (at most 1 / timestep_s)"});
+    v("noise_sigma_rpm", noise_sigma_rpm, {"rpm", 0.0, 1e5, "white noise sigma"});
+  }
 };
 
 /// Depth camera by ray casting against the World (pinhole, one ray per pixel).
@@ -75,6 +123,23 @@ struct DepthCameraParams {
   bool points_in_world_frame = true;
   /// Whether rays hit the ground plane (a real camera sees the floor).
   bool see_ground = true;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled, {"", {}, {}, "publish depth clouds"});
+    v("rate_hz", rate_hz, {"Hz", 0.01, 1e6, "frame rate (at most 1 / timestep_s)"});
+    v("width_px", width_px, {"px", 1, 4096, "image width"});
+    v("height_px", height_px, {"px", 1, 4096, "image height"});
+    v("horizontal_fov_rad", horizontal_fov_rad, {"rad", 1e-3, 3.1, "horizontal field of view"});
+    v("vertical_fov_rad", vertical_fov_rad, {"rad", 1e-3, 3.1, "vertical field of view"});
+    v("min_depth_m", min_depth_m, {"m", 0.0, 1000.0, "nearest depth along the optical axis"});
+    v("max_depth_m", max_depth_m, {"m", 0.01, 1000.0, "farthest depth (> min_depth_m)"});
+    v("depth_noise_coeff_per_m", depth_noise_coeff_per_m, {"1/m", 0.0, 10.0, "sigma = coeff * depth^2"});
+    v("position_B_m", position_B_m, {"m", -10.0, 10.0, "camera position in B"});
+    v("tilt_down_rad", tilt_down_rad, {"rad", -1.6, 1.6, "downward tilt about y_B"});
+    v("points_in_world_frame", points_in_world_frame, {"", {}, {}, "points in W (true) or the optical frame"});
+    v("see_ground", see_ground, {"", {}, {}, "rays hit the ground plane"});
+  }
 };
 
 /// kLeapfrog: MuJoCo's semi-implicit Euler step with the velocities staggered by half a step
@@ -117,6 +182,32 @@ struct SimParams {
   RotorSpeedParams rotor_speed;
   DepthCameraParams depth;
 
+  /// Lists every field once for the config loader (tabv/config/config.hpp) and `tabv params`.
+  template <class V>
+  void visit(V& v) {
+    v("timestep_s", timestep_s, {"s", 1e-6, 1e-3, "fixed physics step (whole nanoseconds)"});
+    v("integrator", integrator, {"", {}, {}, "MuJoCo integrator"});
+    v("contact_time_constant_s", contact_time_constant_s, {"s", 1e-6, 1.0, "soft-contact time constant (solref)"});
+    v("contact_damping_ratio", contact_damping_ratio, {"", 1e-3, 100.0, "soft-contact damping ratio"});
+    v("body_friction_coeff", body_friction_coeff, {"", 0.0, 10.0, "friction of body and obstacles"});
+    v("rolling_speed_epsilon_mps", rolling_speed_epsilon_mps,
+      {"m/s", 1e-6, 10.0, "rim speed below which rolling resistance is smoothed"});
+    v("wheel_mass_kg", wheel_mass_kg, {"kg", 1e-4, 10.0, "mass of one wheel (part of mass_kg)"});
+    v("rotor_radius_m", rotor_radius_m, {"m", 1e-3, 1.0, "propeller radius (collision disc)"});
+    v("frame_half_size_m", frame_half_size_m, {"m", 1e-3, 10.0, "half extents of the frame box"});
+    v("obstacle_proxy_radius_m", obstacle_proxy_radius_m,
+      {"m", 0.1, 1000.0, "obstacles within this xy distance are live in MuJoCo"});
+    v("ground_contact_force_threshold_N", ground_contact_force_threshold_N,
+      {"N", 0.0, 1000.0, "wheel normal force that counts as ground contact"});
+    v("mismatch", mismatch, {"", {}, {}, "true plant vs nominal vehicle"});
+    v("imu", imu, {"", {}, {}, "IMU"});
+    v("odometry", odometry, {"", {}, {}, "odometry"});
+    v("rotor_speed", rotor_speed, {"", {}, {}, "measured rotor speeds"});
+    v("depth", depth, {"", {}, {}, "depth camera"});
+  }
+  /// Constraints between fields (whole-nanosecond step, contact time constant, sensor rates at
+  /// most 1 / timestep_s, depth range); writes "<field>: <reason>" and returns false when one fails.
+  bool check_consistency(std::string* error) const;
   /// True if every field is valid; otherwise writes "<field>: <reason>" to *error.
   bool IsValid(std::string* error) const;
 };
@@ -124,9 +215,19 @@ struct SimParams {
 const char* to_string(Integrator integrator);
 
 /// Reads SimParams from a YAML mapping with the field names above as keys (nested maps for
-/// mismatch, imu, odometry, rotor_speed, depth; integrator "leapfrog", "euler" or "rk4"); missing keys keep
-/// their defaults. Strict: unknown keys, wrong types or invalid values throw std::runtime_error
-/// "<source_name>:<line>: key '<key>': <reason>".
+/// mismatch, imu, odometry, rotor_speed, depth; integrator "leapfrog", "euler" or "rk4") through
+/// the config loader; missing keys keep their defaults. Strict: unknown keys, wrong types or invalid
+/// values throw tabv::Error "<source_name>:<line>: key '<key>' <reason>".
 SimParams sim_params_from_yaml(const YAML::Node& node, const std::string& source_name);
+/// The same from a file.
+SimParams load_sim_params(const std::string& path);
 
 }  // namespace tabv::sim
+
+template <>
+struct tabv::config::EnumNames<tabv::sim::Integrator> {
+  static constexpr std::pair<tabv::sim::Integrator, const char*> kValues[] = {
+      {tabv::sim::Integrator::kLeapfrog, "leapfrog"},
+      {tabv::sim::Integrator::kEuler, "euler"},
+      {tabv::sim::Integrator::kRk4, "rk4"}};
+};

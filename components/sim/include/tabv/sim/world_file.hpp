@@ -24,6 +24,11 @@
 #include <string>
 #include <vector>
 
+namespace tabv::config {
+template <class T>
+struct Leaf;
+}  // namespace tabv::config
+
 namespace tabv::sim {
 
 /// A closed interval [min, max]; YAML: a list of two numbers.
@@ -58,6 +63,24 @@ struct ForestParams {
   /// Minimum gap between the half-width circles of two pillars (exact for cylinders; the corners
   /// of a box may come up to 0.21 x its width closer).
   double min_gap_m = 0.5;
+
+  /// Lists every key of a world file's `forest` map (tabv/config/config.hpp). Constraints that
+  /// involve the world (ceiling, bounds, start and goal) are checked by validate().
+  template <class V>
+  void visit(V& v) {
+    v("seed", seed, {"", {}, {}, "random seed (tabv run --seed overrides it)"});
+    v("pillar_density_per_m2", pillar_density_per_m2, {"1/m^2", 0.0, 10.0, "pillars per square metre"});
+    v("pillar_width_m", pillar_width_m, {"m", 1e-3, 100.0, "[min, max] full width of a pillar"});
+    v("cylinder_fraction", cylinder_fraction, {"", 0.0, 1.0, "fraction of pillars that are cylinders"});
+    v("low_pillar_fraction", low_pillar_fraction, {"", 0.0, 1.0, "fraction of pillars low enough to fly over"});
+    v("low_height_m", low_height_m, {"m", 1e-3, 1000.0, "[min, max] height of low pillars (below ceiling_m)"});
+    v("tall_height_m", tall_height_m, {"m", 1e-3, 1000.0, "[min, max] height of tall pillars (above ceiling_m)"});
+    v("fence_count", fence_count, {"", 0, 100, "full-width fences between start and goal"});
+    v("fence_height_m", fence_height_m, {"m", 1e-3, 1000.0, "fence height (below ceiling_m)"});
+    v("fence_thickness_m", fence_thickness_m, {"m", 1e-3, 100.0, "fence thickness"});
+    v("clear_radius_m", clear_radius_m, {"m", 0.0, 1000.0, "obstacle-free radius around start and goal"});
+    v("min_gap_m", min_gap_m, {"m", 0.0, 100.0, "minimum gap between pillars"});
+  }
 };
 
 /// Empty if params are consistent with info (which must hold start and goal), else a message
@@ -79,7 +102,8 @@ struct WorldFile {
   std::optional<ForestParams> forest;
 };
 
-/// Parses a world file strictly. Throws std::runtime_error "<path>:<line>: <key>: <problem>".
+/// Parses a world file strictly through the config loader. Throws tabv::Error
+/// "<path>:<line>: key '<key>' <problem>".
 WorldFile parse_world_file(const std::string& path);
 /// Same, from YAML text; `name_for_errors` stands in for the path in messages.
 WorldFile parse_world_yaml(const std::string& yaml_text, const std::string& name_for_errors);
@@ -91,3 +115,15 @@ World build_world(const WorldFile& file, std::optional<std::uint64_t> seed_overr
 World load_world(const std::string& path, std::optional<std::uint64_t> seed_override = std::nullopt);
 
 }  // namespace tabv::sim
+
+/// A Range is written as a list of two numbers [min, max].
+template <>
+struct tabv::config::Leaf<tabv::sim::Range> {
+  using Repr = Eigen::Vector2d;
+  static Repr to_repr(const tabv::sim::Range& r) { return {r.min, r.max}; }
+  static std::string from_repr(const Repr& v, tabv::sim::Range* r) {
+    if (v.x() > v.y()) return "min must not exceed max";
+    *r = {v.x(), v.y()};
+    return "";
+  }
+};

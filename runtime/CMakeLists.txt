@@ -10,6 +10,7 @@ add_library(tabv_runtime SHARED
   src/logger.cpp
   src/params.cpp
   src/component_runtime.cpp
+  src/graph_file.cpp
   src/graph.cpp
   src/status.cpp
 )
@@ -18,7 +19,7 @@ add_library(tabv::runtime ALIAS tabv_runtime)
 target_compile_definitions(tabv_runtime PRIVATE TABV_SOURCE_DIR_FOR_RUNTIME="${PROJECT_SOURCE_DIR}")
 target_include_directories(tabv_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tabv_runtime
-  PUBLIC tabv::config tabv::msgs CycloneDDS::ddsc yaml-cpp Threads::Threads
+  PUBLIC tabv::config tabv::msgs CycloneDDS::ddsc Threads::Threads
   PRIVATE tabv::warnings ${CMAKE_DL_LIBS})
 
 if(TABV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)

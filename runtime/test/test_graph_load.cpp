@@ -89,17 +89,17 @@ TEST(GraphLoad, MissingFile) {
   try {
     load_graph_file("/nonexistent/graph.yaml");
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "graph file '/nonexistent/graph.yaml' cannot be opened");
+    EXPECT_STREQ(e.what(), "/nonexistent/graph.yaml: cannot open graph file");
   }
 }
 
 TEST(GraphLoad, UnknownKeys) {
   EXPECT_EQ(graph_error("components: []\nnodes: []\n"),
-            "g.yaml:2: unknown key 'nodes' in the graph file (allowed: clock, components, dds, domain_id, graph, "
-            "libraries, processes, qos_profiles)");
+            "g.yaml:2: key 'nodes' is unknown (known keys: graph, domain_id, clock, dds, libraries, qos_profiles, "
+            "components, processes)");
   EXPECT_EQ(graph_error("components:\n  - name: a\n    library: x\n    parms: {}\n"),
-            "g.yaml:4: unknown key 'parms' in a component entry (allowed: library, name, namespace, params, "
-            "params_file, plugin, qos, remap)");
+            "g.yaml:4: key 'components[0].parms' is unknown (known keys: name, namespace, library, plugin, params, "
+            "params_file, remap, qos)");
 }
 
 TEST(GraphLoad, DuplicateComponentName) {
@@ -115,14 +115,23 @@ TEST(GraphLoad, BadNamesAndValues) {
             "g.yaml:2: component name 'a/b' must be letters, digits and '_' (no '/')");
   EXPECT_EQ(graph_error("components:\n  - {name: a, namespace: ns, library: x}\n"),
             "g.yaml:2: namespace 'ns': a namespace starts with '/'");
-  EXPECT_EQ(graph_error("clock: fast\ncomponents: []\n"), "g.yaml:1: clock must be wall or sim, got 'fast'");
-  EXPECT_EQ(graph_error("domain_id: 300\ncomponents: []\n"), "g.yaml:1: domain_id must be in 0..232, got 300");
+  EXPECT_EQ(graph_error("clock: fast\ncomponents: []\n"), "g.yaml:1: key 'clock' expects wall or sim, got 'fast'");
+  EXPECT_EQ(graph_error("domain_id: 300\ncomponents: []\n"), "g.yaml:1: key 'domain_id' = 300 is above its maximum 232");
   EXPECT_EQ(graph_error("domain_id: 4294967296\ncomponents: []\n"),
-            "g.yaml:1: domain_id is out of range, got '4294967296'");
+            "g.yaml:1: key 'domain_id' integer out of range: '4294967296'");
   EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, qos: {ping: quick}}\n"),
             "g.yaml:2: qos of port 'ping': unknown QoS profile 'quick' (known: sensor, reliable, latched)");
-  EXPECT_EQ(graph_error("components:\n  - {name: a}\n"), "g.yaml:2: component 'a' has no 'library'");
-  EXPECT_EQ(graph_error("graph: x\n"), "g.yaml:1: the graph file has no 'components' list");
+  EXPECT_EQ(graph_error("components:\n  - {name: a}\n"), "g.yaml:2: key 'components[0].library' is required");
+  EXPECT_EQ(graph_error("graph: x\n"), "g.yaml:1: key 'components' is required");
+  EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, qos: {ping: {depth: 0}}}\n"),
+            "g.yaml:2: key 'components[0].qos.ping.depth' = 0 is below its minimum 1");
+  EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, remap: [{from: ping}]}\n"),
+            "g.yaml:2: key 'components[0].remap[0].to' is required");
+  EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, remap: /x}\n"),
+            "g.yaml:2: key 'components[0].remap' expects map of string or map[], got '/x'");
+  EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, remap: {ping: 'bad name'}}\n"),
+            "g.yaml:2: remap to 'bad name': the name has the character ' ' (allowed: letters, digits, '_', '/', a "
+            "leading '~/')");
   EXPECT_EQ(graph_error("components:\n  - {name: a, library: x}\nprocesses:\n  - {name: p, components: [z]}\n"),
             "g.yaml:4: process 'p' lists unknown component 'z'");
 }

@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
+#include "tabv/config/config.hpp"  // YAML::Node of the params
 
 #include "tabv/runtime/clock.hpp"
 #include "tabv/runtime/component.hpp"

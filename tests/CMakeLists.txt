@@ -24,3 +24,18 @@ tabv_add_gtest(test_cli_live LABEL tools TIMEOUT 180
   LIBS tabv::runtime)
 target_compile_definitions(test_cli_live PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_cli_live tabv tabv_components)
+
+# Every config file loads through the one loader; a typo in each kind of file names file and line.
+if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi_component AND TARGET tabv_trajectory_player)
+  tabv_add_gtest(test_config_files LABEL config
+    SOURCES test_config_files.cpp
+    LIBS tabv::runtime tabv::sim tabv::sim_world tabv::mission tabv::model)
+  add_dependencies(test_config_files tabv_components)
+endif()
+
+# Component READMEs' params tables against `tabv params`.
+tabv_add_gtest(test_readme_params LABEL tools
+  SOURCES test_readme_params.cpp
+  LIBS tabv::runtime)
+target_compile_definitions(test_readme_params PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+add_dependencies(test_readme_params tabv tabv_components)

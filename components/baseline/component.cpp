@@ -31,19 +31,36 @@
 
 namespace tabv::baseline {
 
+/// The component's params: its files and status period, then every CascadedParams field at the
+/// same level (listed by `tabv params tabv_cascaded_component`).
+struct CascadedComponentParams {
+  std::string vehicle_file = "config/vehicle.yaml";
+  CascadedParams cascaded;
+  double status_period_s = 0.1;
+  double terrestrial_thrust_N = model::FlatnessParams{}.terrestrial_thrust_N;
+  template <class V>
+  void visit(V& v) {
+    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("", cascaded, {});
+    v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period (sim time)"});
+    v("terrestrial_thrust_N", terrestrial_thrust_N, {"N", 0.0, 100.0, "constant ground reference thrust"});
+  }
+};
+
 class CascadedComponent final : public Component {
  public:
+  using Params = CascadedComponentParams;
+
   explicit CascadedComponent(Context& ctx)
       : ctx_(ctx),
-        vehicle_(model::load_vehicle_params(
-            ctx.resolve_path(ctx.params().get("vehicle_file", "config/vehicle.yaml", {"", {}, {}, "vehicle params"})))),
-        params_(load_params(ctx)),
-        status_period_s_(ctx.params().get("status_period_s", 0.1, {"s", 0.001, 3600.0, "status period (sim time)"})),
+        p_(ctx.params().load<CascadedComponentParams>()),
+        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        params_(checked(ctx, p_.cascaded)),
+        status_period_s_(p_.status_period_s),
         controller_(vehicle_, params_),
         cmd_pub_(ctx.advertise<tabv_msgs_RotorThrustCommand>("rotor_thrust_cmd")),
         status_(ctx) {
-    flatness_.terrestrial_thrust_N = ctx.params().get("terrestrial_thrust_N", flatness_.terrestrial_thrust_N,
-                                                      {"N", 0.0, 100.0, "constant ground reference thrust"});
+    flatness_.terrestrial_thrust_N = p_.terrestrial_thrust_N;
     set_string(cmd_->header.frame_id, "body");
     SubscribeOptions optional;
     optional.required = false;  // without a plan the controller holds the first measured position
@@ -55,8 +72,7 @@ class CascadedComponent final : public Component {
   }
 
  private:
-  static CascadedParams load_params(Context& ctx) {
-    CascadedParams p = ctx.params().load<CascadedParams>();
+  static CascadedParams checked(Context& ctx, const CascadedParams& p) {
     std::string error;
     if (!p.IsValid(&error)) throw Error("component '" + ctx.name() + "': cascaded params: " + error);
     return p;
@@ -129,6 +145,7 @@ class CascadedComponent final : public Component {
   }
 
   Context& ctx_;
+  CascadedComponentParams p_;
   model::VehicleParams vehicle_;
   CascadedParams params_;
   model::FlatnessParams flatness_;

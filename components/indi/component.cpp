@@ -34,19 +34,37 @@
 
 namespace tabv::indi {
 
+/// The component's params: its files, status and lockstep settings, then every IndiParams field
+/// at the same level (listed by `tabv params tabv_indi_component`).
+struct IndiComponentParams {
+  std::string vehicle_file = "config/vehicle.yaml";
+  IndiParams indi;
+  double status_period_s = 0.1;
+  double lockstep_control_period_s = 0.0;
+  double lockstep_timeout_s = 0.05;
+  template <class V>
+  void visit(V& v) {
+    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("", indi, {});
+    v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period"});
+    v("lockstep_control_period_s", lockstep_control_period_s,
+      {"s", 0.0, 1.0, "period of the control commands to wait for; 0: do not wait"});
+    v("lockstep_timeout_s", lockstep_timeout_s, {"s", 1e-4, 10.0, "longest wait for a command"});
+  }
+};
+
 class IndiComponent final : public Component {
  public:
+  using Params = IndiComponentParams;
+
   explicit IndiComponent(Context& ctx)
       : ctx_(ctx),
-        vehicle_(model::load_vehicle_params(
-            ctx.resolve_path(ctx.params().get("vehicle_file", "config/vehicle.yaml", {"", {}, {}, "vehicle params"})))),
-        params_(ctx.params().load<IndiParams>()),
-        status_period_s_(ctx.params().get("status_period_s", 0.1, {"s", 0.001, 3600.0, "status period"})),
-        lockstep_period_ns_(static_cast<int64_t>(
-            1e9 * ctx.params().get("lockstep_control_period_s", 0.0,
-                                   {"s", 0.0, 1.0, "period of the control commands to wait for; 0: do not wait"}))),
-        lockstep_timeout_ns_(static_cast<int64_t>(
-            1e9 * ctx.params().get("lockstep_timeout_s", 0.05, {"s", 1e-4, 10.0, "longest wait for a command"}))),
+        p_(ctx.params().load<IndiComponentParams>()),
+        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        params_(p_.indi),
+        status_period_s_(p_.status_period_s),
+        lockstep_period_ns_(static_cast<int64_t>(1e9 * p_.lockstep_control_period_s)),
+        lockstep_timeout_ns_(static_cast<int64_t>(1e9 * p_.lockstep_timeout_s)),
         indi_(make_indi(vehicle_, params_)),
         cmd_pub_(ctx.advertise<tabv_msgs_RotorThrustCommand>("rotor_thrust_cmd")),
         status_(ctx) {
@@ -158,6 +176,7 @@ class IndiComponent final : public Component {
   }
 
   Context& ctx_;
+  IndiComponentParams p_;
   model::VehicleParams vehicle_;
   IndiParams params_;
   double status_period_s_;

@@ -18,13 +18,25 @@
 
 namespace tabv::mission {
 
+struct TrajectoryPlayerParams {
+  std::string trajectory_file;
+  double start_delay_s = 0.5;
+  template <class V>
+  void visit(V& v) {
+    v("trajectory_file", trajectory_file, {"", {}, {}, "trajectory YAML (mission README)", config::kRequired});
+    v("start_delay_s", start_delay_s, {"s", 0.0, 3600.0, "delay before the first piece"});
+  }
+};
+
 class TrajectoryPlayer final : public Component {
  public:
+  using Params = TrajectoryPlayerParams;
+
   explicit TrajectoryPlayer(Context& ctx)
       : ctx_(ctx),
-        file_(load(ctx.resolve_path(
-            ctx.params().get("trajectory_file", "", {"", {}, {}, "trajectory YAML (see trajectory_file.hpp)"})))),
-        start_delay_s_(ctx.params().get("start_delay_s", 0.5, {"s", 0.0, 3600.0, "delay before the first piece"})),
+        p_(ctx.params().load<TrajectoryPlayerParams>()),
+        file_(load(ctx.resolve_path(p_.trajectory_file))),
+        start_delay_s_(p_.start_delay_s),
         pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())) {
     // Validate the pieces now (a bad file fails the graph load, not the flight).
     model::Trajectory check(file_.pieces, file_.yaw_policy, file_.yaw_rad, model::VehicleParams());
@@ -50,6 +62,7 @@ class TrajectoryPlayer final : public Component {
   }
 
   Context& ctx_;
+  TrajectoryPlayerParams p_;
   TrajectoryFile file_;
   double start_delay_s_;
   Publisher<tabv_msgs_Trajectory> pub_;

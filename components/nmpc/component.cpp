@@ -31,29 +31,46 @@
 
 namespace tabv::nmpc {
 
+/// The component's params: its files and status period, then every NmpcParams field at the same
+/// level (listed by `tabv params tabv_nmpc_component`).
+struct NmpcComponentParams {
+  std::string vehicle_file = "config/vehicle.yaml";
+  NmpcParams nmpc;
+  double status_period_s = 0.1;
+  double terrestrial_thrust_N = model::FlatnessParams{}.terrestrial_thrust_N;
+  template <class V>
+  void visit(V& v) {
+    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("", nmpc, {});
+    v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period"});
+    v("terrestrial_thrust_N", terrestrial_thrust_N, {"N", 0.0, 100.0, "constant ground reference thrust"});
+  }
+};
+
 namespace {
-NmpcParams load_params(ParamSet& set) {
-  const NmpcParams p = set.load<NmpcParams>();
+NmpcComponentParams load_params(Context& ctx) {
+  const NmpcComponentParams p = ctx.params().load<NmpcComponentParams>();
   std::string error;
-  if (!p.IsValid(&error)) throw Error("component '" + set.owner() + "': NMPC params: " + error);
+  if (!p.nmpc.IsValid(&error)) throw Error("component '" + ctx.name() + "': NMPC params: " + error);
   return p;
 }
 }  // namespace
 
 class NmpcComponent final : public Component {
  public:
+  using Params = NmpcComponentParams;
+
   explicit NmpcComponent(Context& ctx)
       : ctx_(ctx),
-        vehicle_(model::load_vehicle_params(
-            ctx.resolve_path(ctx.params().get("vehicle_file", "config/vehicle.yaml", {"", {}, {}, "vehicle params"})))),
-        params_(load_params(ctx.params())),
-        status_period_s_(ctx.params().get("status_period_s", 0.1, {"s", 0.001, 3600.0, "status period"})),
+        p_(load_params(ctx)),
+        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        params_(p_.nmpc),
+        status_period_s_(p_.status_period_s),
         controller_(params_, vehicle_),
         period_s_(1.0 / params_.control_rate_hz),
         cmd_pub_(ctx.advertise<tabv_msgs_ControlCommand>("control_cmd")),
         status_(ctx) {
-    flatness_.terrestrial_thrust_N = ctx.params().get("terrestrial_thrust_N", flatness_.terrestrial_thrust_N,
-                                                      {"N", 0.0, 100.0, "constant ground reference thrust"});
+    flatness_.terrestrial_thrust_N = p_.terrestrial_thrust_N;
     set_string(cmd_->header.frame_id, "body");
     trajectory_sub_ = ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
                                                           [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
@@ -122,6 +139,7 @@ class NmpcComponent final : public Component {
   }
 
   Context& ctx_;
+  NmpcComponentParams p_;
   model::VehicleParams vehicle_;
   NmpcParams params_;
   model::FlatnessParams flatness_;

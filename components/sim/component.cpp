@@ -91,6 +91,8 @@ int64_t steady_ns() {
 
 class SimComponent final : public Component {
  public:
+  using Params = SimComponentParams;  // what `tabv params` lists
+
   explicit SimComponent(Context& ctx)
       : ctx_(ctx),
         p_(ctx.params().load<SimComponentParams>()),

@@ -23,6 +23,25 @@ namespace fs = std::filesystem;
 
 namespace tabv {
 
+// ==== params ======================================================================================
+namespace {
+// A class with a `Params` type must read its params through it alone, so that `tabv params` and
+// the README tables list exactly what the component reads.
+void check_params_struct(const tabv_component_info& info, const ParamSet& set) {
+  if (info.params == nullptr) return;
+  std::set<std::string> listed;
+  for (const config::Field& f : *info.params()) {
+    if (f.path.find_first_of(".[") == std::string::npos) listed.insert(f.path);
+  }
+  for (const DeclaredParam& d : set.declared()) {
+    if (listed.count(d.key) == 0) {
+      throw Error("component '" + set.owner() + "' (" + info.plugin + ") reads param '" + d.key +
+                  "', which its Params struct does not list: add it to Params::visit");
+    }
+  }
+}
+}  // namespace
+
 // ==== libraries ====================================================================================
 namespace detail {
 struct LoadedLibrary {
@@ -102,6 +121,49 @@ std::string find_component_library(const std::string& library, const std::string
   std::string list;
   for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
   throw Error("library '" + library + "' not found (searched: " + (list.empty() ? "nothing" : list) + ")");
+}
+
+ComponentLibrary::ComponentLibrary(const std::string& library, const std::vector<std::string>& dirs)
+    : lib_(open_library(find_component_library(library, fs::current_path().string(), dirs), "component library")) {}
+ComponentLibrary::~ComponentLibrary() = default;
+
+const std::string& ComponentLibrary::path() const { return lib_->path; }
+std::string ComponentLibrary::plugin() const { return lib_->info->plugin; }
+bool ComponentLibrary::has_params() const { return lib_->info->params != nullptr; }
+std::vector<config::Field> ComponentLibrary::params() const {
+  return has_params() ? *lib_->info->params() : std::vector<config::Field>{};
+}
+void ComponentLibrary::check_params(ParamSet* set) const {
+  if (lib_->info->check_params != nullptr) lib_->info->check_params(set);
+}
+
+std::vector<std::string> installed_component_libraries() {
+  std::vector<std::string> names;
+  const std::string exe = program_dir();
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("TABV_LIBRARY_PATH"); env != nullptr) {
+    std::stringstream ss(env);
+    for (std::string item; std::getline(ss, item, ':');) {
+      if (!item.empty()) dirs.emplace_back(item);
+    }
+  }
+  if (!exe.empty()) dirs.push_back(fs::path(exe) / ".." / "lib");
+  for (const fs::path& dir : dirs) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      const std::string file = entry.path().filename().string();
+      if (file.rfind("lib", 0) != 0 || entry.path().extension() != ".so") continue;
+      // Only libraries that export the registration symbol (not the cores they link).
+      void* handle = dlopen(entry.path().c_str(), RTLD_LAZY | RTLD_LOCAL);
+      if (handle == nullptr) continue;
+      const bool component = dlsym(handle, "tabv_component_v1") != nullptr;
+      dlclose(handle);
+      if (component) names.push_back(file.substr(3, file.size() - 6));
+    }
+  }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
 }
 
 // ==== the graph runtime ============================================================================
@@ -234,6 +296,7 @@ void Graph::construct() {
     try {
       inst->object = lib->info->create(&inst->runtime->context());
       inst->runtime->params.check_all_declared();
+      check_params_struct(*lib->info, inst->runtime->params);
     } catch (const std::exception& e) {
       const std::string what = e.what();
       // Param errors already name the file, line and component.

@@ -153,7 +153,7 @@ TEST(GraphLoad, LibraryWithoutRegistrationSymbol) {
 
 TEST(GraphLoad, AbiVersionMismatch) {
   const std::string e = graph_error("components:\n  - {name: a, library: tabv_test_bad_abi}\n");
-  EXPECT_TRUE(contains(e, "was built for component ABI version 999, this runtime has version 1: rebuild the library"))
+  EXPECT_TRUE(contains(e, "was built for component ABI version 999, this runtime has version 2: rebuild the library"))
       << e;
 }
 

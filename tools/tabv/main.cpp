@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "bench.hpp"
+#include "params.hpp"
 #include "run.hpp"
 #include "tabv/runtime/error.hpp"
 #ifdef TABV_HAVE_INTROSPECT
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   tabv::cli::register_run_command(app, &exit_code);
   tabv::cli::register_bench_command(app, &exit_code);
+  tabv::cli::register_params_command(app, &exit_code);
 #ifdef TABV_HAVE_INTROSPECT
   tabv::introspect::register_commands(app, &exit_code);
 #endif

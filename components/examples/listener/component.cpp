@@ -23,6 +23,8 @@ struct ListenerParams {
 
 class Listener final : public Component {
  public:
+  using Params = ListenerParams;  // what `tabv params` lists
+
   explicit Listener(Context& ctx) : ctx_(ctx), params_(ctx.params().load<ListenerParams>()) {
     ctx.subscribe<tabv_msgs_Ping>("ping", QosProfile::reliable(), [this](const tabv_msgs_Ping& msg) { on_ping(msg); });
   }

@@ -31,6 +31,8 @@ struct TalkerParams {
 
 class Talker final : public Component {
  public:
+  using Params = TalkerParams;  // what `tabv params` lists
+
   explicit Talker(Context& ctx)
       : ctx_(ctx),
         params_(ctx.params().load<TalkerParams>()),

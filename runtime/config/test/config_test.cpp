@@ -169,6 +169,9 @@ TEST(Config, EveryErrorKindWithItsExactText) {
             "f.yaml:3: key 'pillars[1].radius' is unknown (known keys: center_xy_m, radius_m, shape)");
   EXPECT_EQ(load_error("seed: 1\nseed: 2\n"), "f.yaml:2: key 'seed' is given twice");
   EXPECT_EQ(load_error("pillars:\n  - {radius_m: 1}\n"), "f.yaml:2: key 'pillars[0].center_xy_m' is required");
+  // A misspelt required key is reported as unknown, not as missing.
+  EXPECT_EQ(load_error("pillars:\n  - {center_xy: [0, 0]}\n"),
+            "f.yaml:2: key 'pillars[0].center_xy' is unknown (known keys: center_xy_m, radius_m, shape)");
   EXPECT_EQ(load_error("ceiling_m: high\n"), "f.yaml:1: key 'ceiling_m' expects a number, got 'high'");
   EXPECT_EQ(load_error("ceiling_m: [1]\n"), "f.yaml:1: key 'ceiling_m' expects a number, got a list");
   EXPECT_EQ(load_error("ceiling_m: .nan\n"), "f.yaml:1: key 'ceiling_m' must be finite, got nan");

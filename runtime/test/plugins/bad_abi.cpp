@@ -3,6 +3,6 @@
 #include "tabv/runtime/component.hpp"
 
 extern "C" __attribute__((visibility("default"))) const tabv_component_info* tabv_component_v1() {
-  static const tabv_component_info info{TABV_COMPONENT_ABI_VERSION + 998u, "tabv::test::BadAbi", nullptr, nullptr};
+  static const tabv_component_info info{999u, "tabv::test::BadAbi", nullptr, nullptr};
   return &info;
 }

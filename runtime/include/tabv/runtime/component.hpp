@@ -34,7 +34,7 @@
 
 /// Bumped whenever Context, Component or the registration entry change layout or meaning. The loader
 /// refuses a library built against another version.
-#define TABV_COMPONENT_ABI_VERSION 1u
+#define TABV_COMPONENT_ABI_VERSION 2u
 
 namespace tabv {
 
@@ -221,6 +221,30 @@ class Context {
   detail::ComponentRuntime* runtime_;
 };
 
+namespace detail {
+/// A component class's params for the registration: its `Params` member type when it has one.
+template <class C, class = void>
+struct ComponentParams {
+  static constexpr const std::vector<config::Field>* (*fields)() = nullptr;
+  static constexpr void (*check)(ParamSet*) = nullptr;
+};
+template <class C>
+struct ComponentParams<C, std::void_t<typename C::Params>> {
+  static const std::vector<config::Field>* list() {
+    static const std::vector<config::Field> fields = config::describe<typename C::Params>();
+    return &fields;
+  }
+  static void check_set(ParamSet* set) {
+    const typename C::Params p = set->load<typename C::Params>();
+    set->check_all_declared();
+    std::string error;
+    if (!config::is_valid(p, &error)) throw Error("component '" + set->owner() + "': " + error);
+  }
+  static constexpr const std::vector<config::Field>* (*fields)() = &list;
+  static constexpr void (*check)(ParamSet*) = &check_set;
+};
+}  // namespace detail
+
 }  // namespace tabv
 
 /// The C entry point every component library exports (see TABV_REGISTER_COMPONENT).
@@ -230,6 +254,12 @@ struct tabv_component_info {
   const char* plugin;                                  ///< registered class name, "ns::Class"
   tabv::Component* (*create)(tabv::Context* context);  ///< may throw tabv::Error
   void (*destroy)(tabv::Component* component);
+  /// The class's params (its `Params` member type, as config::describe lists them; what `tabv
+  /// params` prints), or null when the class declares no `Params`.
+  const std::vector<tabv::config::Field>* (*params)();
+  /// Reads and checks a params set as the constructor would (types, ranges, unknown keys, the
+  /// struct's consistency checks) without constructing anything; null when no `Params`.
+  void (*check_params)(tabv::ParamSet* params);
 };
 }
 
@@ -240,6 +270,7 @@ struct tabv_component_info {
     static const tabv_component_info info{                                                           \
         TABV_COMPONENT_ABI_VERSION, PluginName,                                                      \
         [](::tabv::Context* context) -> ::tabv::Component* { return new Class(*context); },          \
-        [](::tabv::Component* component) { delete component; }};                                     \
+        [](::tabv::Component* component) { delete component; },                                      \
+        ::tabv::detail::ComponentParams<Class>::fields, ::tabv::detail::ComponentParams<Class>::check}; \
     return &info;                                                                                    \
   }

@@ -133,6 +133,34 @@ class Graph {
   bool started_ = false;
 };
 
+/// A component library opened for what it registers (class name, params), without running it:
+/// `tabv params`, and the checks of graph files in tests.
+class ComponentLibrary {
+ public:
+  /// `library` as in a graph file: a name (lib<name>.so in `dirs`, $TABV_LIBRARY_PATH, the build's
+  /// lib/) or a path. Throws tabv::Error if it cannot be found, loaded or is not a component.
+  explicit ComponentLibrary(const std::string& library, const std::vector<std::string>& dirs = {});
+  ~ComponentLibrary();
+  ComponentLibrary(const ComponentLibrary&) = delete;
+  ComponentLibrary& operator=(const ComponentLibrary&) = delete;
+
+  const std::string& path() const;
+  std::string plugin() const;
+  /// False when the class declares no `Params` type (its params cannot be listed).
+  bool has_params() const;
+  /// The class's params (empty without `Params`).
+  std::vector<config::Field> params() const;
+  /// Reads and checks `set` as the constructor would; throws tabv::Error on the first problem.
+  /// Without `Params` nothing can be checked and this does nothing.
+  void check_params(ParamSet* set) const;
+
+ private:
+  std::unique_ptr<detail::LoadedLibrary> lib_;
+};
+
+/// The component libraries (lib*.so with a tabv registration) in the default search path.
+std::vector<std::string> installed_component_libraries();
+
 /// Finds a component library: a path (absolute, or relative to `base_dir`), or a name looked up as
 /// lib<name>.so in `dirs`, then $TABV_LIBRARY_PATH, then <directory of the running program>/../lib.
 /// Throws tabv::Error listing the places searched.

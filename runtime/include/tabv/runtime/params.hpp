@@ -56,7 +56,11 @@ class ParamSet {
   T get(const std::string& key, const T& default_value, const ParamSpec& spec = {}) {
     const YAML::Node node = find(key);
     T value = default_value;
-    if (node.IsDefined()) config::read_field(source_, node, key, spec, &value);
+    if (node.IsDefined()) {
+      config::read_field(source_, node, key, spec, &value);
+    } else if (spec.required) {
+      throw Error(where(key) + " is required");
+    }
     declare(key, config::detail::type_name<T>(), config::detail::value_text(value), node.IsDefined(), spec);
     return value;
   }

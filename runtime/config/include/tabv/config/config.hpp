@@ -316,13 +316,27 @@ void read_variant(const Source& src, const YAML::Node& node, const std::string& 
   }
 }
 
+/// Collects a struct's keys (those of fields merged with an empty key included).
+struct KeyLister {
+  std::vector<std::string> keys;
+  template <class F>
+  void operator()(const char* key, F& field, const Spec& = {}) {
+    if constexpr (has_visit<F>::value) {
+      if (key[0] == '\0') {
+        field.visit(*this);
+        return;
+      }
+    }
+    keys.emplace_back(key);
+  }
+};
+
 /// Visits a struct's fields and reads those present in a YAML map.
 template <class T>
 struct MapReader {
   const Source& src;
   const YAML::Node& map;
   std::string prefix;
-  std::vector<std::string> known;
 
   template <class F>
   void operator()(const char* key, F& field, const Spec& spec = {}) {
@@ -332,7 +346,6 @@ struct MapReader {
         return;
       }
     }
-    known.emplace_back(key);
     const YAML::Node node = child(map, key);
     if (!node.IsDefined()) {
       if (spec.required) src.fail(map, join(prefix, key), "is required");
@@ -360,9 +373,13 @@ void read_struct(const Source& src, const YAML::Node& node, const std::string& p
   }
   const YAML::Node map = node.IsMap() ? node : YAML::Node(YAML::NodeType::Map);
   check_no_duplicates(src, map, prefix);
-  MapReader<T> reader{src, map, prefix, {}};
+  // Unknown keys first: a misspelt key is the cause when a required one then seems missing.
+  KeyLister lister;
+  T probe = *out;
+  probe.visit(lister);
+  check_known(src, map, prefix, lister.keys);
+  MapReader<T> reader{src, map, prefix};
   out->visit(reader);
-  check_known(src, map, prefix, reader.known);
   if constexpr (has_consistency<T>::value) {
     std::string error;
     if (!out->check_consistency(&error)) fail_consistency<T>(src, map, prefix, error);

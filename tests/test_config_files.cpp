@@ -1,0 +1,144 @@
+// Every file under config/ loads through the config loader (graph files down to each component's
+// params, checked against the component's Params struct), and a typo'd key in each kind of file is
+// rejected with the file and the line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "tabv/config/config.hpp"
+#include "tabv/mission/trajectory_file.hpp"
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/runtime/graph.hpp"
+#include "tabv/sim/sim_params.hpp"
+#include "tabv/sim/world_file.hpp"
+
+namespace tabv {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kConfig = fs::path(TABV_SOURCE_DIR) / "config";
+
+enum class Kind { kGraph, kVehicle, kSimParams, kWorld, kTrajectory };
+
+// What each file under config/ is. A new file must be added here (the test fails otherwise).
+Kind kind_of(const fs::path& rel) {
+  const std::string dir = rel.parent_path().string();
+  const std::string name = rel.filename().string();
+  if (dir == "graphs" || dir == "examples" || (dir == "bench" && name.rfind("control_", 0) == 0)) return Kind::kGraph;
+  if (rel == "vehicle.yaml") return Kind::kVehicle;
+  if (rel == "bench/sim_bench.yaml") return Kind::kSimParams;
+  if (dir == "worlds") return Kind::kWorld;
+  if (dir == "trajectories") return Kind::kTrajectory;
+  ADD_FAILURE() << "config/" << rel.string() << ": unknown kind of file; add it to kind_of() in " << __FILE__;
+  return Kind::kGraph;
+}
+
+void check_graph(const std::string& path) {
+  const GraphSpec spec = load_graph_file(path);
+  std::vector<std::string> dirs = spec.library_dirs;
+  dirs.push_back(std::string(TABV_BINARY_DIR) + "/lib");
+  for (const ComponentSpec& c : spec.components) {
+    const ComponentLibrary lib(c.library, dirs);
+    ASSERT_TRUE(lib.has_params()) << path << ": " << c.library << " declares no Params struct";
+    ParamSet set(c.params, c.full_name(), c.params_source, c.param_files);
+    lib.check_params(&set);
+  }
+}
+
+void load(Kind kind, const std::string& path) {
+  switch (kind) {
+    case Kind::kGraph:
+      check_graph(path);
+      break;
+    case Kind::kVehicle:
+      model::load_vehicle_params(path);
+      break;
+    case Kind::kSimParams:
+      sim::load_sim_params(path);
+      break;
+    case Kind::kWorld:
+      sim::load_world(path);
+      break;
+    case Kind::kTrajectory:
+      mission::load_trajectory_file(path);
+      break;
+  }
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(ConfigFiles, EveryFileUnderConfigLoads) {
+  int count = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kConfig)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
+    const fs::path rel = fs::relative(entry.path(), kConfig);
+    try {
+      load(kind_of(rel), entry.path().string());
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "config/" << rel.string() << ": " << e.what();
+    }
+    ++count;
+  }
+  EXPECT_GE(count, 12);
+}
+
+// Renames the first occurrence of the key "<key>:" (block or flow style) to "<key>_typo:" and
+// returns the text and the 1-based line.
+std::pair<std::string, int> with_typo(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::ostringstream out;
+  std::string line;
+  int n = 0, at = 0;
+  const std::regex re("(^|[\\s{,])" + key + ":");
+  while (std::getline(in, line)) {
+    ++n;
+    if (at == 0 && std::regex_search(line, re)) {
+      line = std::regex_replace(line, re, "$1" + key + "_typo:", std::regex_constants::format_first_only);
+      at = n;
+    }
+    out << line << "\n";
+  }
+  return {out.str(), at};
+}
+
+void expect_typo_rejected(Kind kind, const std::string& file, const std::string& key) {
+  const auto [text, line] = with_typo(read(kConfig / file), key);
+  ASSERT_GT(line, 0) << file << " has no key " << key;
+  const fs::path tmp = fs::temp_directory_path() / ("tabv_typo_" + std::to_string(getpid()) + "_" +
+                                                    fs::path(file).filename().string());
+  std::ofstream(tmp) << text;
+  // Graph files name other files relative to the repository root (see Context::resolve_path).
+  std::string what;
+  try {
+    load(kind, tmp.string());
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  fs::remove(tmp);
+  EXPECT_EQ(what.rfind(tmp.string() + ":" + std::to_string(line) + ": ", 0), 0u) << file << ": " << what;
+  EXPECT_NE(what.find(key + "_typo' is unknown"), std::string::npos) << file << ": " << what;
+}
+
+TEST(ConfigFiles, ATypoInEachKindOfFileNamesTheFileAndLine) {
+  expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "clock");              // a graph key
+  expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "start_z_m");          // a component's param
+  expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "lockstep_control_period_s");
+  expect_typo_rejected(Kind::kVehicle, "vehicle.yaml", "arm_length_m");
+  expect_typo_rejected(Kind::kSimParams, "bench/sim_bench.yaml", "position_noise_sigma_m");  // nested
+  expect_typo_rejected(Kind::kWorld, "worlds/forest50.yaml", "ceiling_m");
+  expect_typo_rejected(Kind::kWorld, "worlds/forest50.yaml", "pillar_density_per_m2");       // in forest:
+  expect_typo_rejected(Kind::kTrajectory, "trajectories/hover_1m.yaml", "duration_s");        // in a piece
+}
+
+}  // namespace
+}  // namespace tabv

@@ -1,13 +1,13 @@
 # Graph-level and end-to-end tests: they run build/bin/tabv as a user would.
 tabv_add_gtest(test_graph_e2e LABEL runtime TIMEOUT 120
   SOURCES test_graph_e2e.cpp
-  LIBS tabv::runtime)
+  LIBS tabv::runtime tabv::test_support)
 target_compile_definitions(test_graph_e2e PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_graph_e2e tabv tabv_components)
 
 tabv_add_gtest(test_cli_errors LABEL tools TIMEOUT 120
   SOURCES test_cli_errors.cpp
-  LIBS tabv::runtime)
+  LIBS tabv::runtime tabv::test_support)
 target_compile_definitions(test_cli_errors PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_cli_errors tabv tabv_components)
 
@@ -15,13 +15,13 @@ add_dependencies(test_cli_errors tabv tabv_components)
 if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi_component AND TARGET tabv_trajectory_player)
   tabv_add_gtest(test_closed_loop LABEL graph TIMEOUT 180
     SOURCES test_closed_loop.cpp
-    LIBS tabv::runtime)
+    LIBS tabv::runtime tabv::test_support)
   add_dependencies(test_closed_loop tabv_components)
 endif()
 
 tabv_add_gtest(test_cli_live LABEL tools TIMEOUT 180
   SOURCES test_cli_live.cpp
-  LIBS tabv::runtime)
+  LIBS tabv::runtime tabv::test_support)
 target_compile_definitions(test_cli_live PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_cli_live tabv tabv_components)
 
@@ -29,13 +29,13 @@ add_dependencies(test_cli_live tabv tabv_components)
 if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi_component AND TARGET tabv_trajectory_player)
   tabv_add_gtest(test_config_files LABEL config
     SOURCES test_config_files.cpp
-    LIBS tabv::runtime tabv::sim tabv::sim_world tabv::mission tabv::model)
+    LIBS tabv::runtime tabv::sim tabv::sim_world tabv::mission tabv::model tabv::test_support)
   add_dependencies(test_config_files tabv_components)
 endif()
 
 # Component READMEs' params tables against `tabv params`.
 tabv_add_gtest(test_readme_params LABEL tools
   SOURCES test_readme_params.cpp
-  LIBS tabv::runtime)
+  LIBS tabv::runtime tabv::test_support)
 target_compile_definitions(test_readme_params PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_readme_params tabv tabv_components)

@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include "tabv/testing/dds_isolation.hpp"
+
 extern char** environ;
 
 namespace tabv::test {
@@ -83,15 +85,7 @@ class Process {
   std::string output_path_;
 };
 
-inline void isolate_dds() {
-  static bool done = false;
-  if (done) return;
-  done = true;
-  const std::string tag = "e2e-" + std::to_string(getpid());
-  setenv("TABV_DDS_TAG", tag.c_str(), 1);
-  setenv("TABV_DOMAIN_ID", std::to_string(1 + getpid() % 200).c_str(), 1);
-  unsetenv("CYCLONEDDS_URI");
-}
+using testing::isolate_dds;
 
 inline int count_lines_with(const std::string& text, const std::string& needle) {
   int n = 0;

@@ -8,6 +8,15 @@
 
 namespace tabv::dds {
 
+LoanedSamples::LoanedSamples(dds_entity_t entity, dds_entity_t reader, int max) : reader_(reader) {
+  const int want = max < 1 ? 1 : max > kMaxBatch ? kMaxBatch : max;
+  n_ = dds_take(entity, samples_, infos_, static_cast<size_t>(want), static_cast<uint32_t>(want));
+}
+
+LoanedSamples::~LoanedSamples() {
+  if (n_ > 0) dds_return_loan(reader_, samples_, n_);
+}
+
 std::string default_config_xml() {
   return "<General>"
          "<Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces>"

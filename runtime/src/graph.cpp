@@ -212,6 +212,84 @@ Graph::Graph(GraphSpec spec, RunOptions options) : spec_(std::move(spec)), optio
   Logger::release(true);
 }
 
+namespace {
+
+// The components `--only` selects (names of components or processes); empty for the whole graph.
+std::set<std::string> select_components(const GraphSpec& spec, const std::vector<std::string>& only) {
+  std::set<std::string> selected;
+  for (const auto& name : only) {
+    bool found = false;
+    for (const auto& proc : spec.processes) {
+      if (proc.name == name) {
+        selected.insert(proc.components.begin(), proc.components.end());
+        found = true;
+      }
+    }
+    for (const auto& c : spec.components) {
+      if (c.name == name || c.full_name() == name) {
+        selected.insert(name);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string known;
+      for (const auto& c : spec.components) known += (known.empty() ? "" : ", ") + c.name;
+      for (const auto& proc : spec.processes) known += ", " + proc.name + " (process)";
+      throw Error((spec.path.empty() ? "<graph>" : spec.path) + ": --only names '" + name +
+                  "', which is neither a component nor a process of the graph (known: " + known + ")");
+    }
+  }
+  return selected;
+}
+
+// The component's library, opened once per graph however many components use it.
+detail::LoadedLibrary* load_library(const ComponentSpec& c, const std::string& where, const std::string& base_dir,
+                                    const std::vector<std::string>& dirs,
+                                    std::vector<std::unique_ptr<detail::LoadedLibrary>>* libraries) {
+  std::string path;
+  try {
+    path = find_component_library(c.library, base_dir, dirs);
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
+  detail::LoadedLibrary* lib = nullptr;
+  for (auto& l : *libraries) {
+    if (l->path == path) lib = l.get();
+  }
+  if (lib == nullptr) {
+    libraries->push_back(open_library(path, where));
+    lib = libraries->back().get();
+  }
+  if (!c.plugin.empty() && c.plugin != lib->info->plugin) {
+    throw Error(where + ": plugin '" + c.plugin + "' is not in library '" + path + "' (it registers '" +
+                lib->info->plugin + "')");
+  }
+  return lib;
+}
+
+// What the component's runtime gets: names, params, resolved remaps, QoS, its seed.
+detail::ComponentConfig component_config(const ComponentSpec& c, const GraphSpec& spec, const RunOptions& options,
+                                         const std::string& base_dir) {
+  detail::ComponentConfig config;
+  config.name = c.name;
+  config.ns = c.ns;
+  config.params = ParamSet(c.params, c.full_name(), c.params_source, c.param_files);
+  for (const auto& [from, to] : c.remap) {
+    config.remaps[resolve_topic_name(from, c.ns, c.name)] = resolve_topic_name(to, c.ns, c.name);
+  }
+  config.qos = c.qos;
+  // The component's seed: the run seed mixed with its name (FNV-1a), so components differ.
+  uint64_t h = 1469598103934665603ull ^ options.seed;
+  for (char ch : c.full_name()) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  config.seed = h;
+  config.origin = spec.where(c);
+  config.realtime = options.realtime;
+  config.base_dir = base_dir;
+  return config;
+}
+
+}  // namespace
+
 void Graph::construct() {
   domain_ = dds::resolve_domain_id(options_.domain, spec_.domain_id);
   dds::ensure_domain(domain_, spec_.dds_config);
@@ -220,31 +298,7 @@ void Graph::construct() {
   } else {
     clock_ = std::make_unique<WallClock>();
   }
-
-  // Which components run here.
-  std::set<std::string> selected;
-  for (const auto& name : options_.only) {
-    bool found = false;
-    for (const auto& proc : spec_.processes) {
-      if (proc.name == name) {
-        selected.insert(proc.components.begin(), proc.components.end());
-        found = true;
-      }
-    }
-    for (const auto& c : spec_.components) {
-      if (c.name == name || c.full_name() == name) {
-        selected.insert(name);
-        found = true;
-      }
-    }
-    if (!found) {
-      std::string known;
-      for (const auto& c : spec_.components) known += (known.empty() ? "" : ", ") + c.name;
-      for (const auto& proc : spec_.processes) known += ", " + proc.name + " (process)";
-      throw Error((spec_.path.empty() ? "<graph>" : spec_.path) + ": --only names '" + name +
-                  "', which is neither a component nor a process of the graph (known: " + known + ")");
-    }
-  }
+  const std::set<std::string> selected = select_components(spec_, options_.only);
   const bool whole_graph = options_.only.empty();
   const std::string base_dir =
       spec_.path.empty() ? fs::current_path().string() : fs::absolute(spec_.path).parent_path().string();
@@ -254,45 +308,12 @@ void Graph::construct() {
   for (const auto& c : spec_.components) {
     if (!whole_graph && selected.count(c.name) == 0 && selected.count(c.full_name()) == 0) continue;
     const std::string where = spec_.where(c) + ": component '" + c.full_name() + "'";
-    std::string path;
-    try {
-      path = find_component_library(c.library, base_dir, dirs);
-    } catch (const Error& e) {
-      throw Error(where + ": " + e.what());
-    }
-    detail::LoadedLibrary* lib = nullptr;
-    for (auto& l : libraries_) {
-      if (l->path == path) lib = l.get();
-    }
-    if (lib == nullptr) {
-      libraries_.push_back(open_library(path, where));
-      lib = libraries_.back().get();
-    }
-    if (!c.plugin.empty() && c.plugin != lib->info->plugin) {
-      throw Error(where + ": plugin '" + c.plugin + "' is not in library '" + path + "' (it registers '" +
-                  lib->info->plugin + "')");
-    }
-
-    detail::ComponentConfig config;
-    config.name = c.name;
-    config.ns = c.ns;
-    config.params = ParamSet(c.params, c.full_name(), c.params_source, c.param_files);
-    for (const auto& [from, to] : c.remap) {
-      config.remaps[resolve_topic_name(from, c.ns, c.name)] = resolve_topic_name(to, c.ns, c.name);
-    }
-    config.qos = c.qos;
-    // The component's seed: the run seed mixed with its name (FNV-1a), so components differ.
-    uint64_t h = 1469598103934665603ull ^ options_.seed;
-    for (char ch : c.full_name()) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
-    config.seed = h;
-    config.origin = spec_.where(c);
-    config.realtime = options_.realtime;
-    config.base_dir = base_dir;
-
+    detail::LoadedLibrary* lib = load_library(c, where, base_dir, dirs, &libraries_);
     auto inst = std::make_unique<Instance>();
     inst->spec = c;
     inst->library = lib;
-    inst->runtime = std::make_unique<detail::ComponentRuntime>(std::move(config), domain_, *clock_);
+    inst->runtime =
+        std::make_unique<detail::ComponentRuntime>(component_config(c, spec_, options_, base_dir), domain_, *clock_);
     try {
       inst->object = lib->info->create(&inst->runtime->context());
       inst->runtime->params.check_all_declared();
@@ -358,23 +379,23 @@ void Graph::start_clock_source() {
   src->waitset = dds_check(dds_create_waitset(src->participant), "create the clock waitset");
   src->guard = dds_check(dds_create_guardcondition(src->participant), "create the clock guard");
   dds_entity_t rc = dds_check(dds_create_readcondition(src->reader, DDS_ANY_STATE), "create clock condition");
-  dds_waitset_attach(src->waitset, src->guard, 0);
-  dds_waitset_attach(src->waitset, rc, 1);
+  dds_check(dds_waitset_attach(src->waitset, src->guard, 0), "attach the clock guard to its waitset");
+  dds_check(dds_waitset_attach(src->waitset, rc, 1), "attach the clock condition to its waitset");
   SimClock* sim = sim_clock();
   ClockSource* raw = src.get();
   src->thread = std::thread([raw, sim, rc] {
     while (raw->running.load()) {
       dds_attach_t xs[2];
       dds_waitset_wait(raw->waitset, xs, 2, DDS_MSECS(200));
-      void* samples[16] = {nullptr};
-      dds_sample_info_t infos[16];
-      int n = dds_take(rc, samples, infos, 16, 16);
-      if (n <= 0) continue;
       int64_t latest = -1;
-      for (int i = 0; i < n; ++i) {
-        if (infos[i].valid_data) latest = std::max(latest, static_cast<const tabv_msgs_Clock*>(samples[i])->now_ns);
+      {
+        dds::LoanedSamples batch(rc, raw->reader, 16);
+        for (int i = 0; i < batch.size(); ++i) {
+          if (batch.info(i).valid_data) {
+            latest = std::max(latest, static_cast<const tabv_msgs_Clock*>(batch.sample(i))->now_ns);
+          }
+        }
       }
-      dds_return_loan(raw->reader, samples, n);
       if (latest >= 0) sim->set(latest);
     }
   });

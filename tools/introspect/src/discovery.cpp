@@ -17,7 +17,7 @@ namespace tabv::introspect {
 
 namespace {
 
-constexpr uint32_t kBatch = 32;
+constexpr int kBatch = 32;
 
 Guid to_guid(const dds_guid_t& g) {
   Guid out;
@@ -136,16 +136,14 @@ void Discovery::collect_until(dds_time_t deadline) {
 
 void Discovery::take_participants() {
   for (;;) {
-    void* buf[kBatch] = {};
-    dds_sample_info_t si[kBatch];
-    const dds_return_t n = dds_take(participants_reader_, buf, si, kBatch, kBatch);
-    if (n <= 0) return;
-    for (dds_return_t i = 0; i < n; ++i) {
-      const auto* p = static_cast<const dds_builtintopic_participant_t*>(buf[i]);
+    dds::LoanedSamples batch(participants_reader_, kBatch);
+    if (batch.size() == 0) return;
+    for (int i = 0; i < batch.size(); ++i) {
+      const auto* p = static_cast<const dds_builtintopic_participant_t*>(batch.sample(i));
       const Guid key = to_guid(p->key);
-      if (si[i].instance_state != DDS_IST_ALIVE) {
+      if (batch.info(i).instance_state != DDS_IST_ALIVE) {
         participants_.erase(key);
-      } else if (si[i].valid_data) {
+      } else if (batch.info(i).valid_data) {
         ParticipantInfo info;
         info.key = key;
         info.name = entity_name(p->qos);
@@ -153,24 +151,21 @@ void Discovery::take_participants() {
         participants_[key] = std::move(info);
       }
     }
-    dds_return_loan(participants_reader_, buf, n);
   }
 }
 
 void Discovery::take_endpoints(dds_entity_t reader, bool publications) {
   for (;;) {
-    void* buf[kBatch] = {};
-    dds_sample_info_t si[kBatch];
-    const dds_return_t n = dds_take(reader, buf, si, kBatch, kBatch);
-    if (n <= 0) return;
-    for (dds_return_t i = 0; i < n; ++i) {
-      auto* ep = static_cast<dds_builtintopic_endpoint_t*>(buf[i]);
+    dds::LoanedSamples batch(reader, kBatch);
+    if (batch.size() == 0) return;
+    for (int i = 0; i < batch.size(); ++i) {
+      auto* ep = static_cast<dds_builtintopic_endpoint_t*>(batch.sample(i));
       const Guid key = to_guid(ep->key);
-      if (si[i].instance_state != DDS_IST_ALIVE) {
+      if (batch.info(i).instance_state != DDS_IST_ALIVE) {
         endpoints_.erase(key);
         continue;
       }
-      if (!si[i].valid_data) continue;
+      if (!batch.info(i).valid_data) continue;
       EndpointInfo info;
       info.key = key;
       info.participant_key = to_guid(ep->participant_key);
@@ -188,7 +183,6 @@ void Discovery::take_endpoints(dds_entity_t reader, bool publications) {
       }
       endpoints_[key] = std::move(info);
     }
-    dds_return_loan(reader, buf, n);
   }
 }
 

@@ -210,18 +210,14 @@ std::size_t take_and_print(dds_entity_t reader, const SamplePrinter& printer, co
                            std::ostream& out) {
   std::size_t printed = 0;
   while (printed < max) {
-    void* buf[kBatch] = {};
-    dds_sample_info_t si[kBatch];
-    const auto want = static_cast<uint32_t>(std::min<std::size_t>(kBatch, max - printed));
-    const dds_return_t n = dds_take(reader, buf, si, want, want);
-    if (n <= 0) break;
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!si[i].valid_data) continue;
-      printer.print(buf[i], out, po);
+    dds::LoanedSamples batch(reader, static_cast<int>(std::min<std::size_t>(kBatch, max - printed)));
+    if (batch.size() == 0) break;
+    for (int i = 0; i < batch.size(); ++i) {
+      if (!batch.info(i).valid_data) continue;
+      printer.print(batch.sample(i), out, po);
       out << "---" << std::endl;  // flush per sample: a consumer piping or killing us sees it
       ++printed;
     }
-    dds_return_loan(reader, buf, n);
   }
   return printed;
 }

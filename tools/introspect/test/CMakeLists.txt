@@ -12,7 +12,7 @@ idlc_generate(TARGET tabv_introspect_test_idl
 
 tabv_add_gtest(tabv_introspect_printer_test LABEL tools
   SOURCES sample_printer_test.cpp rate_stats_test.cpp
-  LIBS tabv::introspect tabv::runtime tabv::msgs tabv_introspect_test_idl)
+  LIBS tabv::introspect tabv::runtime tabv::msgs tabv_introspect_test_idl tabv::test_support)
 
 add_executable(tabv_introspect_test_publisher test_publisher.cpp)
 set_target_properties(tabv_introspect_test_publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -20,7 +20,7 @@ target_link_libraries(tabv_introspect_test_publisher PRIVATE tabv::runtime tabv:
 
 tabv_add_gtest(tabv_introspect_commands_test LABEL tools TIMEOUT 60
   SOURCES commands_test.cpp
-  LIBS tabv::introspect tabv::runtime tabv::msgs tabv_introspect_test_idl)
+  LIBS tabv::introspect tabv::runtime tabv::msgs tabv_introspect_test_idl tabv::test_support)
 target_compile_definitions(tabv_introspect_commands_test PRIVATE
   TABV_INTROSPECT_TEST_PUBLISHER="$<TARGET_FILE:tabv_introspect_test_publisher>")
 add_dependencies(tabv_introspect_commands_test tabv_introspect_test_publisher)

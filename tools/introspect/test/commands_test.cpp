@@ -9,6 +9,8 @@
 #include "tabv/introspect/commands.hpp"
 
 #include <gtest/gtest.h>
+
+#include "tabv/testing/dds_isolation.hpp"
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -74,11 +76,7 @@ dds_entity_t g_observer = 0;
 class CommandsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    std::random_device rd;
-    g_domain = static_cast<dds_domainid_t>(1 + (getpid() + rd()) % 200);
-    const std::string tag = "tabv-introspect-" + std::to_string(getpid()) + "-" + std::to_string(rd());
-    setenv("TABV_DOMAIN_ID", std::to_string(g_domain).c_str(), 1);
-    setenv("TABV_DDS_TAG", tag.c_str(), 1);
+    g_domain = static_cast<dds_domainid_t>(tabv::testing::isolate_dds());
     tabv::dds::ensure_domain(g_domain);
     // Keep one participant for the whole process: Cyclone 0.10 drops the disposal of a remote
     // participant that arrives while the process has no participant at all (between two tool

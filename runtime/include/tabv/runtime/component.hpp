@@ -28,6 +28,7 @@
 
 #include "tabv/msgs.hpp"
 #include "tabv/runtime/clock.hpp"
+#include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/logger.hpp"
 #include "tabv/runtime/params.hpp"
 #include "tabv/runtime/qos.hpp"
@@ -185,28 +186,17 @@ class Context {
       // A poll() from inside this reader's own callback would deliver newer samples before the
       // rest of the batch (out of order): it does nothing instead.
       if (dispatching) return 0;
-      constexpr int kMax = 64;
-      void* samples[kMax] = {nullptr};
-      dds_sample_info_t infos[kMax];
-      int n = dds_take(condition, samples, infos, static_cast<size_t>(std::min(kMax, max_batch)),
-                       static_cast<uint32_t>(std::min(kMax, max_batch)));
-      if (n <= 0) return 0;
-      // Return the loan whatever the callback does (a throwing callback must not leak the batch).
-      struct Loan {
-        dds_entity_t reader;
-        void** samples;
-        int n;
-        bool* dispatching;
-        ~Loan() {
-          dds_return_loan(reader, samples, n);
-          *dispatching = false;
-        }
-      } loan{reader, samples, n, &dispatching};
+      // Whatever the callback does, the loan goes back (the batch's destructor) and the flag is reset.
+      dds::LoanedSamples batch(condition, reader, max_batch);
+      struct Dispatching {
+        bool* flag;
+        ~Dispatching() { *flag = false; }
+      } dispatching_guard{&dispatching};
       dispatching = true;
       int delivered = 0;
-      for (int i = 0; i < n; ++i) {
-        if (!infos[i].valid_data) continue;
-        callback(*static_cast<const T*>(samples[i]));
+      for (int i = 0; i < batch.size(); ++i) {
+        if (!batch.info(i).valid_data) continue;
+        callback(*static_cast<const T*>(batch.sample(i)));
         ++delivered;
       }
       return delivered;

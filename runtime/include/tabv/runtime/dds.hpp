@@ -10,10 +10,43 @@
 /// tests running concurrently on one machine never see each other.
 #include <dds/dds.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
 namespace tabv::dds {
+
+/// Samples taken on loan (dds_take into null buffers) from a reader or one of its conditions,
+/// returned to the reader when this object goes, also when the code using them throws. The one
+/// place the runtime and the tools take samples.
+///
+///     dds::LoanedSamples batch(condition, reader, 16);
+///     for (int i = 0; i < batch.size(); ++i)
+///       if (batch.info(i).valid_data) use(*static_cast<const T*>(batch.sample(i)));
+class LoanedSamples {
+ public:
+  static constexpr int kMaxBatch = 64;
+  /// Takes at most `max` (<= kMaxBatch) samples from `entity` (the reader or a condition of it);
+  /// `reader` is the reader the loan is returned to. A failed take is an empty batch.
+  LoanedSamples(dds_entity_t entity, dds_entity_t reader, int max);
+  /// Takes from a reader.
+  LoanedSamples(dds_entity_t reader, int max) : LoanedSamples(reader, reader, max) {}
+  ~LoanedSamples();
+  LoanedSamples(const LoanedSamples&) = delete;
+  LoanedSamples& operator=(const LoanedSamples&) = delete;
+
+  /// Number of samples taken (0 when none or on a failed take).
+  int size() const { return n_ > 0 ? n_ : 0; }
+  const void* sample(int i) const { return samples_[i]; }
+  void* sample(int i) { return samples_[i]; }
+  const dds_sample_info_t& info(int i) const { return infos_[i]; }
+
+ private:
+  dds_entity_t reader_;
+  void* samples_[kMaxBatch] = {nullptr};
+  dds_sample_info_t infos_[kMaxBatch];
+  int32_t n_ = 0;
+};
 
 /// The default configuration: loopback with multicast enabled on lo (plain `lo` switches to unicast
 /// discovery and fails at the 11th process), shared memory off (no RouDi here), and larger

@@ -1,0 +1,20 @@
+# tabv::planner — kinodynamic terrestrial-aerial search and MINCO refinement (paper Sec. IV), a plain
+# library without DDS.
+find_package(Ceres 2.1 REQUIRED)
+
+add_library(tabv_planner STATIC
+  src/planner_params.cpp
+  src/distance_field.cpp
+  src/minco.cpp
+  src/minco_refiner.cpp
+)
+add_library(tabv::planner ALIAS tabv_planner)
+target_include_directories(tabv_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tabv_planner PUBLIC tabv::model Eigen3::Eigen PRIVATE Ceres::ceres tabv::warnings)
+
+tabv_add_gtest(test_planner LABEL planner
+  SOURCES
+    test/minco_test.cpp
+    test/cost_gradient_test.cpp
+    test/distance_field_test.cpp
+  LIBS tabv::planner)

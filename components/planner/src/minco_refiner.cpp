@@ -1,0 +1,335 @@
+// MINCO back end: costs of eqs. 21-29, their gradients through the adjoint of minco.hpp, and the
+// Ceres L-BFGS solve over (q, tau).
+#include "tabv/planner/minco_refiner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+
+namespace tabv::planner {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Beta = Eigen::Matrix<double, 6, 1>;
+
+// beta^(k)(t) for k = 0..4 at once (rows of the 6 x 5 result are powers, columns derivative orders).
+void BasisUpTo4(double t, Beta out[5]) {
+  const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
+  out[0] << 1.0, t, t2, t3, t4, t5;
+  out[1] << 0.0, 1.0, 2.0 * t, 3.0 * t2, 4.0 * t3, 5.0 * t4;
+  out[2] << 0.0, 0.0, 2.0, 6.0 * t, 12.0 * t2, 20.0 * t3;
+  out[3] << 0.0, 0.0, 0.0, 6.0, 24.0 * t, 60.0 * t2;
+  out[4] << 0.0, 0.0, 0.0, 0.0, 24.0, 120.0 * t;
+}
+
+Vec3 Horizontal(const Vec3& x) { return Vec3(x.x(), x.y(), 0.0); }
+
+}  // namespace
+
+const char* ToString(RefinerStatus status) {
+  switch (status) {
+    case RefinerStatus::kConverged:
+      return "converged";
+    case RefinerStatus::kNoConvergence:
+      return "no_convergence";
+    case RefinerStatus::kFailure:
+      return "failure";
+    case RefinerStatus::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+std::string RefinerSummary::BriefReport() const {
+  std::ostringstream s;
+  s << "MINCO refinement: " << ToString(status) << ", " << iterations << " iterations, " << cost_evaluations
+    << " evaluations, cost " << initial.total << " -> " << final.total << " (J_t " << final.time << ", J_s "
+    << final.state << ", J_c " << final.collision << ", J_n " << final.nonholonomic << ", J_e " << final.energy
+    << "), " << time_s * 1e3 << " ms";
+  if (!message.empty()) s << ": " << message;
+  return s.str();
+}
+
+bool heading_derivatives(const Vec3& v, const Vec3& a, const Vec3& j, double min_speed, double* phi_dot,
+                         double* phi_ddot, Vec3* dphi_dot_dv, Vec3* dphi_dot_da, Vec3* dphi_ddot_dv,
+                         Vec3* dphi_ddot_da, Vec3* dphi_ddot_dj) {
+  const double s = v.x() * v.x() + v.y() * v.y();  // p'^T p' (horizontal)
+  if (!(s > 0.0) || s < min_speed * min_speed) return false;
+  const Vec3 Bv(-v.y(), v.x(), 0.0);         // B p'
+  const Vec3 BTa(a.y(), -a.x(), 0.0);        // B^T p''
+  const Vec3 BTj(j.y(), -j.x(), 0.0);        // B^T p'''
+  const Vec3 vh = Horizontal(v), ah = Horizontal(a);
+  const double c1 = ah.dot(Bv);  // p''^T B p'
+  const double c2 = Horizontal(j).dot(Bv);  // p'''^T B p'
+  const double d = ah.dot(vh);  // p''^T p'
+  const double s2 = s * s;
+  *phi_dot = c1 / s;                        // eq. 25
+  *phi_ddot = c2 / s - 2.0 * c1 * d / s2;  // eq. 26
+  if (dphi_dot_dv != nullptr) *dphi_dot_dv = BTa / s - 2.0 * c1 * vh / s2;
+  if (dphi_dot_da != nullptr) *dphi_dot_da = Bv / s;
+  if (dphi_ddot_dv != nullptr) {
+    *dphi_ddot_dv = BTj / s - 2.0 * c2 * vh / s2 - 2.0 * (d * BTa + c1 * ah) / s2 + 8.0 * c1 * d * vh / (s2 * s);
+  }
+  if (dphi_ddot_da != nullptr) *dphi_ddot_da = -2.0 * (d * Bv + c1 * vh) / s2;
+  if (dphi_ddot_dj != nullptr) *dphi_ddot_dj = Bv / s;
+  return true;
+}
+
+// ---- TrajectoryCost -------------------------------------------------------------------------------
+
+TrajectoryCost::TrajectoryCost(const RefinerOptions& options, const PlannerLimits& limits, double ground_body_height_m,
+                               const DistanceField* field, const RefinerProblem& problem, CostMask mask)
+    : options_(options),
+      limits_(limits),
+      ground_z_(ground_body_height_m),
+      field_(field),
+      modes_(problem.modes),
+      mask_(mask),
+      m_(static_cast<int>(problem.durations.size())) {
+  minco_.set_conditions(problem.head, problem.tail, m_);
+  grad_c_.resize(6 * m_, 3);
+  partial_T_.resize(m_);
+}
+
+double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T, Eigen::Matrix3Xd* grad_q,
+                                Eigen::VectorXd* grad_T, CostTerms* terms) {
+  const bool want_grad = grad_q != nullptr && grad_T != nullptr;
+  minco_.set_parameters(q, T);
+  const Eigen::MatrixXd& c = minco_.coefficients();
+  grad_c_.setZero();
+  partial_T_.setZero();
+  CostTerms j;
+
+  if (mask_.energy) {  // J_e: energy() adds unit-weight partials into the (still zero) workspace
+    j.energy = minco_.energy(want_grad ? &grad_c_ : nullptr, want_grad ? &partial_T_ : nullptr);
+    grad_c_ *= options_.weight_energy;
+    partial_T_ *= options_.weight_energy;
+  }
+  if (mask_.time) {  // eq. 21
+    j.time = T.sum();
+    partial_T_.array() += options_.weight_time;
+  }
+
+  const int kappa = options_.samples_per_piece;
+  const double v2max = limits_.max_speed_mps * limits_.max_speed_mps;
+  const double a2max = limits_.max_accel_mps2 * limits_.max_accel_mps2;
+  const double w2max = limits_.max_heading_rate_radps * limits_.max_heading_rate_radps;
+  const double al2max = limits_.max_heading_accel_radps2 * limits_.max_heading_accel_radps2;
+  const double ds = limits_.safety_distance_m;
+  Beta beta[5];
+  for (int i = 0; i < m_; ++i) {
+    const bool terrestrial = modes_[static_cast<std::size_t>(i)] == Mode::kTerrestrial;
+    const Eigen::Matrix<double, 6, 3> ci = c.block<6, 3>(6 * i, 0);
+    for (int k = 0; k < kappa; ++k) {
+      const double alpha = static_cast<double>(k) / kappa;
+      const double t = alpha * T[i];
+      BasisUpTo4(t, beta);
+      const Vec3 p = ci.transpose() * beta[0];
+      const Vec3 v = ci.transpose() * beta[1];
+      const Vec3 a = ci.transpose() * beta[2];
+      const Vec3 jr = ci.transpose() * beta[3];
+      const Vec3 sn = ci.transpose() * beta[4];
+      Vec3 gp = Vec3::Zero(), gv = Vec3::Zero(), ga = Vec3::Zero(), gj = Vec3::Zero();
+
+      if (mask_.state) {  // eqs. 22-23; horizontal v, a on terrestrial pieces (height fixed)
+        const Vec3 ve = terrestrial ? Horizontal(v) : v;
+        const Vec3 ae = terrestrial ? Horizontal(a) : a;
+        const double vv = ve.squaredNorm() - v2max;
+        if (vv > 0.0) {
+          j.state += vv;
+          gv += options_.weight_state * 2.0 * ve;
+        }
+        const double aa = ae.squaredNorm() - a2max;
+        if (aa > 0.0) {
+          j.state += aa;
+          ga += options_.weight_state * 2.0 * ae;
+        }
+        if (terrestrial) {
+          const double dz = p.z() - ground_z_;
+          j.state += options_.ground_height_weight_per_m2 * dz * dz;
+          gp.z() += options_.weight_state * options_.ground_height_weight_per_m2 * 2.0 * dz;
+        }
+      }
+      if (mask_.collision && field_ != nullptr) {  // eq. 24
+        Vec3 grad_d;
+        const double dist = field_->distance_and_gradient(p, &grad_d);
+        if (dist < ds) {
+          j.collision += ds - dist;
+          gp -= options_.weight_collision * grad_d;
+        }
+      }
+      if (mask_.nonholonomic && terrestrial) {  // eqs. 25-29
+        double w = 0.0, wd = 0.0;
+        Vec3 dw_dv, dw_da, dwd_dv, dwd_da, dwd_dj;
+        if (heading_derivatives(v, a, jr, options_.min_heading_speed_mps, &w, &wd, &dw_dv, &dw_da, &dwd_dv, &dwd_da,
+                                &dwd_dj)) {
+          const double ew = w * w - w2max;
+          if (ew > 0.0) {
+            j.nonholonomic += ew;
+            gv += options_.weight_nonholonomic * 2.0 * w * dw_dv;
+            ga += options_.weight_nonholonomic * 2.0 * w * dw_da;
+          }
+          const double ea = wd * wd - al2max;
+          if (ea > 0.0) {
+            j.nonholonomic += ea;
+            gv += options_.weight_nonholonomic * 2.0 * wd * dwd_dv;
+            ga += options_.weight_nonholonomic * 2.0 * wd * dwd_da;
+            gj += options_.weight_nonholonomic * 2.0 * wd * dwd_dj;
+          }
+        }
+      }
+      if (want_grad) {
+        // d/dc_i of a sample: beta^(k) (dK/dp^(k))^T; d/dT_i through t = alpha T_i.
+        grad_c_.block<6, 3>(6 * i, 0) += beta[0] * gp.transpose() + beta[1] * gv.transpose() +
+                                         beta[2] * ga.transpose() + beta[3] * gj.transpose();
+        partial_T_[i] += alpha * (gp.dot(v) + gv.dot(a) + ga.dot(jr) + gj.dot(sn));
+      }
+    }
+  }
+
+  j.total = (mask_.time ? options_.weight_time * j.time : 0.0) + options_.weight_state * j.state +
+            options_.weight_collision * j.collision + options_.weight_nonholonomic * j.nonholonomic +
+            (mask_.energy ? options_.weight_energy * j.energy : 0.0);
+  if (terms != nullptr) *terms = j;
+  if (want_grad) minco_.propagate_gradient(&grad_c_, partial_T_, grad_q, grad_T);
+  return j.total;
+}
+
+// ---- Ceres ----------------------------------------------------------------------------------------
+
+namespace {
+
+// x = [q (column-major, 3 (M-1)), tau (M)].
+class CeresObjective final : public ceres::FirstOrderFunction {
+ public:
+  CeresObjective(TrajectoryCost* cost, int* evaluations) : cost_(cost), evaluations_(evaluations) {
+    const int m = cost_->num_pieces();
+    q_.resize(3, m - 1);
+    T_.resize(m);
+    gq_.resize(3, m - 1);
+    gT_.resize(m);
+  }
+  int NumParameters() const override { return 3 * (cost_->num_pieces() - 1) + cost_->num_pieces(); }
+  bool Evaluate(const double* x, double* value, double* gradient) const override {
+    const int m = cost_->num_pieces();
+    const int nq = 3 * (m - 1);
+    for (int k = 0; k < nq; ++k) q_.data()[k] = x[k];
+    for (int i = 0; i < m; ++i) T_[i] = time_from_tau(x[nq + i]);
+    ++*evaluations_;
+    if (gradient == nullptr) {
+      *value = cost_->evaluate(q_, T_, nullptr, nullptr);
+    } else {
+      *value = cost_->evaluate(q_, T_, &gq_, &gT_);
+      for (int k = 0; k < nq; ++k) gradient[k] = gq_.data()[k];
+      for (int i = 0; i < m; ++i) gradient[nq + i] = gT_[i] * time_gradient_tau(x[nq + i]);  // chain rule
+    }
+    return std::isfinite(*value);
+  }
+
+ private:
+  TrajectoryCost* cost_;
+  int* evaluations_;
+  mutable Eigen::Matrix3Xd q_;
+  mutable Eigen::VectorXd T_;
+  mutable Eigen::Matrix3Xd gq_;
+  mutable Eigen::VectorXd gT_;
+};
+
+}  // namespace
+
+std::vector<model::TrajectoryPiece> to_pieces(const MincoS3& minco, const std::vector<Mode>& modes,
+                                              const std::vector<int>& directions) {
+  std::vector<model::TrajectoryPiece> pieces(static_cast<std::size_t>(minco.num_pieces()));
+  for (int i = 0; i < minco.num_pieces(); ++i) {
+    model::TrajectoryPiece& piece = pieces[static_cast<std::size_t>(i)];
+    piece.duration_s = minco.durations()[i];
+    for (int k = 0; k < 6; ++k) piece.coeffs[static_cast<std::size_t>(k)] = minco.coefficients().row(6 * i + k).transpose();
+    piece.mode = modes[static_cast<std::size_t>(i)];
+    piece.direction = directions[static_cast<std::size_t>(i)];
+  }
+  return pieces;
+}
+
+MincoRefiner::MincoRefiner(const RefinerOptions& options, const PlannerLimits& limits,
+                           const model::VehicleParams& vehicle)
+    : options_(options), limits_(limits), ground_z_(limits.ground_height_m + vehicle.contact_height_m()) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("MincoRefiner: RefinerOptions." + error);
+  if (!limits_.IsValid(&error)) throw std::invalid_argument("MincoRefiner: PlannerLimits." + error);
+}
+
+void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& field, RefinerResult* result,
+                          RefinerSummary* summary) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  *summary = RefinerSummary();
+  const int m = static_cast<int>(problem.durations.size());
+  auto invalid = [summary](const std::string& msg) {
+    summary->status = RefinerStatus::kInvalidInput;
+    summary->message = msg;
+  };
+  if (m < 1) return invalid("no pieces");
+  if (problem.waypoints.cols() != m - 1) return invalid("waypoints must have one column per inner junction");
+  if (static_cast<int>(problem.modes.size()) != m || static_cast<int>(problem.directions.size()) != m) {
+    return invalid("one mode and one direction per piece");
+  }
+  if (!problem.head.allFinite() || !problem.tail.allFinite() || !problem.waypoints.allFinite() ||
+      !problem.durations.allFinite() || (problem.durations.array() <= 0.0).any()) {
+    return invalid("non-finite conditions or durations <= 0");
+  }
+
+  TrajectoryCost cost(options_, limits_, ground_z_, &field, problem);
+  const int nq = 3 * (m - 1);
+  std::vector<double> x(static_cast<std::size_t>(nq + m));
+  for (int k = 0; k < nq; ++k) x[static_cast<std::size_t>(k)] = problem.waypoints.data()[k];
+  for (int i = 0; i < m; ++i) x[static_cast<std::size_t>(nq + i)] = tau_from_time(problem.durations[i]);
+  cost.evaluate(problem.waypoints, problem.durations, nullptr, nullptr, &summary->initial);
+
+  int evaluations = 0;
+  ceres::GradientProblem gradient_problem(new CeresObjective(&cost, &evaluations));
+  ceres::GradientProblemSolver::Options solver_options;
+  solver_options.line_search_direction_type = ceres::LBFGS;
+  solver_options.max_lbfgs_rank = options_.lbfgs_rank;
+  solver_options.max_num_iterations = options_.max_iterations;
+  solver_options.max_solver_time_in_seconds = options_.max_solver_time_s;
+  solver_options.function_tolerance = options_.function_tolerance;
+  solver_options.gradient_tolerance = options_.gradient_tolerance;
+  solver_options.parameter_tolerance = 1e-10;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  ceres::GradientProblemSolver::Summary ceres_summary;
+  ceres::Solve(solver_options, gradient_problem, x.data(), &ceres_summary);
+
+  switch (ceres_summary.termination_type) {
+    case ceres::CONVERGENCE:
+    case ceres::USER_SUCCESS:
+      summary->status = RefinerStatus::kConverged;
+      break;
+    case ceres::NO_CONVERGENCE:
+      summary->status = RefinerStatus::kNoConvergence;
+      break;
+    default:
+      summary->status = RefinerStatus::kFailure;
+      break;
+  }
+  summary->message = ceres_summary.message;
+  summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  summary->cost_evaluations = evaluations;
+
+  result->waypoints.resize(3, m - 1);
+  result->durations.resize(m);
+  for (int k = 0; k < nq; ++k) result->waypoints.data()[k] = x[static_cast<std::size_t>(k)];
+  for (int i = 0; i < m; ++i) result->durations[i] = time_from_tau(x[static_cast<std::size_t>(nq + i)]);
+  cost.evaluate(result->waypoints, result->durations, nullptr, nullptr, &summary->final);
+  if (!std::isfinite(summary->final.total)) {
+    summary->status = RefinerStatus::kFailure;
+    summary->message = "non-finite cost at the solution";
+  }
+  result->pieces = to_pieces(cost.minco(), problem.modes, problem.directions);
+  summary->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace tabv::planner

@@ -1,0 +1,51 @@
+// Analytic distance field: known distances and the gradient against finite differences.
+#include "tabv/planner/distance_field.hpp"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace tabv::planner {
+namespace {
+
+PrimitiveField MakeField() {
+  PrimitiveField f(Eigen::AlignedBox3d(Eigen::Vector3d(-5, -5, 0), Eigen::Vector3d(5, 5, 3)));
+  f.add_box({Eigen::Vector3d(1, -1, 0), Eigen::Vector3d(2, 1, 1)});
+  f.add_cylinder({Eigen::Vector2d(-2, 0), 0.5, 0.0, 2.0});
+  return f;
+}
+
+TEST(DistanceFieldTest, KnownDistances) {
+  const PrimitiveField f = MakeField();
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(0, 0, 0.5)), 1.0, 1e-12);      // 1 m in front of the box face
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 0.5)), -0.5, 1e-12);   // inside the box, 0.5 m from faces
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 2.0)), 1.0, 1e-12);    // 1 m above the box
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(3, 2, 1)), std::sqrt(2.0), 1e-12);  // off the edge
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 1.5, 1.0)), 1.0, 1e-12);   // beside the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0, 2.5)), 0.5, 1e-12);     // above the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0.3, 1.0)), -0.2, 1e-12);  // inside the cylinder
+}
+
+TEST(DistanceFieldTest, GradientMatchesFiniteDifferences) {
+  const PrimitiveField f = MakeField();
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> ux(-4, 4), uz(0, 3);
+  const double h = 1e-6;
+  for (int n = 0; n < 200; ++n) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    // Skip points where the two obstacles are (nearly) equally far: the union has a kink there.
+    const double d_box = box_distance(f.boxes()[0], p, nullptr);
+    const double d_cyl = cylinder_distance(f.cylinders()[0], p, nullptr);
+    if (std::abs(d_box - d_cyl) < 1e-3) continue;
+    Eigen::Vector3d g;
+    f.distance_and_gradient(p, &g);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
+      const double fd = (f.distance(p + e) - f.distance(p - e)) / (2 * h);
+      EXPECT_NEAR(g[k], fd, 1e-5) << "at " << p.transpose();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tabv::planner

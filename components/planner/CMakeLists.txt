@@ -7,6 +7,10 @@ add_library(tabv_planner STATIC
   src/distance_field.cpp
   src/minco.cpp
   src/minco_refiner.cpp
+  src/kinodynamic_search.cpp
+  src/verify.cpp
+  src/planner.cpp
+  src/scenarios.cpp
 )
 add_library(tabv::planner ALIAS tabv_planner)
 target_include_directories(tabv_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -17,4 +21,6 @@ tabv_add_gtest(test_planner LABEL planner
     test/minco_test.cpp
     test/cost_gradient_test.cpp
     test/distance_field_test.cpp
+    test/scenario_test.cpp
+    test/bad_input_test.cpp
   LIBS tabv::planner)

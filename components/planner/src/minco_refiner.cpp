@@ -115,10 +115,11 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
   }
 
   const int kappa = options_.samples_per_piece;
-  const double v2max = limits_.max_speed_mps * limits_.max_speed_mps;
-  const double a2max = limits_.max_accel_mps2 * limits_.max_accel_mps2;
-  const double w2max = limits_.max_heading_rate_radps * limits_.max_heading_rate_radps;
-  const double al2max = limits_.max_heading_accel_radps2 * limits_.max_heading_accel_radps2;
+  const double margin2 = options_.limit_margin * options_.limit_margin;
+  const double v2max = margin2 * limits_.max_speed_mps * limits_.max_speed_mps;
+  const double a2max = margin2 * limits_.max_accel_mps2 * limits_.max_accel_mps2;
+  const double w2max = margin2 * limits_.max_heading_rate_radps * limits_.max_heading_rate_radps;
+  const double al2max = margin2 * limits_.max_heading_accel_radps2 * limits_.max_heading_accel_radps2;
   const double ds = limits_.safety_distance_m;
   Beta beta[5];
   for (int i = 0; i < m_; ++i) {
@@ -152,6 +153,8 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
           const double dz = p.z() - ground_z_;
           j.state += options_.ground_height_weight_per_m2 * dz * dz;
           gp.z() += options_.weight_state * options_.ground_height_weight_per_m2 * 2.0 * dz;
+          j.state += options_.ground_vertical_accel_weight_s4pm2 * a.z() * a.z();
+          ga.z() += options_.weight_state * options_.ground_vertical_accel_weight_s4pm2 * 2.0 * a.z();
         }
       }
       if (mask_.collision && field_ != nullptr) {  // eq. 24

@@ -48,11 +48,17 @@ struct SearchParams {
   int accel_levels = 5;                ///< samples of a_l in [-a_max, a_max] (eq. 15), odd
   int yaw_rate_levels = 5;             ///< samples of Omega in [-Omega_max, Omega_max] (eq. 15), odd
   int aerial_accel_levels = 3;         ///< samples per axis of a in [-a_max, a_max]^3 (eq. 16), odd
+  /// The primitives use this fraction of v_max, a_max and Omega_max, so that the seed path lies inside
+  /// what the refinement aims at (RefinerOptions::limit_margin) and the refinement need not slow it.
+  double limit_fraction = 0.8;
   double min_turn_speed_mps = 0.2;     ///< no heading change below this speed (the flat heading follows v)
-  double aerial_cost_per_s = 4.0;      ///< energy cost per second of flight, on top of the time (1 per s)
-  double takeoff_cost_s = 2.0;         ///< one-off cost of a takeoff, in seconds of driving
+  double aerial_cost_per_s = 1.0;      ///< energy cost per second of flight, on top of the time (1 per s)
+  double takeoff_cost_s = 1.0;         ///< one-off cost of a takeoff, in seconds of driving
   double reverse_cost_per_s = 1.0;     ///< extra cost per second of reversing (when allowed)
-  double heuristic_weight = 1.5;       ///< weight on the time-to-go lower bound (> 1: greedier)
+  double heuristic_weight = 2.0;       ///< weight on the time-to-go estimate (> 1: greedier)
+  /// Cell size of the 2-D obstacle-aware heuristic (Dolgov et al. 2008's "holonomic with
+  /// obstacles" cost-to-go, with cells blocked on the ground costed as flight).
+  double heuristic_resolution_m = 0.25;
   double position_resolution_m = 0.2;  ///< cell size of the closed set
   double yaw_resolution_rad = 0.3927;  ///< yaw bin of terrestrial states (pi / 8)
   double speed_resolution_mps = 0.5;   ///< speed bin of terrestrial states
@@ -69,11 +75,13 @@ struct SearchParams {
     v("accel_levels", accel_levels, {"", 3, 21, "samples of the longitudinal acceleration (odd)"});
     v("yaw_rate_levels", yaw_rate_levels, {"", 3, 21, "samples of the yaw rate (odd)"});
     v("aerial_accel_levels", aerial_accel_levels, {"", 3, 11, "samples per axis of the aerial acceleration (odd)"});
+    v("limit_fraction", limit_fraction, {"", 0.1, 1.0, "fraction of the limits the primitives use"});
     v("min_turn_speed_mps", min_turn_speed_mps, {"m/s", 0.0, 5.0, "no heading change below this speed"});
     v("aerial_cost_per_s", aerial_cost_per_s, {"1", 0.0, 1000.0, "flight energy cost per second of flight"});
     v("takeoff_cost_s", takeoff_cost_s, {"s", 0.0, 1000.0, "one-off cost of a takeoff"});
     v("reverse_cost_per_s", reverse_cost_per_s, {"1", 0.0, 1000.0, "extra cost per second of reversing"});
     v("heuristic_weight", heuristic_weight, {"", 1.0, 10.0, "weight of the time-to-go heuristic"});
+    v("heuristic_resolution_m", heuristic_resolution_m, {"m", 0.05, 10.0, "cell size of the 2-D heuristic grid"});
     v("position_resolution_m", position_resolution_m, {"m", 0.02, 5.0, "closed-set cell size"});
     v("yaw_resolution_rad", yaw_resolution_rad, {"rad", 0.01, 3.2, "closed-set yaw bin"});
     v("speed_resolution_mps", speed_resolution_mps, {"m/s", 0.01, 10.0, "closed-set speed bin"});
@@ -97,12 +105,19 @@ struct RefinerOptions {
   double weight_energy = 0.01;
   /// Height term inside J_s on terrestrial pieces: (p_z - z_ground)^2 times this (eq. 22 note).
   double ground_height_weight_per_m2 = 1000.0;
+  /// Vertical acceleration term inside J_s on terrestrial pieces: a_z^2 times this. At a takeoff the
+  /// acceleration is continuous, and a_z > 0 on the ground side would mean F_n < 0 (lift-off before
+  /// the mode change); this keeps a_z ~ 0 there so the climb starts in the air.
+  double ground_vertical_accel_weight_s4pm2 = 100.0;
+  /// The penalties aim at this fraction of v_max, a_max, Omega_max and alpha_max: the sums only see
+  /// the samples, and an exact penalty settles on the bound, so between samples it would be exceeded.
+  double limit_margin = 0.85;
   int samples_per_piece = 16;         ///< kappa_i of the penalty sums
   /// Heading-rate terms are skipped below this horizontal speed (eqs. 25-26 are singular at v = 0).
-  double min_heading_speed_mps = 0.1;
+  double min_heading_speed_mps = 0.05;
   /// Acceleration along the heading at a terrestrial start or goal at rest, so that the heading of
   /// eq. 8 is defined there and equals the goal heading ("align the velocity with the heading").
-  double rest_accel_mps2 = 0.5;
+  double rest_accel_mps2 = 1.0;
   int max_iterations = 300;
   double max_solver_time_s = 0.5;
   double function_tolerance = 1e-6;
@@ -118,6 +133,9 @@ struct RefinerOptions {
     v("weight_energy", weight_energy, {"", 0.0, 1.0e6, "jerk-energy weight"});
     v("ground_height_weight_per_m2", ground_height_weight_per_m2,
       {"1/m^2", 0.0, 1.0e9, "terrestrial height deviation weight inside J_s"});
+    v("limit_margin", limit_margin, {"", 0.1, 1.0, "fraction of the limits the penalties aim at"});
+    v("ground_vertical_accel_weight_s4pm2", ground_vertical_accel_weight_s4pm2,
+      {"s^4/m^2", 0.0, 1.0e9, "terrestrial vertical acceleration weight inside J_s"});
     v("samples_per_piece", samples_per_piece, {"", 2, 1000, "kappa: penalty samples per piece"});
     v("min_heading_speed_mps", min_heading_speed_mps, {"m/s", 0.0, 5.0, "no heading terms below this speed"});
     v("rest_accel_mps2", rest_accel_mps2, {"m/s^2", 0.0, 10.0, "acceleration along the heading at rest ends"});
@@ -136,6 +154,9 @@ struct VerifyParams {
   double ground_height_tolerance_m = 0.05;  ///< |p_z - z_ground| on terrestrial pieces
   double sample_period_s = 0.01;         ///< sampling of the check
   double min_heading_speed_mps = 0.1;    ///< heading rate and acceleration are checked above this speed
+  /// Terrestrial normal force accepted down to -this: the model's thrust blend (model/trajectory.hpp)
+  /// meets the aerial thrust m |a + g| exactly at a takeoff, so F_n crosses 0 there by construction.
+  double normal_force_tolerance_N = 0.1;
 
   template <class V>
   void visit(V& v) {
@@ -143,6 +164,8 @@ struct VerifyParams {
     v("ground_height_tolerance_m", ground_height_tolerance_m, {"m", 0.0, 1.0, "terrestrial height tolerance"});
     v("sample_period_s", sample_period_s, {"s", 1e-4, 1.0, "check sampling period"});
     v("min_heading_speed_mps", min_heading_speed_mps, {"m/s", 0.0, 5.0, "heading checks above this speed"});
+    v("normal_force_tolerance_N", normal_force_tolerance_N,
+      {"N", 0.0, 10.0, "terrestrial normal force accepted down to minus this"});
   }
   bool IsValid(std::string* error) const;
 };

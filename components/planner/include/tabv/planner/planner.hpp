@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// The planner facade: kinodynamic search -> MINCO refinement -> verification, with retries.
+///
+/// Attempt 0 refines the search path with its own time allocation. If the result fails verify(),
+/// attempt 1 refines the same path with the durations scaled by relaxed_time_scale (a relaxed
+/// allocation, more iterations); attempt 2 searches again with the search clearance widened by
+/// reseed_clearance_m (another seed path, further from obstacles) and refines that. If nothing
+/// passes, the result is a failure with the reason of the last attempt and no trajectory.
+/// The path is cut at cusps (a stop where the driving direction changes, only with allow_reverse):
+/// each stretch is refined with rest conditions at its ends and the pieces are concatenated.
+
+#include <memory>
+#include <string>
+
+#include "tabv/model/trajectory.hpp"
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/planner/distance_field.hpp"
+#include "tabv/planner/kinodynamic_search.hpp"
+#include "tabv/planner/minco_refiner.hpp"
+#include "tabv/planner/planner_params.hpp"
+#include "tabv/planner/verify.hpp"
+
+namespace tabv::planner {
+
+/// Retry policy of the facade.
+struct RetryParams {
+  int max_attempts = 3;               ///< 1..3, see the file comment
+  double relaxed_time_scale = 1.5;    ///< duration factor of attempt 1
+  double reseed_clearance_m = 0.2;    ///< extra search clearance of attempt 2
+
+  template <class V>
+  void visit(V& v) {
+    v("max_attempts", max_attempts, {"", 1, 3, "attempts: as searched, relaxed times, new seed path"});
+    v("relaxed_time_scale", relaxed_time_scale, {"", 1.0, 10.0, "duration factor of the relaxed attempt"});
+    v("reseed_clearance_m", reseed_clearance_m, {"m", 0.0, 5.0, "extra search clearance of the reseeded attempt"});
+  }
+};
+
+/// How a plan ended.
+enum class PlanStatus {
+  kSuccess,
+  kAtGoal,         ///< start already satisfies the goal: nothing to plan
+  kInvalidInput,   ///< see search.status / message (empty map, NaN heading, outside map, in collision)
+  kNoPath,         ///< the front end found no path
+  kRefineFailed,   ///< the back end failed on every attempt
+  kInfeasible,     ///< trajectories were found but none passed verify(); message has the reason
+};
+const char* ToString(PlanStatus status);
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoPath;
+  std::string message;
+  int attempts = 0;
+  SearchSummary search;    ///< last search
+  RefinerSummary refine;   ///< last refinement (of the last stretch)
+  VerifyReport verify;     ///< last verification
+  std::shared_ptr<const model::Trajectory> trajectory;  ///< null unless kSuccess
+  double frontend_s = 0.0;  ///< total search time over attempts
+  double backend_s = 0.0;   ///< total refinement time over attempts
+  bool ok() const { return status == PlanStatus::kSuccess; }
+};
+
+class Planner {
+ public:
+  /// Throws std::invalid_argument for invalid params.
+  Planner(const PlannerLimits& limits, const SearchParams& search, const RefinerOptions& refiner,
+          const VerifyParams& verify, const RetryParams& retry, const model::VehicleParams& vehicle,
+          const model::FlatnessParams& flatness = model::FlatnessParams());
+
+  PlanResult Plan(const StartState& start, const Goal& goal, const DistanceField* field) const;
+
+  double ground_body_height_m() const { return ground_z_; }
+
+ private:
+  PlannerLimits limits_;
+  SearchParams search_params_;
+  RefinerOptions refiner_options_;
+  VerifyParams verify_params_;
+  RetryParams retry_;
+  model::VehicleParams vehicle_;
+  model::FlatnessParams flatness_;
+  double ground_z_;
+};
+
+/// The refinement problems of a search path: one per stretch between cusps, with the head and tail
+/// conditions of the start, the goal and the stops (time_scale multiplies the durations).
+std::vector<RefinerProblem> make_refiner_problems(const std::vector<PathPoint>& path, const StartState& start,
+                                                  const Goal& goal, double ground_body_height_m,
+                                                  double rest_accel_mps2, double time_scale);
+
+}  // namespace tabv::planner

@@ -1,0 +1,174 @@
+// Scenario tests of the whole planner on analytic worlds (issue 12): fence -> fly over and land;
+// low wall -> drive around; goal behind -> turn without lateral motion; reversing when allowed.
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "tabv/planner/planner.hpp"
+#include "tabv/planner/scenarios.hpp"
+
+namespace tabv::planner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// No time budgets in tests (a loaded machine must not change the outcome): expansions bound the search,
+// iterations the refinement.
+Planner MakePlanner(const PlannerLimits& limits = PlannerLimits()) {
+  SearchParams search;
+  search.max_time_s = 600.0;
+  RefinerOptions refiner;
+  refiner.max_solver_time_s = 600.0;
+  return Planner(limits, search, refiner, VerifyParams(), RetryParams(), model::VehicleParams());
+}
+
+StartState GroundStart(double x, double y, double heading) {
+  StartState s;
+  s.p_W = Eigen::Vector3d(x, y, 0.0);
+  s.heading_rad = heading;
+  return s;
+}
+
+Goal GroundGoal(double x, double y, double heading) {
+  Goal g;
+  g.p_W = Eigen::Vector3d(x, y, 0.0);
+  g.heading_rad = heading;
+  return g;
+}
+
+void Print(const char* name, const PlanResult& r) {
+  std::cout << name << ": " << ToString(r.status) << " " << r.message << " | search " << ToString(r.search.status)
+            << " " << r.search.expanded_nodes << " nodes (" << r.search.expanded_aerial_nodes << " aerial) " << r.search.time_s * 1e3 << " ms, path "
+            << r.search.path.size() << " | " << r.refine.BriefReport() << " | attempts " << r.attempts
+            << " | verify: v " << r.verify.max_speed_mps << " a " << r.verify.max_accel_mps2 << " w "
+            << r.verify.max_heading_rate_radps << " dw " << r.verify.max_heading_accel_radps2 << " clr "
+            << r.verify.min_clearance_m << " dz " << r.verify.max_ground_deviation_m << " Fn "
+            << r.verify.min_normal_force_N << " flight " << r.verify.flight_time_s << " s" << std::endl;
+  std::cout << "  path:";
+  for (const PathPoint& p : r.search.path) {
+    std::cout << " (" << (p.piece_mode == Mode::kAerial ? "A" : "T") << " " << p.p_W.x() << "," << p.p_W.y() << ","
+              << p.p_W.z() << ")";
+  }
+  std::cout << std::endl;
+}
+
+TEST(ScenarioTest, FenceIsFlownOverAndTheVehicleLandsAfterIt) {
+  const PrimitiveField world = fence_world();
+  const Planner planner = MakePlanner();
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(10, 0, 0), &world);
+  Print("fence", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const model::Trajectory& traj = *r.trajectory;
+  // Over the fence (x = 5) the vehicle is in the air, above the fence top plus the vehicle radius.
+  bool crossed = false;
+  Eigen::Vector3d d[5];
+  for (double t = 0.0; t <= traj.duration_s(); t += 0.01) {
+    traj.flat_derivatives(t, d);
+    if (std::abs(d[0].x() - 5.0) < 0.1) {
+      crossed = true;
+      EXPECT_EQ(traj.mode_at(t), Mode::kAerial) << "t = " << t;
+      EXPECT_GT(d[0].z(), 1.0 + PlannerLimits().vehicle_radius_m) << "t = " << t;
+    }
+  }
+  EXPECT_TRUE(crossed);
+  // It lands after the fence and arrives driving.
+  EXPECT_EQ(traj.pieces().front().mode, Mode::kTerrestrial);
+  EXPECT_EQ(traj.pieces().back().mode, Mode::kTerrestrial);
+  double t_last_aerial = 0.0, t = 0.0;
+  for (const auto& piece : traj.pieces()) {
+    t += piece.duration_s;
+    if (piece.mode == Mode::kAerial) t_last_aerial = t;
+  }
+  traj.flat_derivatives(t_last_aerial, d);
+  EXPECT_GT(d[0].x(), 5.1);
+  traj.flat_derivatives(traj.duration_s(), d);
+  EXPECT_NEAR(d[0].x(), 10.0, 1e-6);
+  // Flies only where it must: it drives off and arrives driving (the climb over a 1 m fence with
+  // d_s = 0.5 m takes about 2.5 m at the search's 0.8 x limits).
+  for (double ts = 0.0; ts <= traj.duration_s(); ts += 0.01) {
+    traj.flat_derivatives(ts, d);
+    if (d[0].x() < 1.0 || d[0].x() > 9.5) {
+      EXPECT_EQ(traj.mode_at(ts), Mode::kTerrestrial) << "x = " << d[0].x();
+    }
+  }
+  EXPECT_LT(r.verify.flight_time_s, 0.75 * traj.duration_s());
+}
+
+TEST(ScenarioTest, LowWallIsDrivenAround) {
+  const PrimitiveField world = low_wall_world();
+  const Planner planner = MakePlanner();
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(8, 0, 0), &world);
+  Print("low wall", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  for (const auto& piece : r.trajectory->pieces()) EXPECT_EQ(piece.mode, Mode::kTerrestrial);
+  EXPECT_GT(r.verify.min_clearance_m, PlannerLimits().vehicle_radius_m);
+  EXPECT_LT(r.verify.max_ground_deviation_m, 0.05);
+}
+
+// The goal is 3 m behind the vehicle, facing the other way: a U-turn, forward all the time.
+TEST(ScenarioTest, GoalBehindTurnsWithoutLateralMotion) {
+  const PrimitiveField world = open_world();
+  const PlannerLimits limits;
+  const Planner planner = MakePlanner(limits);
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(-3, 0, kPi), &world);
+  Print("goal behind", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const model::Trajectory& traj = *r.trajectory;
+  for (const auto& piece : traj.pieces()) {
+    EXPECT_EQ(piece.mode, Mode::kTerrestrial);
+    EXPECT_EQ(piece.direction, 1);
+  }
+  EXPECT_LE(r.verify.max_heading_rate_radps, 1.05 * limits.max_heading_rate_radps);
+  EXPECT_LE(r.verify.max_heading_accel_radps2, 1.05 * limits.max_heading_accel_radps2);
+  // No lateral motion: in the reference, the velocity is along the body x axis and forward.
+  double max_lateral = 0.0;
+  for (double t = 0.0; t <= traj.duration_s(); t += 0.01) {
+    const model::TrajectorySample s = traj.evaluate(t);
+    const Eigen::Vector3d v = s.ref.x.segment<3>(model::kVel);
+    Eigen::Vector3d d[5];
+    traj.flat_derivatives(t, d);
+    const Eigen::Vector3d v_poly(d[1].x(), d[1].y(), 0.0);
+    const Eigen::Vector3d y_B = s.ref.R_WB.col(1);
+    max_lateral = std::max(max_lateral, std::abs(v_poly.dot(y_B)));
+    if (v_poly.norm() > 0.05) {
+      EXPECT_GT(v_poly.dot(s.ref.R_WB.col(0)), 0.0) << "backwards at t = " << t;
+    }
+    (void)v;
+  }
+  EXPECT_LT(max_lateral, 0.05);  // m/s; what remains is the slow start and stop below the heading threshold
+  Eigen::Vector3d d[5];
+  traj.flat_derivatives(traj.duration_s(), d);
+  EXPECT_NEAR(d[0].x(), -3.0, 1e-6);
+  const model::TrajectorySample end = traj.evaluate(traj.duration_s());
+  EXPECT_NEAR(std::cos(end.ref.psi_rad - kPi), 1.0, 1.0 - std::cos(0.2));
+}
+
+// With reversing allowed, a goal straight behind with the same heading is reached backwards.
+TEST(ScenarioTest, ReversingWhenAllowed) {
+  const PrimitiveField world = open_world();
+  PlannerLimits limits;
+  limits.allow_reverse = true;
+  const Planner planner = MakePlanner(limits);
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(-3, 0, 0), &world);
+  Print("reverse", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  bool backwards = false;
+  for (const auto& piece : r.trajectory->pieces()) backwards |= piece.direction == -1;
+  EXPECT_TRUE(backwards);
+  const model::TrajectorySample end = r.trajectory->evaluate(r.trajectory->duration_s());
+  EXPECT_NEAR(std::cos(end.ref.psi_rad), 1.0, 1.0 - std::cos(0.2));
+}
+
+// Reversing is off by default: the same goal is reached forwards.
+TEST(ScenarioTest, NoReversingByDefault) {
+  const PrimitiveField world = open_world();
+  const Planner planner = MakePlanner();
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(-3, 0, 0), &world);
+  Print("no reverse", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  for (const auto& piece : r.trajectory->pieces()) EXPECT_EQ(piece.direction, 1);
+}
+
+}  // namespace
+}  // namespace tabv::planner

@@ -23,4 +23,7 @@ tabv_add_gtest(test_planner LABEL planner
     test/distance_field_test.cpp
     test/scenario_test.cpp
     test/bad_input_test.cpp
+    test/search_test.cpp
+    test/verify_test.cpp
+    test/refiner_test.cpp
   LIBS tabv::planner)

@@ -26,6 +26,7 @@ tabv_add_gtest(test_planner LABEL planner
     test/search_test.cpp
     test/verify_test.cpp
     test/refiner_test.cpp
+    test/random_world_test.cpp
   LIBS tabv::planner)
 
 tabv_add_benchmark(bench_planner_core SOURCES bench/bench_planner_core.cpp LIBS tabv::planner)

@@ -108,7 +108,7 @@ struct RefinerOptions {
   /// Vertical acceleration term inside J_s on terrestrial pieces: a_z^2 times this. At a takeoff the
   /// acceleration is continuous, and a_z > 0 on the ground side would mean F_n < 0 (lift-off before
   /// the mode change); this keeps a_z ~ 0 there so the climb starts in the air.
-  double ground_vertical_accel_weight_s4pm2 = 100.0;
+  double ground_vertical_accel_weight_s4pm2 = 1000.0;
   /// The penalties aim at this fraction of v_max, a_max, Omega_max and alpha_max: the sums only see
   /// the samples, and an exact penalty settles on the bound, so between samples it would be exceeded.
   double limit_margin = 0.85;

@@ -1,6 +1,7 @@
 // Planner facade: search -> refine -> verify with retries (see planner.hpp).
 #include "tabv/planner/planner.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -134,8 +135,8 @@ Planner::Planner(const PlannerLimits& limits, const SearchParams& search, const 
       ground_z_(limits.ground_height_m + vehicle.contact_height_m()) {
   std::string error;
   if (!verify_params_.IsValid(&error)) throw std::invalid_argument("Planner: VerifyParams." + error);
-  if (retry_.max_attempts < 1 || retry_.max_attempts > 3) {
-    throw std::invalid_argument("Planner: RetryParams.max_attempts: must be in [1, 3]");
+  if (retry_.max_attempts < 1 || retry_.max_attempts > 4) {
+    throw std::invalid_argument("Planner: RetryParams.max_attempts: must be in [1, 4]");
   }
   // The search and refiner constructors validate the rest.
   KinodynamicSearch check_search(search_params_, limits_, vehicle_);
@@ -148,12 +149,13 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
   PlanResult result;
   std::string last_reason;
   PlanStatus last_failure = PlanStatus::kRefineFailed;
+  std::vector<RefinerProblem> refined;  // attempt 0's problems with the refined q and T (for attempt 1)
   for (int attempt = 0; attempt < retry_.max_attempts; ++attempt) {
     result.attempts = attempt + 1;
-    // Search on attempts 0 and 2 (2: a wider clearance gives another seed path).
-    if (attempt == 0 || attempt == 2) {
+    // Search on attempts 0 and 3 (3: a wider clearance gives another seed path).
+    if (attempt == 0 || attempt == 3) {
       PlannerLimits search_limits = limits_;
-      if (attempt == 2) search_limits.safety_distance_m += retry_.reseed_clearance_m;
+      if (attempt == 3) search_limits.safety_distance_m += retry_.reseed_clearance_m;
       const KinodynamicSearch search(search_params_, search_limits, vehicle_);
       result.search = search.Search(start, goal, field);
       result.frontend_s += result.search.time_s;
@@ -164,6 +166,7 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
           return result;
         }
         last_reason = "reseeded search: " + std::string(ToString(result.search.status));
+        result.attempt_reasons.push_back(last_reason);
         break;
       }
       if (result.search.path.size() < 2) {
@@ -172,32 +175,51 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
         return result;
       }
     }
-    RefinerOptions options = refiner_options_;
-    if (attempt == 1) options.max_iterations *= 2;
-    const MincoRefiner refiner(options, limits_, vehicle_);
-    const double scale = attempt == 1 ? retry_.relaxed_time_scale : 1.0;
-    const std::vector<RefinerProblem> problems =
-        make_refiner_problems(result.search.path, start, goal, ground_z_, options.rest_accel_mps2, scale);
     std::vector<model::TrajectoryPiece> pieces;
-    bool refined = true;
-    for (const RefinerProblem& pb : problems) {
-      RefinerResult rr;
-      refiner.Refine(pb, *field, &rr, &result.refine);
-      result.backend_s += result.refine.time_s;
-      if (result.refine.status == RefinerStatus::kInvalidInput || result.refine.status == RefinerStatus::kFailure) {
-        refined = false;
-        last_reason = "refinement " + std::string(ToString(result.refine.status)) + ": " + result.refine.message;
-        break;
+    if (attempt == 1) {
+      // Re-time attempt 0's result: same waypoints, longer durations, one MINCO solve per stretch.
+      if (refined.empty()) continue;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const RefinerProblem& pb : refined) {
+        MincoS3 minco;
+        minco.set_conditions(pb.head, pb.tail, static_cast<int>(pb.durations.size()));
+        minco.set_parameters(pb.waypoints, pb.durations * retry_.retime_scale);
+        const std::vector<model::TrajectoryPiece> stretch = to_pieces(minco, pb.modes, pb.directions);
+        pieces.insert(pieces.end(), stretch.begin(), stretch.end());
       }
-      pieces.insert(pieces.end(), rr.pieces.begin(), rr.pieces.end());
+      result.backend_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      RefinerOptions options = refiner_options_;
+      if (attempt == 2) options.max_iterations *= 2;
+      const MincoRefiner refiner(options, limits_, vehicle_);
+      const double scale = attempt == 2 ? retry_.relaxed_time_scale : 1.0;
+      std::vector<RefinerProblem> problems =
+          make_refiner_problems(result.search.path, start, goal, ground_z_, options.rest_accel_mps2, scale);
+      bool ok = true;
+      for (RefinerProblem& pb : problems) {
+        RefinerResult rr;
+        refiner.Refine(pb, *field, &rr, &result.refine);
+        result.backend_s += result.refine.time_s;
+        if (result.refine.status == RefinerStatus::kInvalidInput || result.refine.status == RefinerStatus::kFailure) {
+          ok = false;
+          last_reason = "refinement " + std::string(ToString(result.refine.status)) + ": " + result.refine.message;
+          result.attempt_reasons.push_back(last_reason);
+          break;
+        }
+        pieces.insert(pieces.end(), rr.pieces.begin(), rr.pieces.end());
+        pb.waypoints = rr.waypoints;
+        pb.durations = rr.durations;
+      }
+      if (!ok) continue;
+      if (attempt == 0) refined = problems;
     }
-    if (!refined) continue;
     std::shared_ptr<const model::Trajectory> trajectory;
     try {
       trajectory = std::make_shared<const model::Trajectory>(pieces, model::YawPolicy::kAlongVelocity,
                                                              start.heading_rad, vehicle_, flatness_);
     } catch (const std::invalid_argument& e) {
       last_reason = std::string("refined pieces rejected: ") + e.what();
+      result.attempt_reasons.push_back(last_reason);
       continue;
     }
     result.verify = verify(*trajectory, *field, limits_, ground_z_, verify_params_);
@@ -209,6 +231,7 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
     }
     last_failure = PlanStatus::kInfeasible;
     last_reason = "verification: " + result.verify.reason;
+    result.attempt_reasons.push_back(last_reason);
   }
   result.status = last_failure;
   result.message = last_reason;

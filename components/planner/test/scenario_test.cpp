@@ -45,6 +45,7 @@ void Print(const char* name, const PlanResult& r) {
             << r.verify.max_heading_rate_radps << " dw " << r.verify.max_heading_accel_radps2 << " clr "
             << r.verify.min_clearance_m << " dz " << r.verify.max_ground_deviation_m << " Fn "
             << r.verify.min_normal_force_N << " flight " << r.verify.flight_time_s << " s" << std::endl;
+  for (const std::string& reason : r.attempt_reasons) std::cout << "  rejected: " << reason << std::endl;
   std::cout << "  path:";
   for (const PathPoint& p : r.search.path) {
     std::cout << " (" << (p.piece_mode == Mode::kAerial ? "A" : "T") << " " << p.p_W.x() << "," << p.p_W.y() << ","

@@ -2,16 +2,20 @@
 /// @file
 /// The planner facade: kinodynamic search -> MINCO refinement -> verification, with retries.
 ///
-/// Attempt 0 refines the search path with its own time allocation. If the result fails verify(),
-/// attempt 1 refines the same path with the durations scaled by relaxed_time_scale (a relaxed
-/// allocation, more iterations); attempt 2 searches again with the search clearance widened by
-/// reseed_clearance_m (another seed path, further from obstacles) and refines that. If nothing
-/// passes, the result is a failure with the reason of the last attempt and no trajectory.
+/// Attempts, each checked by verify() (the first that passes is returned):
+///   0. refine the search path with its own time allocation;
+///   1. re-time attempt 0: the same waypoints with every duration times retime_scale (one MINCO solve,
+///      no optimisation). Slower is the usual cure of a bound overshot between penalty samples;
+///   2. refine the search path again with its durations times relaxed_time_scale (a relaxed
+///      allocation) and twice the iterations;
+///   3. search again with the clearance widened by reseed_clearance_m (another seed path), refine.
+/// If nothing passes, the result is a failure with the reason of the last attempt and no trajectory.
 /// The path is cut at cusps (a stop where the driving direction changes, only with allow_reverse):
 /// each stretch is refined with rest conditions at its ends and the pieces are concatenated.
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tabv/model/trajectory.hpp"
 #include "tabv/model/vehicle_params.hpp"
@@ -25,13 +29,15 @@ namespace tabv::planner {
 
 /// Retry policy of the facade.
 struct RetryParams {
-  int max_attempts = 3;               ///< 1..3, see the file comment
-  double relaxed_time_scale = 1.5;    ///< duration factor of attempt 1
-  double reseed_clearance_m = 0.2;    ///< extra search clearance of attempt 2
+  int max_attempts = 4;               ///< 1..4, see the file comment
+  double retime_scale = 1.15;         ///< duration factor of attempt 1
+  double relaxed_time_scale = 1.5;    ///< duration factor of attempt 2
+  double reseed_clearance_m = 0.2;    ///< extra search clearance of attempt 3
 
   template <class V>
   void visit(V& v) {
-    v("max_attempts", max_attempts, {"", 1, 3, "attempts: as searched, relaxed times, new seed path"});
+    v("max_attempts", max_attempts, {"", 1, 4, "attempts: refined, re-timed, relaxed times, new seed path"});
+    v("retime_scale", retime_scale, {"", 1.0, 10.0, "duration factor of the re-timed attempt"});
     v("relaxed_time_scale", relaxed_time_scale, {"", 1.0, 10.0, "duration factor of the relaxed attempt"});
     v("reseed_clearance_m", reseed_clearance_m, {"m", 0.0, 5.0, "extra search clearance of the reseeded attempt"});
   }
@@ -52,6 +58,7 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kNoPath;
   std::string message;
   int attempts = 0;
+  std::vector<std::string> attempt_reasons;  ///< why each rejected attempt was rejected
   SearchSummary search;    ///< last search
   RefinerSummary refine;   ///< last refinement (of the last stretch)
   VerifyReport verify;     ///< last verification

@@ -1,0 +1,114 @@
+#include "tabv/mapping/cloud_filter.hpp"
+
+#include <pcl/common/transforms.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+namespace tabv::mapping {
+
+void FilteredCloud::clear() {
+  hits_W.clear();
+  free_rays_W.clear();
+  points_in = no_return = invalid = too_near = beyond_range = ground = obstacle_points = 0;
+}
+
+struct CloudFilter::Impl {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cropped{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<pcl::PointXYZ>::Ptr world{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<pcl::PointXYZ>::Ptr hits{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<pcl::PointXYZ>::Ptr rays{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<pcl::PointXYZ> downsampled;
+  std::vector<std::uint8_t> cut;  // per cropped point: 1 = a ray cut at max_range_m
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+};
+
+CloudFilter::CloudFilter(const MappingParams& params) : params_(params), impl_(std::make_unique<Impl>()) {
+  std::string error;
+  if (!params.IsValid(&error)) throw std::invalid_argument("mapping params: " + error);
+  const auto leaf = static_cast<float>(params.downsample_leaf_m);
+  impl_->grid.setLeafSize(leaf, leaf, leaf);
+}
+
+CloudFilter::~CloudFilter() = default;
+
+void CloudFilter::filter(const float* xyz, std::size_t n_points, bool in_world_frame, const Eigen::Isometry3d& T_WC,
+                         FilteredCloud* out) {
+  out->clear();
+  out->points_in = n_points;
+  out->origin_W = T_WC.translation();
+  Impl& m = *impl_;
+  m.cropped->clear();
+  m.cropped->reserve(n_points);
+  m.cut.clear();
+  // Range crop about the sensor: in C the sensor is the origin, in W it is origin_W.
+  const Eigen::Vector3f o = in_world_frame ? Eigen::Vector3f(out->origin_W.cast<float>()) : Eigen::Vector3f::Zero();
+  const auto r_min = static_cast<float>(params_.min_range_m);
+  const auto r_max = static_cast<float>(params_.max_range_m);
+  for (std::size_t i = 0; i < n_points; ++i) {
+    const float* p = xyz + 3 * i;
+    const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+    if (!finite) {
+      if (std::isnan(p[0]) && std::isnan(p[1]) && std::isnan(p[2])) {
+        ++out->no_return;
+      } else {
+        ++out->invalid;
+      }
+      continue;
+    }
+    Eigen::Vector3f d(p[0] - o.x(), p[1] - o.y(), p[2] - o.z());
+    const float r = d.norm();
+    if (r < r_min) {
+      ++out->too_near;
+      continue;
+    }
+    if (r > r_max) {
+      // OctoMap's maxrange: the ray tells that the first r_max metres are free.
+      ++out->beyond_range;
+      d *= r_max / r;
+      m.cropped->push_back(pcl::PointXYZ(o.x() + d.x(), o.y() + d.y(), o.z() + d.z()));
+      m.cut.push_back(1);
+      continue;
+    }
+    m.cropped->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+    m.cut.push_back(0);
+  }
+  // To the world frame.
+  pcl::PointCloud<pcl::PointXYZ>* world = m.cropped.get();
+  if (!in_world_frame) {
+    pcl::transformPointCloud(*m.cropped, *m.world, T_WC.matrix().cast<float>());  // keeps the order
+    world = m.world.get();
+  }
+  // Floor out of the obstacle set: its rays still clear free space.
+  m.hits->clear();
+  m.rays->clear();
+  const auto floor_z = static_cast<float>(params_.ground_height_m + params_.ground_height_tolerance_m);
+  for (std::size_t i = 0; i < world->size(); ++i) {
+    const pcl::PointXYZ& p = world->points[i];
+    if (m.cut[i] != 0) {
+      m.rays->push_back(p);
+    } else if (p.z < floor_z) {
+      ++out->ground;
+      m.rays->push_back(p);
+    } else {
+      m.hits->push_back(p);
+    }
+  }
+  out->obstacle_points = m.hits->size();
+  // Voxel-grid downsampling (centroid per leaf).
+  const auto downsample = [&m](const pcl::PointCloud<pcl::PointXYZ>::Ptr& in, std::vector<Eigen::Vector3f>* dst) {
+    if (in->empty()) return;
+    m.grid.setInputCloud(in);
+    m.grid.filter(m.downsampled);
+    dst->reserve(m.downsampled.size());
+    for (const pcl::PointXYZ& p : m.downsampled.points) dst->emplace_back(p.x, p.y, p.z);
+  };
+  downsample(m.hits, &out->hits_W);
+  downsample(m.rays, &out->free_rays_W);
+}
+
+}  // namespace tabv::mapping

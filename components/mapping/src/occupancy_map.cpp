@@ -1,0 +1,186 @@
+#include "tabv/mapping/occupancy_map.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace tabv::mapping {
+
+namespace {
+octomap::point3d to_om(const Eigen::Vector3d& p) {
+  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+}
+octomap::point3d to_om(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
+
+std::unique_ptr<octomap::OcTree> make_tree(const OccupancyMapOptions& o) {
+  if (!(o.resolution_m > 0.0)) throw std::invalid_argument("OccupancyMap: resolution_m must be > 0");
+  auto tree = std::make_unique<octomap::OcTree>(o.resolution_m);
+  tree->setProbHit(o.prob_hit);
+  tree->setProbMiss(o.prob_miss);
+  tree->setClampingThresMin(o.clamping_min);
+  tree->setClampingThresMax(o.clamping_max);
+  tree->setOccupancyThres(o.occupancy_threshold);
+  return tree;
+}
+}  // namespace
+
+OccupancyMapOptions OccupancyMapOptions::from(const MappingParams& p) {
+  OccupancyMapOptions o;
+  o.resolution_m = p.voxel_size_m;
+  o.prob_hit = p.prob_hit;
+  o.prob_miss = p.prob_miss;
+  o.clamping_min = p.clamping_min;
+  o.clamping_max = p.clamping_max;
+  o.occupancy_threshold = p.occupancy_threshold;
+  return o;
+}
+
+OccupancyMap::OccupancyMap(const OccupancyMapOptions& options) : options_(options), tree_(make_tree(options)) {}
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+InsertSummary OccupancyMap::insert(const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3f>& hits_W,
+                                   const std::vector<Eigen::Vector3f>& free_rays_W) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // Keys are collected first so that each voxel is updated once per scan, and a voxel both hit
+  // and passed is a hit (a ray grazing an obstacle's surface voxel must not erase it).
+  octomap::KeySet free_cells;
+  octomap::KeySet hit_cells;
+  octomap::KeyRay ray;
+  const octomap::point3d origin = to_om(origin_W);
+  for (const Eigen::Vector3f& p : hits_W) {
+    const octomap::point3d end = to_om(p);
+    octomap::OcTreeKey key;
+    if (!tree_->coordToKeyChecked(end, key)) continue;
+    hit_cells.insert(key);
+    if (tree_->computeRayKeys(origin, end, ray)) free_cells.insert(ray.begin(), ray.end());
+  }
+  for (const Eigen::Vector3f& p : free_rays_W) {
+    if (tree_->computeRayKeys(origin, to_om(p), ray)) free_cells.insert(ray.begin(), ray.end());
+  }
+  InsertSummary s;
+  for (const octomap::OcTreeKey& key : free_cells) {
+    if (hit_cells.count(key) != 0) continue;
+    tree_->updateNode(key, false, false);
+    ++s.free_updates;
+  }
+  for (const octomap::OcTreeKey& key : hit_cells) {
+    tree_->updateNode(key, true, false);
+    ++s.occupied_updates;
+  }
+  s.insert_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+CellState OccupancyMap::state(const Eigen::Vector3d& p_W) const {
+  const octomap::OcTreeNode* node = tree_->search(to_om(p_W));
+  if (node == nullptr) return CellState::kUnknown;
+  return tree_->isNodeOccupied(node) ? CellState::kOccupied : CellState::kFree;
+}
+
+double OccupancyMap::probability(const Eigen::Vector3d& p_W) const {
+  const octomap::OcTreeNode* node = tree_->search(to_om(p_W));
+  return node == nullptr ? std::numeric_limits<double>::quiet_NaN() : node->getOccupancy();
+}
+
+void OccupancyMap::rasterise(OccupancyGrid* grid) const {
+  std::fill(grid->cells().begin(), grid->cells().end(), CellState::kUnknown);
+  if (tree_->getRoot() == nullptr) return;
+  const double h = grid->resolution_m();
+  const Eigen::Vector3d lo = grid->min_W();
+  const Eigen::Vector3i n = grid->size();
+  // Slightly inside the box, so that the bounding keys are those of the box's own voxels.
+  const double eps = 1e-4 * h;
+  const octomap::point3d bmin = to_om(Eigen::Vector3d(lo.array() + eps));
+  const octomap::point3d bmax = to_om(Eigen::Vector3d(grid->max_W().array() - eps));
+  for (auto it = tree_->begin_leafs_bbx(bmin, bmax), end = tree_->end_leafs_bbx(); it != end; ++it) {
+    const CellState st = tree_->isNodeOccupied(*it) ? CellState::kOccupied : CellState::kFree;
+    const double half = 0.5 * it.getSize();
+    const octomap::point3d c = it.getCoordinate();
+    int r0[3], r1[3];
+    bool empty = false;
+    for (int a = 0; a < 3; ++a) {
+      // Grid voxels whose centre lies in [c - half, c + half).
+      r0[a] = std::max(0, static_cast<int>(std::ceil((c(a) - half - lo[a]) / h - 0.5 - 1e-6)));
+      r1[a] = std::min(n[a] - 1, static_cast<int>(std::ceil((c(a) + half - lo[a]) / h - 0.5 - 1e-6)) - 1);
+      empty = empty || r0[a] > r1[a];
+    }
+    if (empty) continue;
+    for (int k = r0[2]; k <= r1[2]; ++k) {
+      for (int j = r0[1]; j <= r1[1]; ++j) {
+        for (int i = r0[0]; i <= r1[0]; ++i) grid->set(i, j, k, st);
+      }
+    }
+  }
+}
+
+double OccupancyMap::known_volume_m3() const {
+  double v = 0.0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    const double s = it.getSize();
+    v += s * s * s;
+  }
+  return v;
+}
+
+std::size_t OccupancyMap::leaf_count() const { return tree_->getRoot() == nullptr ? 0 : tree_->getNumLeafNodes(); }
+
+std::vector<Eigen::Vector3d> OccupancyMap::occupied_voxels() const {
+  std::vector<Eigen::Vector3d> out;
+  const double h = tree_->getResolution();
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    const octomap::point3d c = it.getCoordinate();
+    const int m = std::max(1, static_cast<int>(std::lround(size / h)));
+    for (int k = 0; k < m; ++k) {
+      for (int j = 0; j < m; ++j) {
+        for (int i = 0; i < m; ++i) {
+          out.emplace_back(c.x() - 0.5 * size + (i + 0.5) * h, c.y() - 0.5 * size + (j + 0.5) * h,
+                           c.z() - 0.5 * size + (k + 0.5) * h);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+double OccupancyMap::resolution_m() const { return tree_->getResolution(); }
+
+std::vector<std::uint8_t> OccupancyMap::to_binary() const {
+  std::stringstream ss(std::ios::out | std::ios::in | std::ios::binary);
+  tree_->writeBinaryData(ss);
+  const std::string s = ss.str();
+  return std::vector<std::uint8_t>(s.begin(), s.end());
+}
+
+OccupancyMap OccupancyMap::from_binary(const std::uint8_t* data, std::size_t size,
+                                       const OccupancyMapOptions& options) {
+  OccupancyMap map(options);
+  if (size == 0) return map;  // an empty tree writes nothing
+  if (data == nullptr) throw std::runtime_error("OccupancyMap::from_binary: null data with size " + std::to_string(size));
+  std::stringstream ss(std::string(reinterpret_cast<const char*>(data), size),
+                       std::ios::in | std::ios::binary);
+  map.tree_->readBinaryData(ss);
+  if (ss.fail()) {
+    throw std::runtime_error("OccupancyMap::from_binary: " + std::to_string(size) +
+                             " bytes are not an OctoMap binary stream at resolution " +
+                             std::to_string(options.resolution_m) + " m (stream ended early)");
+  }
+  if (ss.peek() != std::char_traits<char>::eof()) {
+    throw std::runtime_error("OccupancyMap::from_binary: trailing bytes after the octree (" + std::to_string(size) +
+                             " bytes; wrong resolution or not an OctoMap binary stream)");
+  }
+  return map;
+}
+
+const octomap::OcTree& OccupancyMap::octree() const { return *tree_; }
+
+}  // namespace tabv::mapping

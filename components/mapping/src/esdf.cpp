@@ -27,29 +27,39 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // In place, f read and written with `stride`: f[q] <- min(cap, min_{j : f[j] < cap} f[j] + (q - j)^2).
-// Values >= cap are no parabola (they cannot give anything below cap). v, h, z: scratch of n + 1.
-// The hull pass reads f before the output pass writes it, so in place is safe.
-void edt_1d(float* f, std::ptrdiff_t stride, int n, float cap, int* v, float* h, float* z) {
+// Values >= cap are no parabola (they cannot give anything below cap). The values are whole squared
+// voxel distances, so the envelope is computed in exact integer arithmetic and without divisions:
+// the left end of parabola k is the fraction zn[k] / zd[k] (zd > 0), compared by cross-multiplying.
+// v, h, zn, zd: scratch of n + 1. The hull pass reads f before the output pass writes it, so in
+// place is safe.
+void edt_1d(float* f, std::ptrdiff_t stride, int n, float cap, int* v, std::int64_t* h, std::int64_t* zn,
+            std::int64_t* zd) {
   int k = -1;
   for (int q = 0; q < n; ++q) {
     const float fq = f[q * stride];
     if (fq >= cap) continue;
-    const float qf = static_cast<float>(q);
-    const float hq = fq + qf * qf;
-    float s = -kInf;
+    const std::int64_t hq = static_cast<std::int64_t>(fq) + static_cast<std::int64_t>(q) * q;
+    // Intersection with parabola k at s = (hq - h[k]) / (2 (q - v[k])); pop while s <= z[k].
+    std::int64_t sn = 0, sd = 1;
     while (k >= 0) {
-      s = (hq - h[k]) / (2.0f * static_cast<float>(q - v[k]));
-      if (s <= z[k]) {
+      sn = hq - h[k];
+      sd = 2 * static_cast<std::int64_t>(q - v[k]);
+      if (k > 0 && sn * zd[k] <= zn[k] * sd) {
         --k;
       } else {
         break;
       }
     }
-    if (k < 0) s = -kInf;
     ++k;
     v[k] = q;
     h[k] = hq;
-    z[k] = s;
+    if (k == 0) {
+      zn[k] = -1;  // -infinity: parabola 0 covers the start (only z[j + 1] is ever compared)
+      zd[k] = 0;
+    } else {
+      zn[k] = sn;
+      zd[k] = sd;
+    }
   }
   if (k < 0) {
     for (int q = 0; q < n; ++q) f[q * stride] = cap;
@@ -57,18 +67,18 @@ void edt_1d(float* f, std::ptrdiff_t stride, int n, float cap, int* v, float* h,
   }
   int j = 0;
   for (int q = 0; q < n; ++q) {
-    const float qf = static_cast<float>(q);
-    while (j < k && z[j + 1] < qf) ++j;
-    const float vj = static_cast<float>(v[j]);
-    const float dq = qf - vj;
-    f[q * stride] = std::min(cap, h[j] - vj * vj + dq * dq);
+    while (j < k && zn[j + 1] < static_cast<std::int64_t>(q) * zd[j + 1]) ++j;
+    const std::int64_t vj = v[j];
+    const std::int64_t dq = q - vj;
+    f[q * stride] = std::min(cap, static_cast<float>(h[j] - vj * vj + dq * dq));
   }
 }
 
 // Same, but only over the runs of f > 0 (each with its zero neighbours): valid when f is 0 at every
 // voxel outside the set whose depth is wanted, because a zero at the run's end already bounds
 // every value inside the run better than anything beyond it.
-void edt_1d_runs(float* f, std::ptrdiff_t stride, int n, float cap, int* v, float* h, float* z) {
+void edt_1d_runs(float* f, std::ptrdiff_t stride, int n, float cap, int* v, std::int64_t* h, std::int64_t* zn,
+                 std::int64_t* zd) {
   int q = 0;
   while (q < n) {
     if (f[q * stride] <= 0.0f) {
@@ -79,7 +89,7 @@ void edt_1d_runs(float* f, std::ptrdiff_t stride, int n, float cap, int* v, floa
     while (q < n && f[q * stride] > 0.0f) ++q;
     const int s0 = std::max(a - 1, 0);
     const int s1 = std::min(q, n - 1);
-    edt_1d(f + s0 * stride, stride, s1 - s0 + 1, cap, v, h, z);
+    edt_1d(f + s0 * stride, stride, s1 - s0 + 1, cap, v, h, zn, zd);
   }
 }
 
@@ -111,7 +121,8 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
   const int longest = n.maxCoeff() + 1;
   line_v_.resize(static_cast<std::size_t>(longest));
   line_h_.resize(static_cast<std::size_t>(longest));
-  line_z_.resize(static_cast<std::size_t>(longest));
+  line_zn_.resize(static_cast<std::size_t>(longest));
+  line_zd_.resize(static_cast<std::size_t>(longest));
 
   const bool unknown_is_obstacle = options_.unknown_policy == UnknownPolicy::kOccupied;
   const CellState* s = states_.data();
@@ -119,13 +130,19 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
     return s[i] == CellState::kOccupied || (unknown_is_obstacle && s[i] == CellState::kUnknown);
   };
   const double h = resolution_m_;
-  const float cap_lin = static_cast<float>(options_.max_distance_m / h);  // voxels
-  const float cap = cap_lin * cap_lin;                                      // squared voxels
+  // Truncation (voxels). Below it every value is a whole squared voxel distance (the envelope's
+  // integer arithmetic relies on that); at and above it the value is cap.
+  const float cap_lin = static_cast<float>(options_.max_distance_m / h);
+  const float cap = cap_lin * cap_lin;
   constexpr float kFar = 1.0e7f;  // "no obstacle in this column yet" (voxels), > any cap_lin
   float* pos = dist_.data();      // squared distance of non-obstacle voxels to the obstacles
   float* neg = work_.data();      // squared depth of obstacle voxels
 
   // 1. z: exact 1-D distance by a forward and a backward sweep over whole xy planes (streaming).
+  lin_above_pos_.resize(plane);
+  lin_above_neg_.resize(plane);
+  float* lin_above_pos = lin_above_pos_.data();
+  float* lin_above_neg = lin_above_neg_.data();
   std::size_t obstacles = 0;
   for (std::size_t c = 0; c < plane; ++c) {
     const bool o = obstacle(c);
@@ -143,34 +160,43 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
       neg[i] = o ? neg[i - plane] + 1.0f : 0.0f;
     }
   }
-  for (int k = n.z() - 2; k >= 0; --k) {
+  // Backward sweep, squaring (and truncating) each plane once it is final.
+  const auto finish = [cap_lin, cap](float x) { return x >= cap_lin ? cap : x * x; };
+  for (int k = n.z() - 1; k >= 0; --k) {
     const std::size_t base = static_cast<std::size_t>(k) * plane;
+    if (k + 1 < n.z()) {
+      for (std::size_t c = 0; c < plane; ++c) {
+        const std::size_t i = base + c;
+        // The plane above is squared already: compare against its linear value.
+        pos[i] = std::min(pos[i], lin_above_pos[c] + 1.0f);
+        neg[i] = std::min(neg[i], lin_above_neg[c] + 1.0f);
+      }
+    }
     for (std::size_t c = 0; c < plane; ++c) {
       const std::size_t i = base + c;
-      pos[i] = std::min(pos[i], pos[i + plane] + 1.0f);
-      neg[i] = std::min(neg[i], neg[i + plane] + 1.0f);
+      lin_above_pos[c] = pos[i];
+      lin_above_neg[c] = neg[i];
+      pos[i] = finish(pos[i]);
+      neg[i] = finish(neg[i]);
     }
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    pos[i] = pos[i] >= cap_lin ? cap : pos[i] * pos[i];
-    neg[i] = neg[i] >= cap_lin ? cap : neg[i] * neg[i];
   }
 
   int* v = line_v_.data();
-  float* hh = line_h_.data();
-  float* z = line_z_.data();
+  std::int64_t* hh = line_h_.data();
+  std::int64_t* zn = line_zn_.data();
+  std::int64_t* zd = line_zd_.data();
   const auto nx = static_cast<std::ptrdiff_t>(n.x());
   // 2. y (stride nx), 3. x (contiguous). The depth field only over runs of obstacle voxels.
   for (int k = 0; k < n.z(); ++k) {
     float* pp = pos + static_cast<std::size_t>(k) * plane;
     float* np = neg + static_cast<std::size_t>(k) * plane;
     for (int i = 0; i < n.x(); ++i) {
-      edt_1d(pp + i, nx, n.y(), cap, v, hh, z);
-      if (obstacles > 0) edt_1d_runs(np + i, nx, n.y(), cap, v, hh, z);
+      edt_1d(pp + i, nx, n.y(), cap, v, hh, zn, zd);
+      if (obstacles > 0) edt_1d_runs(np + i, nx, n.y(), cap, v, hh, zn, zd);
     }
     for (int j = 0; j < n.y(); ++j) {
-      edt_1d(pp + j * nx, 1, n.x(), cap, v, hh, z);
-      if (obstacles > 0) edt_1d_runs(np + j * nx, 1, n.x(), cap, v, hh, z);
+      edt_1d(pp + j * nx, 1, n.x(), cap, v, hh, zn, zd);
+      if (obstacles > 0) edt_1d_runs(np + j * nx, 1, n.x(), cap, v, hh, zn, zd);
     }
   }
 
@@ -316,8 +342,8 @@ bool Esdf::contains(const Eigen::Vector3d& p_W) const {
 
 std::size_t Esdf::memory_bytes() const {
   return dist_.capacity() * sizeof(float) + work_.capacity() * sizeof(float) + states_.capacity() +
-         (line_h_.capacity() + line_z_.capacity()) * sizeof(float) +
-         line_v_.capacity() * sizeof(int);
+         (line_h_.capacity() + line_zn_.capacity() + line_zd_.capacity()) * sizeof(std::int64_t) +
+         line_v_.capacity() * sizeof(int) + (lin_above_pos_.capacity() + lin_above_neg_.capacity()) * sizeof(float);
 }
 
 }  // namespace tabv::mapping

@@ -66,12 +66,21 @@ InsertSummary OccupancyMap::insert(const Eigen::Vector3d& origin_W, const std::v
     if (tree_->computeRayKeys(origin, to_om(p), ray)) free_cells.insert(ray.begin(), ray.end());
   }
   InsertSummary s;
+  // A voxel already at its clamping bound would not change: a read-only search skips the update
+  // (which would also walk back up the tree and re-prune). A driving vehicle sees mostly the
+  // same free space again, so this is most of the rays.
+  const float min_log = tree_->getClampingThresMinLog();
+  const float max_log = tree_->getClampingThresMaxLog();
   for (const octomap::OcTreeKey& key : free_cells) {
     if (hit_cells.count(key) != 0) continue;
+    const octomap::OcTreeNode* node = tree_->search(key);
+    if (node != nullptr && node->getLogOdds() <= min_log) continue;
     tree_->updateNode(key, false, false);
     ++s.free_updates;
   }
   for (const octomap::OcTreeKey& key : hit_cells) {
+    const octomap::OcTreeNode* node = tree_->search(key);
+    if (node != nullptr && node->getLogOdds() >= max_log) continue;
     tree_->updateNode(key, true, false);
     ++s.occupied_updates;
   }

@@ -126,8 +126,9 @@ class Esdf {
   std::vector<CellState> states_;     // copy of the input states
   std::vector<float> work_;           // squared depth of obstacle voxels (voxel units)
   // 1-D transform scratch (size = longest dimension + 1)
-  std::vector<float> line_h_, line_z_;
+  std::vector<std::int64_t> line_h_, line_zn_, line_zd_;
   std::vector<int> line_v_;
+  std::vector<float> lin_above_pos_, lin_above_neg_;  // z sweep: the plane above, unsquared
 };
 
 }  // namespace tabv::mapping

@@ -21,8 +21,8 @@ namespace tabv::mapping {
 
 /// What one insert() did.
 struct InsertSummary {
-  std::size_t occupied_updates = 0;  ///< voxels updated as hits
-  std::size_t free_updates = 0;      ///< voxels updated as misses (rays passing)
+  std::size_t occupied_updates = 0;  ///< voxels updated as hits (those already clamped are skipped)
+  std::size_t free_updates = 0;      ///< voxels updated as misses (rays passing; clamped ones skipped)
   double insert_ms = 0.0;
 };
 

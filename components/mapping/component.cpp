@@ -1,0 +1,121 @@
+// The mapping component: a thin adapter from DDS topics to tabv::mapping::Mapper (depth cloud ->
+// PCL filter -> OctoMap), publishing the map as an OctoMap binary stream.
+//
+// Ports
+// | port      | dir | IDL type                 | rate                              | QoS                  |
+// |-----------|-----|--------------------------|-----------------------------------|----------------------|
+// | odom      | in  | tabv::msgs::Odometry     | 200 Hz (sim)                      | reliable             |
+// | cloud     | in  | tabv::msgs::PointCloud   | 15 Hz (sim depth camera)          | reliable, depth 2    |
+// | occupancy | out | tabv::msgs::OccupancyMap | <= publish_rate_hz, when changed  | latched              |
+// | ~/status  | out | tabv::msgs::Status       | with occupancy + every drop       | reliable             |
+//
+// Before a cloud is used the odometry input is polled, so the pose buffer holds every pose up to
+// the cloud's time whatever order the executor served the two topics in. Times are message stamps.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tabv/mapping/mapper.hpp"
+#include "tabv/runtime/component.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/message.hpp"
+#include "tabv/runtime/status.hpp"
+
+namespace tabv::mapping {
+
+class MappingComponent final : public Component {
+ public:
+  explicit MappingComponent(Context& ctx)
+      : ctx_(ctx),
+        params_(ctx.params().load<MappingParams>()),
+        mapper_(make_mapper(params_)),
+        map_pub_(ctx.advertise<tabv_msgs_OccupancyMap>("occupancy", QosProfile::latched())),
+        status_(ctx) {
+    set_string(map_msg_->header.frame_id, "world");
+    map_msg_->resolution_m = params_.voxel_size_m;
+    odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
+                                                  [this](const tabv_msgs_Odometry& m) { on_odom(m); });
+    ctx.subscribe<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2},
+                                        [this](const tabv_msgs_PointCloud& m) { on_cloud(m); });
+    ctx.add_timer(1.0 / params_.publish_rate_hz, [this] { publish_map(); });
+  }
+
+ private:
+  static Mapper make_mapper(const MappingParams& p) {
+    std::string error;
+    if (!p.IsValid(&error)) throw Error("mapping params: " + error);
+    return Mapper(p);
+  }
+
+  void on_odom(const tabv_msgs_Odometry& m) {
+    StampedPose pose;
+    pose.stamp_ns = m.header.stamp_ns;
+    pose.p_WB = {m.p_W.x, m.p_W.y, m.p_W.z};
+    pose.q_WB = Eigen::Quaterniond(m.q_WB.w, m.q_WB.x, m.q_WB.y, m.q_WB.z);
+    const PoseInsert r = mapper_.add_pose(pose);
+    if (r != PoseInsert::kOk && bad_poses_++ < 10) {
+      ctx_.log().warn("odometry at t = %.3f s ignored: %s", static_cast<double>(m.header.stamp_ns) * 1e-9,
+                      to_string(r));
+    }
+  }
+
+  void on_cloud(const tabv_msgs_PointCloud& m) {
+    odom_sub_.poll();
+    const CloudReport r = mapper_.insert_cloud(m.header.stamp_ns, m.header.frame_id != nullptr ? m.header.frame_id : "",
+                                               m.xyz._buffer, m.xyz._length, m.width, m.height);
+    last_ = r;
+    if (r.inserted()) {
+      insert_ms_max_ = std::max(insert_ms_max_, r.total_ms);
+      if (!r.message.empty()) publish_status(StatusLevel::kWarn, r.message);
+      return;
+    }
+    ++drops_;
+    if (drops_ <= 10 || drops_ % 100 == 0) ctx_.log().warn("%s dropped: %s", to_string(r.status), r.message.c_str());
+    publish_status(StatusLevel::kWarn, std::string(to_string(r.status)) + " dropped: " + r.message);
+  }
+
+  void publish_map() {
+    if (mapper_.map_version() == published_version_) return;
+    published_version_ = mapper_.map_version();
+    binary_ = mapper_.map().to_binary();
+    map_msg_->header.stamp_ns = last_.stamp_ns;
+    borrow_sequence(map_msg_->octomap_binary, binary_.data(), binary_.size());
+    map_pub_.publish(*map_msg_);
+    known_volume_m3_ = mapper_.map().known_volume_m3();
+    publish_status(StatusLevel::kInfo, "ok");
+    insert_ms_max_ = 0.0;
+  }
+
+  void publish_status(StatusLevel level, const std::string& message) {
+    status_.publish(level, message,
+                    {{"points_in", static_cast<double>(last_.points_in)},
+                     {"points_kept", static_cast<double>(last_.points_kept)},
+                     {"points_invalid", static_cast<double>(last_.points_invalid)},
+                     {"insert_ms", last_.total_ms},
+                     {"insert_ms_max", insert_ms_max_},
+                     {"known_volume_m3", known_volume_m3_},
+                     {"clouds_inserted", static_cast<double>(mapper_.clouds_inserted())},
+                     {"clouds_dropped", static_cast<double>(mapper_.clouds_dropped())},
+                     {"map_bytes", static_cast<double>(binary_.size())}});
+  }
+
+  Context& ctx_;
+  MappingParams params_;
+  Mapper mapper_;
+  Publisher<tabv_msgs_OccupancyMap> map_pub_;
+  StatusPublisher status_;
+  Subscription odom_sub_;
+  Message<tabv_msgs_OccupancyMap> map_msg_;
+  std::vector<std::uint8_t> binary_;
+  CloudReport last_;
+  std::uint64_t published_version_ = 0;
+  double known_volume_m3_ = 0.0;
+  double insert_ms_max_ = 0.0;
+  std::size_t drops_ = 0;
+  int bad_poses_ = 0;
+};
+
+}  // namespace tabv::mapping
+
+TABV_REGISTER_COMPONENT(tabv::mapping::MappingComponent, "tabv::mapping::MappingComponent")

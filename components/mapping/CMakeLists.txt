@@ -29,9 +29,9 @@ if(TABV_BUILD_TESTS)
       test/mapper_test.cpp
     LIBS tabv::mapping tabv::sim dynamicedt3d
     TIMEOUT 300)
-  # The component in a graph with the simulator and the control loop (needs those components).
-  if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi_component
-     AND TARGET tabv_trajectory_player)
+  # The component in a graph with the simulator and the control loop (needs those components;
+  # nmpc, indi and mission are added after this folder, so their targets are checked by name).
+  if("nmpc" IN_LIST TABV_PARTS AND "indi" IN_LIST TABV_PARTS AND "mission" IN_LIST TABV_PARTS)
     tabv_add_gtest(test_mapping_graph LABEL mapping
       SOURCES test/mapping_graph_test.cpp
       LIBS tabv::mapping tabv::runtime tabv::msgs tabv::sim_world

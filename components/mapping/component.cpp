@@ -4,7 +4,7 @@
 // Ports
 // | port      | dir | IDL type                 | rate                              | QoS                  |
 // |-----------|-----|--------------------------|-----------------------------------|----------------------|
-// | odom      | in  | tabv::msgs::Odometry     | 200 Hz (sim)                      | reliable             |
+// | odom      | in  | tabv::msgs::Odometry     | 200 Hz (sim)                      | reliable, depth 400  |
 // | cloud     | in  | tabv::msgs::PointCloud   | 15 Hz (sim depth camera)          | reliable, depth 2    |
 // | occupancy | out | tabv::msgs::OccupancyMap | <= publish_rate_hz, when changed  | latched              |
 // | ~/status  | out | tabv::msgs::Status       | with occupancy + every drop       | reliable             |
@@ -34,14 +34,22 @@ class MappingComponent final : public Component {
         status_(ctx) {
     set_string(map_msg_->header.frame_id, "world");
     map_msg_->resolution_m = params_.voxel_size_m;
-    odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
-                                                  [this](const tabv_msgs_Odometry& m) { on_odom(m); });
+    // Deep odometry history: while a cloud is inserted (milliseconds) the 200 Hz odometry of a sim
+    // running faster than real time must not overwrite the poses the next cloud needs.
+    odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile{Reliability::kReliable, Durability::kVolatile, 400},
+                                                  [this](const tabv_msgs_Odometry& m) { on_odom(m); }, odom_options());
     ctx.subscribe<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2},
                                         [this](const tabv_msgs_PointCloud& m) { on_cloud(m); });
     ctx.add_timer(1.0 / params_.publish_rate_hz, [this] { publish_map(); });
   }
 
  private:
+  static SubscribeOptions odom_options() {
+    SubscribeOptions o;
+    o.max_batch = 64;
+    return o;
+  }
+
   static Mapper make_mapper(const MappingParams& p) {
     std::string error;
     if (!p.IsValid(&error)) throw Error("mapping params: " + error);

@@ -15,7 +15,7 @@ add_library(tabv::mapping ALIAS tabv_mapping)
 target_include_directories(tabv_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tabv_mapping
   PUBLIC Eigen3::Eigen tabv::sim_world tabv::model
-  PRIVATE octomap octomath ${PCL_LIBRARIES} tabv::warnings)
+  PRIVATE octomap octomath ${PCL_LIBRARIES} Threads::Threads tabv::warnings)
 # PCL's headers only here (compile time stays in this component).
 target_include_directories(tabv_mapping SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(tabv_mapping PRIVATE ${PCL_DEFINITIONS})

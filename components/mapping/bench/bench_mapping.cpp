@@ -183,6 +183,15 @@ int main(int argc, char** argv) {
     for (int i = 0; i < repeats; ++i) full_ms.push_back(esdf_full.build(full).build_ms);
     out["esdf_full_ms"] = median(full_ms);
     out["esdf_full_mb"] = static_cast<double>(esdf_full.memory_bytes() + full.cell_count()) / 1e6;
+    // The same with the y and x passes on two threads (identical result).
+    mapping::EsdfOptions two = options;
+    two.threads = 2;
+    mapping::Esdf esdf_two(two);
+    std::vector<double> full2_ms, window2_ms;
+    for (int i = 0; i < repeats; ++i) full2_ms.push_back(esdf_two.build(full).build_ms);
+    for (int i = 0; i < repeats; ++i) window2_ms.push_back(esdf_two.build(window).build_ms);
+    out["esdf_full_ms_2_threads"] = median(full2_ms);
+    out["esdf_window_ms_2_threads"] = median(window2_ms);
     out["esdf_full_voxels"] = full.cell_count();
     out["method"] = "felzenszwalb_huttenlocher";
     out["max_distance_m"] = options.max_distance_m;
@@ -190,8 +199,14 @@ int main(int argc, char** argv) {
 
     // ---- 4. the same grids by dynamicEDT3D ----
     nlohmann::json dyn;
-    const DynamicResult dw = run_dynamic_edt(window, esdf_window, options.max_distance_m);
-    const DynamicResult df = run_dynamic_edt(full, esdf_full, options.max_distance_m);
+    // Compared with the exact (unsmoothed) transform of the same grids.
+    mapping::EsdfOptions exact = options;
+    exact.smooth = false;
+    mapping::Esdf exact_window(exact), exact_full(exact);
+    exact_window.build(window);
+    exact_full.build(full);
+    const DynamicResult dw = run_dynamic_edt(window, exact_window, options.max_distance_m);
+    const DynamicResult df = run_dynamic_edt(full, exact_full, options.max_distance_m);
     dyn["esdf_window_ms"] = dw.ms;
     dyn["esdf_full_ms"] = df.ms;
     dyn["esdf_full_mb"] = df.mb;

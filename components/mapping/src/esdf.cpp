@@ -9,6 +9,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "tabv/sim/world.hpp"
 
@@ -96,6 +98,9 @@ void edt_1d_runs(float* f, std::ptrdiff_t stride, int n, float cap, int* v, std:
 }  // namespace
 
 Esdf::Esdf(const EsdfOptions& options) : options_(options) {
+  if (options.threads < 1 || options.threads > 64) {
+    throw std::invalid_argument("EsdfOptions: threads must be in [1, 64] (got " + std::to_string(options.threads) + ")");
+  }
   if (!(options.max_distance_m > 0.0) || !std::isfinite(options.max_distance_m)) {
     throw std::invalid_argument("EsdfOptions: max_distance_m must be > 0 and finite (got " +
                                 std::to_string(options.max_distance_m) + ")");
@@ -119,10 +124,6 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
   work_.resize(count);
   states_ = grid.cells();
   const int longest = n.maxCoeff() + 1;
-  line_v_.resize(static_cast<std::size_t>(longest));
-  line_h_.resize(static_cast<std::size_t>(longest));
-  line_zn_.resize(static_cast<std::size_t>(longest));
-  line_zd_.resize(static_cast<std::size_t>(longest));
 
   const bool unknown_is_obstacle = options_.unknown_policy == UnknownPolicy::kOccupied;
   const CellState* s = states_.data();
@@ -181,23 +182,42 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
     }
   }
 
-  int* v = line_v_.data();
-  std::int64_t* hh = line_h_.data();
-  std::int64_t* zn = line_zn_.data();
-  std::int64_t* zd = line_zd_.data();
+  // 2. y (stride nx), 3. x (contiguous), plane by plane (planes are independent: split over
+  // threads, each with its own line scratch). The depth field only over runs of obstacle voxels.
   const auto nx = static_cast<std::ptrdiff_t>(n.x());
-  // 2. y (stride nx), 3. x (contiguous). The depth field only over runs of obstacle voxels.
-  for (int k = 0; k < n.z(); ++k) {
-    float* pp = pos + static_cast<std::size_t>(k) * plane;
-    float* np = neg + static_cast<std::size_t>(k) * plane;
-    for (int i = 0; i < n.x(); ++i) {
-      edt_1d(pp + i, nx, n.y(), cap, v, hh, zn, zd);
-      if (obstacles > 0) edt_1d_runs(np + i, nx, n.y(), cap, v, hh, zn, zd);
+  const int threads = std::max(1, std::min(options_.threads, n.z()));
+  const std::size_t line = static_cast<std::size_t>(longest);
+  line_v_.resize(line * static_cast<std::size_t>(threads));
+  line_h_.resize(line * static_cast<std::size_t>(threads));
+  line_zn_.resize(line * static_cast<std::size_t>(threads));
+  line_zd_.resize(line * static_cast<std::size_t>(threads));
+  const auto planes = [&](int t, int k0, int k1) {
+    int* v = line_v_.data() + line * static_cast<std::size_t>(t);
+    std::int64_t* hh = line_h_.data() + line * static_cast<std::size_t>(t);
+    std::int64_t* zn = line_zn_.data() + line * static_cast<std::size_t>(t);
+    std::int64_t* zd = line_zd_.data() + line * static_cast<std::size_t>(t);
+    for (int k = k0; k < k1; ++k) {
+      float* pp = pos + static_cast<std::size_t>(k) * plane;
+      float* np = neg + static_cast<std::size_t>(k) * plane;
+      for (int i = 0; i < n.x(); ++i) {
+        edt_1d(pp + i, nx, n.y(), cap, v, hh, zn, zd);
+        if (obstacles > 0) edt_1d_runs(np + i, nx, n.y(), cap, v, hh, zn, zd);
+      }
+      for (int j = 0; j < n.y(); ++j) {
+        edt_1d(pp + j * nx, 1, n.x(), cap, v, hh, zn, zd);
+        if (obstacles > 0) edt_1d_runs(np + j * nx, 1, n.x(), cap, v, hh, zn, zd);
+      }
     }
-    for (int j = 0; j < n.y(); ++j) {
-      edt_1d(pp + j * nx, 1, n.x(), cap, v, hh, zn, zd);
-      if (obstacles > 0) edt_1d_runs(np + j * nx, 1, n.x(), cap, v, hh, zn, zd);
+  };
+  if (threads == 1) {
+    planes(0, 0, n.z());
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) {
+      pool.emplace_back(planes, t, n.z() * t / threads, n.z() * (t + 1) / threads);
     }
+    planes(0, 0, n.z() / threads);
+    for (std::thread& th : pool) th.join();
   }
 
   // 4. Signed metres, zero level on the faces between obstacle and non-obstacle voxels.

@@ -298,12 +298,31 @@ TEST(Esdf, OutsideTheBoxAndBadQueries) {
   EXPECT_TRUE(std::isnan(g.x()));
   EXPECT_TRUE(std::isnan(esdf.distance({1, INFINITY, 1})));
   EXPECT_TRUE(std::isnan(Esdf().distance({1, 1, 1})));  // not built
-  EXPECT_THROW(Esdf(EsdfOptions{-1.0, UnknownPolicy::kFree, true}), std::invalid_argument);
+  EXPECT_THROW(Esdf(EsdfOptions{-1.0, UnknownPolicy::kFree, true, 1}), std::invalid_argument);
+  EXPECT_THROW(Esdf(EsdfOptions{1.0, UnknownPolicy::kFree, true, 0}), std::invalid_argument);
   OccupancyGrid flat(Eigen::Vector3d::Zero(), Eigen::Vector3i(10, 10, 1), kH);
   Esdf e;
   EXPECT_THROW(e.build(flat), std::invalid_argument);
   EXPECT_THROW(OccupancyGrid(Eigen::Vector3d::Zero(), Eigen::Vector3i(10, 0, 3), kH), std::invalid_argument);
   EXPECT_THROW(OccupancyGrid(Eigen::Vector3d::Zero(), Eigen::Vector3i(10, 3, 3), 0.0), std::invalid_argument);
+}
+
+// The result does not depend on the number of threads.
+TEST(Esdf, ThreadsGiveTheSameField) {
+  const World world(sim::WorldInfo{}, {Obstacle::box({1.0, 0.3}, {1.0, 0.7}, 1.5, 0.2), Obstacle::cylinder({-1.0, -0.5}, 0.5, 2.5)});
+  OccupancyGrid grid = OccupancyGrid::aligned({-3, -3, 0}, {3, 3, 3}, kH);
+  rasterise_world(world, &grid);
+  EsdfOptions one;
+  EsdfOptions three = one;
+  three.threads = 3;
+  Esdf a(one), b(three);
+  a.build(grid);
+  b.build(grid);
+  for (int k = 0; k < grid.size().z(); ++k) {
+    for (int j = 0; j < grid.size().y(); ++j) {
+      for (int i = 0; i < grid.size().x(); ++i) ASSERT_EQ(a.voxel_distance(i, j, k), b.voxel_distance(i, j, k));
+    }
+  }
 }
 
 // A window moved around keeps its buffers and equals a fresh build; a window sees the same

@@ -61,6 +61,8 @@ struct EsdfOptions {
   /// 0.2-0.5 m from the surface drops from about 20-40 deg to a few degrees (esdf_test.cpp). Off:
   /// the exact voxel-centre transform.
   bool smooth = true;
+  /// Threads for the y and x passes (planes are independent; the result does not depend on it).
+  int threads = 1;
 };
 
 /// Timing and counts of one build (for status topics and the benchmark).

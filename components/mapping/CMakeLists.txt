@@ -34,7 +34,7 @@ if(TABV_BUILD_TESTS)
   if("nmpc" IN_LIST TABV_PARTS AND "indi" IN_LIST TABV_PARTS AND "mission" IN_LIST TABV_PARTS)
     tabv_add_gtest(test_mapping_graph LABEL mapping
       SOURCES test/mapping_graph_test.cpp
-      LIBS tabv::mapping tabv::runtime tabv::msgs tabv::sim_world
+      LIBS tabv::mapping tabv::runtime tabv::msgs tabv::sim_world tabv::test_support
       TIMEOUT 300)
     target_include_directories(test_mapping_graph PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     add_dependencies(test_mapping_graph tabv_components)

@@ -26,6 +26,7 @@ namespace tabv::mapping {
 
 class MappingComponent final : public Component {
  public:
+  using Params = MappingParams;  // what `tabv params` lists
   explicit MappingComponent(Context& ctx)
       : ctx_(ctx),
         params_(ctx.params().load<MappingParams>()),

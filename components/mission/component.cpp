@@ -1,74 +1,125 @@
-// The trajectory player: publishes a trajectory read from a file, as the planner would, when the
-// graph is built (latched, so every subscriber gets it whenever it joins). The trajectory starts
-// `start_delay_s` after the clock's time at that moment: on sim time that is t = start_delay_s, so
-// runs are repeatable. A scripted mission for demos, tests and benchmarks.
+// The mission component: the goal sequencer (goal_sequencer.hpp) on DDS. It hands the planner one
+// goal at a time (latched, so a late planner gets it), advances when the vehicle is within the
+// goal's tolerance, and reports a goal not reached within its timeout as unreachable (the mission
+// then goes on or stops, as the goal file says). Its status carries the current goal and progress.
 //
 // Ports
-// | port       | dir | IDL type               | rate            | QoS     |
-// |------------|-----|------------------------|-----------------|---------|
-// | trajectory | out | tabv::msgs::Trajectory | once (latched)  | latched |
+// | port     | dir | IDL type           | rate                          | QoS      |
+// |----------|-----|--------------------|-------------------------------|----------|
+// | odom     | in  | tabv::msgs::Odometry | odometry rate (drives it)   | reliable |
+// | goal     | out | tabv::msgs::Goal   | at each new goal              | latched  |
+// | ~/status | out | tabv::msgs::Status | status_period_s and events    | reliable |
+#include <cmath>
 #include <string>
 
-#include "tabv/mission/trajectory_file.hpp"
-#include "tabv/model/msg_conversions.hpp"
+#include "tabv/mission/goal_sequencer.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/message.hpp"
+#include "tabv/runtime/status.hpp"
 
 namespace tabv::mission {
 
-struct TrajectoryPlayerParams {
-  std::string trajectory_file;
+struct MissionParams {
+  std::string goals_file;
+  std::string vehicle_file = "config/vehicle.yaml";
   double start_delay_s = 0.5;
+  double status_period_s = 0.5;
   template <class V>
   void visit(V& v) {
-    v("trajectory_file", trajectory_file, {"", {}, {}, "trajectory YAML (mission README)", config::kRequired});
-    v("start_delay_s", start_delay_s, {"s", 0.0, 3600.0, "delay before the first piece"});
+    v("goals_file", goals_file, {"", {}, {}, "goal file (mission README)", config::kRequired});
+    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params: the body height of ground goals"});
+    v("start_delay_s", start_delay_s, {"s", 0.0, 3600.0, "clock time of the first goal"});
+    v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
   }
 };
 
-class TrajectoryPlayer final : public Component {
+class MissionComponent final : public Component {
  public:
-  using Params = TrajectoryPlayerParams;
+  using Params = MissionParams;  // what `tabv params` lists
 
-  explicit TrajectoryPlayer(Context& ctx)
+  explicit MissionComponent(Context& ctx)
       : ctx_(ctx),
-        p_(ctx.params().load<TrajectoryPlayerParams>()),
-        file_(load(ctx.resolve_path(p_.trajectory_file))),
-        start_delay_s_(p_.start_delay_s),
-        pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())) {
-    // Validate the pieces now (a bad file fails the graph load, not the flight).
-    model::Trajectory check(file_.pieces, file_.yaw_policy, file_.yaw_rad, model::VehicleParams());
-    model::trajectory_to_msg(file_.pieces, file_.yaw_policy, file_.yaw_rad, &*msg_);
-    set_string(msg_->header.frame_id, "world");
-    const int64_t now = ctx_.clock().now_ns();  // 0 on a sim clock that has not started
-    msg_->header.stamp_ns = now;
-    msg_->id = 1;
-    msg_->start_time_ns = now + static_cast<int64_t>(start_delay_s_ * 1e9);
-    std::string error;
-    if (!pub_.publish(*msg_, &error)) throw Error("cannot publish the trajectory: " + error);
-    ctx.log().info("published %u pieces starting at %.3f s", msg_->pieces._length, msg_->start_time_ns * 1e-9);
+        p_(ctx.params().load<MissionParams>()),
+        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        sequencer_(load(ctx.resolve_path(p_.goals_file))),
+        goal_pub_(ctx.advertise<tabv_msgs_Goal>("goal", QosProfile::latched())),
+        status_(ctx) {
+    set_string(goal_->header.frame_id, "world");
+    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
+                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+    ctx.log().info("%zu goals from %s", sequencer_.goals().size(), p_.goals_file.c_str());
   }
 
  private:
-  static TrajectoryFile load(const std::string& path) {
-    if (path.empty()) throw Error("param 'trajectory_file' is required");
-    try {
-      return load_trajectory_file(path);
-    } catch (const std::exception& e) {
-      throw Error(e.what());
+  static GoalSequencer load(const std::string& path) { return GoalSequencer(load_goal_file(path)); }
+
+  void on_odometry(const tabv_msgs_Odometry& m) {
+    const double t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
+    GoalEvent event = GoalEvent::kNone;
+    if (sequencer_.state() == MissionState::kWaiting) {
+      if (t_s < p_.start_delay_s) return;
+      event = sequencer_.start(t_s);
+    } else {
+      const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
+      const double yaw = std::atan2(2.0 * (m.q_WB.w * m.q_WB.z + m.q_WB.x * m.q_WB.y),
+                                    1.0 - 2.0 * (m.q_WB.y * m.q_WB.y + m.q_WB.z * m.q_WB.z));
+      event = sequencer_.update(t_s, p, yaw, m.mode == tabv_msgs_MODE_TERRESTRIAL);
+    }
+    if (event == GoalEvent::kStarted || event == GoalEvent::kReached || event == GoalEvent::kUnreachable) {
+      publish_goal(m.header.stamp_ns, event);
+    }
+    if (event == GoalEvent::kFinished || event == GoalEvent::kStopped) {
+      ctx_.log().info("mission %s: %d of %zu goals reached, %d unreachable", to_string(sequencer_.state()),
+                      sequencer_.reached(), sequencer_.goals().size(), sequencer_.unreachable());
+    }
+    if (event != GoalEvent::kNone || t_s >= next_status_s_) {
+      next_status_s_ = t_s + p_.status_period_s;
+      const StatusLevel level = event == GoalEvent::kUnreachable || event == GoalEvent::kStopped ? StatusLevel::kWarn
+                                                                                                 : StatusLevel::kInfo;
+      status_.publish(level, std::string("mission ") + to_string(sequencer_.state()) + ", " + to_string(event),
+                      {{"goal_index", static_cast<double>(sequencer_.current())},
+                       {"goals_total", static_cast<double>(sequencer_.goals().size())},
+                       {"goals_reached", static_cast<double>(sequencer_.reached())},
+                       {"goals_unreachable", static_cast<double>(sequencer_.unreachable())},
+                       {"distance_m", sequencer_.distance_m()},
+                       {"goal_time_s", t_s - sequencer_.goal_started_s()},
+                       {"done", sequencer_.state() == MissionState::kDone ? 1.0 : 0.0}});
     }
   }
 
+  void publish_goal(int64_t stamp_ns, GoalEvent why) {
+    const GoalSpec& g = sequencer_.goal();
+    goal_->header.stamp_ns = stamp_ns;
+    goal_->id = sequencer_.goal_id();
+    // A ground-only goal sits at the body height on wheels (the planner's terrestrial height).
+    const double z = g.modes == GoalModes::kTerrestrial ? vehicle_.contact_height_m() : g.position_m.z();
+    goal_->p_W = {g.position_m.x(), g.position_m.y(), z};
+    goal_->has_heading = g.heading_rad.has_value();
+    goal_->yaw_rad = g.heading_rad.value_or(0.0);
+    goal_->allow_terrestrial = g.modes != GoalModes::kAerial;
+    goal_->allow_aerial = g.modes != GoalModes::kTerrestrial;
+    goal_->tolerance_m = g.tolerance_m;
+    std::string error;
+    if (!goal_pub_.publish(*goal_, &error)) {
+      status_.publish(StatusLevel::kError, "cannot publish goal: " + error);
+      return;
+    }
+    ctx_.log().info("goal %zu of %zu (%s): (%.2f, %.2f, %.2f)", sequencer_.current() + 1, sequencer_.goals().size(),
+                    to_string(why), goal_->p_W.x, goal_->p_W.y, goal_->p_W.z);
+  }
+
   Context& ctx_;
-  TrajectoryPlayerParams p_;
-  TrajectoryFile file_;
-  double start_delay_s_;
-  Publisher<tabv_msgs_Trajectory> pub_;
-  Message<tabv_msgs_Trajectory> msg_;
+  MissionParams p_;
+  model::VehicleParams vehicle_;
+  GoalSequencer sequencer_;
+  Publisher<tabv_msgs_Goal> goal_pub_;
+  Message<tabv_msgs_Goal> goal_;
+  StatusPublisher status_;
+  double next_status_s_ = 0.0;
 };
 
 }  // namespace tabv::mission
 
-TABV_REGISTER_COMPONENT(tabv::mission::TrajectoryPlayer, "tabv::mission::TrajectoryPlayer")
+TABV_REGISTER_COMPONENT(tabv::mission::MissionComponent, "tabv::mission::MissionComponent")

@@ -11,6 +11,7 @@ add_library(tabv_planner STATIC
   src/verify.cpp
   src/planner.cpp
   src/scenarios.cpp
+  src/replanner.cpp
 )
 add_library(tabv::planner ALIAS tabv_planner)
 target_include_directories(tabv_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -30,3 +31,10 @@ tabv_add_gtest(test_planner LABEL planner
   LIBS tabv::planner)
 
 tabv_add_benchmark(bench_planner_core SOURCES bench/bench_planner_core.cpp LIBS tabv::planner)
+
+# The DDS component (the only file with runtime/DDS code): build/lib/libtabv_planner_component.so.
+# It plans on the mapping component's occupancy through a mapping ESDF (esdf_field.hpp).
+if(TARGET tabv::mapping)
+  tabv_add_component(tabv_planner_component SOURCES component.cpp
+    LIBS tabv::planner tabv::mapping tabv::model tabv::model_msgs)
+endif()

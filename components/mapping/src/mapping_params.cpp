@@ -3,16 +3,13 @@
 #include <cmath>
 #include <sstream>
 
-#include "tabv/model/param_check.hpp"
+#include "tabv/config/config.hpp"
 
 namespace tabv::mapping {
 
-bool MappingParams::IsValid(std::string* error) const {
-  MappingParams copy = *this;  // visit() takes a mutable object (it is also the loader's entry point)
-  model::RangeChecker checker;
-  copy.visit(checker);
-  std::string message = checker.error;
-  if (message.empty()) {
+bool MappingParams::check_consistency(std::string* error) const {
+  std::string message;
+  {
     std::ostringstream s;
     bool finite_camera = true;
     for (double c : camera_position_B_m) finite_camera = finite_camera && std::isfinite(c);
@@ -34,5 +31,7 @@ bool MappingParams::IsValid(std::string* error) const {
   if (error != nullptr) *error = message;
   return false;
 }
+
+bool MappingParams::IsValid(std::string* error) const { return config::is_valid(*this, error); }
 
 }  // namespace tabv::mapping

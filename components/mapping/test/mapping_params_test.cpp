@@ -42,7 +42,7 @@ TEST(MappingParams, ErrorsNameTheField) {
     return e;
   };
   EXPECT_NE(error_of([](MappingParams& p) { p.max_range_m = -1.0; }).find("max_range_m"), std::string::npos);
-  EXPECT_NE(error_of([](MappingParams& p) { p.voxel_size_m = std::nan(""); }).find("voxel_size_m: must be a finite"),
+  EXPECT_NE(error_of([](MappingParams& p) { p.voxel_size_m = std::nan(""); }).find("voxel_size_m: must be finite"),
             std::string::npos);
   EXPECT_NE(error_of([](MappingParams& p) { p.min_range_m = 9.0; }).find("min_range_m"), std::string::npos);
   EXPECT_NE(error_of([](MappingParams& p) { p.camera_position_B_m = {0.1, 0.0}; }).find("camera_position_B_m"),

@@ -9,7 +9,7 @@
 namespace tabv::mapping {
 
 /// Mapping parameters. Every field is listed once in visit() with its unit, range and a one-line
-/// doc; the runtime's ParamSet::load() and IsValid() both use that list.
+/// doc; the config loader, ParamSet::load() and IsValid() all use that list.
 struct MappingParams {
   // ---- the cloud -------------------------------------------------------------------------------
   /// Points nearer to the sensor than this are dropped (the camera's own blind zone, rotor blades).
@@ -80,6 +80,8 @@ struct MappingParams {
 
   /// True if every field is in its range and the fields are consistent; otherwise writes
   /// "<field>: <reason>" to *error (if not null).
+  /// Constraints between fields; writes "<field>: <reason>" and returns false when one fails.
+  bool check_consistency(std::string* error) const;
   bool IsValid(std::string* error) const;
 };
 

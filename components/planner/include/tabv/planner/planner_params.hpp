@@ -39,6 +39,8 @@ struct PlannerLimits {
     v("max_flight_height_m", max_flight_height_m, {"m", 0.2, 100.0, "highest flight height above the ground"});
     v("allow_reverse", allow_reverse, {"", {}, {}, "allow driving backwards (eta = -1)"});
   }
+  /// Constraints between fields; writes "<field>: <reason>" and returns false when one fails.
+  bool check_consistency(std::string* error) const;
   bool IsValid(std::string* error) const;
 };
 
@@ -92,6 +94,8 @@ struct SearchParams {
     v("max_expansions", max_expansions, {"", 1, 1.0e8, "node expansions before giving up"});
     v("max_time_s", max_time_s, {"s", 0.001, 600.0, "wall-time budget of one search"});
   }
+  /// Constraints between fields; writes "<field>: <reason>" and returns false when one fails.
+  bool check_consistency(std::string* error) const;
   bool IsValid(std::string* error) const;
 };
 

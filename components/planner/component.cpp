@@ -1,0 +1,239 @@
+// The planner component: plans with tabv::planner::Planner (search -> MINCO refinement -> verify)
+// on the ESDF of the latest occupancy map, around start and goal, and publishes the trajectory the
+// NMPC tracks. The decisions (when to replan, from which state) are tabv::planner::Replanner's.
+//
+// Ports
+// | port       | dir | IDL type                 | rate                              | QoS      |
+// |------------|-----|--------------------------|-----------------------------------|----------|
+// | odom       | in  | tabv::msgs::Odometry     | odometry rate (checks at check_rate_hz) | reliable |
+// | goal       | in  | tabv::msgs::Goal         | per goal                          | latched  |
+// | occupancy  | in  | tabv::msgs::OccupancyMap | mapping's publish rate            | latched  |
+// | trajectory | out | tabv::msgs::Trajectory   | per plan                          | latched  |
+// | ~/status   | out | tabv::msgs::Status       | per plan attempt and status_period_s | reliable |
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "tabv/mapping/esdf.hpp"
+#include "tabv/mapping/occupancy_map.hpp"
+#include "tabv/model/msg_conversions.hpp"
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/planner/esdf_field.hpp"
+#include "tabv/planner/planner.hpp"
+#include "tabv/planner/replanner.hpp"
+#include "tabv/runtime/component.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/message.hpp"
+#include "tabv/runtime/status.hpp"
+
+namespace tabv::planner {
+
+struct PlannerComponentParams {
+  std::string vehicle_file = "config/vehicle.yaml";
+  double check_rate_hz = 10.0;
+  double status_period_s = 1.0;
+  double esdf_max_distance_m = 2.0;
+  bool unknown_is_occupied = false;
+  PlannerLimits limits;
+  SearchParams search;
+  RefinerOptions refiner;
+  VerifyParams verify;
+  RetryParams retry;
+  ReplanParams replan;
+  template <class V>
+  void visit(V& v) {
+    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("check_rate_hz", check_rate_hz, {"Hz", 0.1, 1000.0, "how often odometry triggers a replanning check"});
+    v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
+    v("esdf_max_distance_m", esdf_max_distance_m, {"m", 0.2, 20.0, "ESDF truncation"});
+    v("unknown_is_occupied", unknown_is_occupied, {"", {}, {}, "plan around unseen space (else through it)"});
+    v("limits", limits, {"", {}, {}, "motion limits and geometry (PlannerLimits)"});
+    v("search", search, {"", {}, {}, "front end (SearchParams)"});
+    v("refiner", refiner, {"", {}, {}, "MINCO back end (RefinerOptions)"});
+    v("verify", verify, {"", {}, {}, "checks before publishing (VerifyParams)"});
+    v("retry", retry, {"", {}, {}, "retries on failure (RetryParams)"});
+    v("replan", replan, {"", {}, {}, "when and from where to replan (ReplanParams)"});
+  }
+};
+
+class PlannerComponent final : public Component {
+ public:
+  using Params = PlannerComponentParams;  // what `tabv params` lists
+
+  explicit PlannerComponent(Context& ctx)
+      : ctx_(ctx),
+        p_(ctx.params().load<PlannerComponentParams>()),
+        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        planner_(p_.limits, p_.search, p_.refiner, p_.verify, p_.retry, vehicle_),
+        replanner_(p_.replan, p_.limits.vehicle_radius_m),
+        traj_pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())),
+        status_(ctx) {
+    set_string(traj_msg_->header.frame_id, "world");
+    mapping::EsdfOptions eo;
+    eo.max_distance_m = p_.esdf_max_distance_m;
+    eo.unknown_policy = p_.unknown_is_occupied ? mapping::UnknownPolicy::kOccupied : mapping::UnknownPolicy::kFree;
+    esdf_options_ = eo;
+    ctx.subscribe<tabv_msgs_Goal>("goal", QosProfile::latched(), [this](const tabv_msgs_Goal& m) { on_goal(m); });
+    SubscribeOptions optional;
+    optional.required = false;  // without a map the planner plans in free space (bounded by the window)
+    ctx.subscribe<tabv_msgs_OccupancyMap>(
+        "occupancy", QosProfile::latched(), [this](const tabv_msgs_OccupancyMap& m) { on_map(m); }, optional);
+    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
+                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+  }
+
+ private:
+  void on_goal(const tabv_msgs_Goal& m) {
+    Goal g;
+    g.p_W = Eigen::Vector3d(m.p_W.x, m.p_W.y, m.p_W.z);
+    g.mode = m.allow_terrestrial && m.allow_aerial ? GoalMode::kAny
+             : m.allow_aerial                      ? GoalMode::kAerial
+                                                   : GoalMode::kTerrestrial;
+    if (!m.allow_terrestrial && !m.allow_aerial) {
+      status_.publish(StatusLevel::kError, "goal " + std::to_string(m.id) + " rejected: it allows no mode");
+      return;
+    }
+    // A terrestrial arrival without a given heading keeps the heading of the approach; the planner
+    // needs one, so it gets NaN only when the message's heading itself is not finite.
+    g.heading_rad = m.has_heading ? m.yaw_rad : 0.0;
+    if (!g.p_W.allFinite() || (m.has_heading && !std::isfinite(m.yaw_rad))) {
+      status_.publish(StatusLevel::kError, "goal " + std::to_string(m.id) + " rejected: not finite");
+      return;
+    }
+    goal_has_heading_ = m.has_heading;
+    replanner_.set_goal(g, m.id);
+    ctx_.log().info("goal %llu: (%.2f, %.2f, %.2f)", static_cast<unsigned long long>(m.id), g.p_W.x(), g.p_W.y(),
+                    g.p_W.z());
+  }
+
+  void on_map(const tabv_msgs_OccupancyMap& m) {
+    try {
+      mapping::OccupancyMapOptions o;
+      o.resolution_m = m.resolution_m;
+      map_ = std::make_shared<mapping::OccupancyMap>(
+          mapping::OccupancyMap::from_binary(m.octomap_binary._buffer, m.octomap_binary._length, o));
+      map_changed_ = true;
+    } catch (const std::exception& e) {
+      status_.publish(StatusLevel::kError, std::string("occupancy map rejected: ") + e.what());
+    }
+  }
+
+  // The ESDF over the planning window from the latest map (free space without one).
+  std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, double* build_ms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    mapping::OccupancyGrid grid = mapping::OccupancyGrid::aligned(
+        window.min(), window.max(), p_.replan.esdf_resolution_m,
+        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
+    if (map_) map_->rasterise(&grid);
+    auto esdf = std::make_shared<mapping::Esdf>(esdf_options_);
+    esdf->build(grid);
+    *build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return std::make_shared<EsdfField>(esdf);
+  }
+
+  void on_odometry(const tabv_msgs_Odometry& m) {
+    const double t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
+    if (t_s < next_check_s_) return;
+    next_check_s_ = t_s + 1.0 / p_.check_rate_hz;
+    const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
+    if (!p.allFinite()) return;
+    // The collision check runs on the field of the last plan, refreshed with each new map.
+    if (map_changed_ && field_ && replanner_.goal()) {
+      double ms = 0.0;
+      field_ = field_for(field_->bounds(), &ms);
+      map_changed_ = false;
+    }
+    const ReplanReason reason = replanner_.should_replan(t_s, p, field_.get());
+    if (reason == ReplanReason::kNone) {
+      if (t_s >= next_status_s_) publish_status(StatusLevel::kInfo, "idle", t_s);
+      return;
+    }
+    const double yaw = std::atan2(2.0 * (m.q_WB.w * m.q_WB.z + m.q_WB.x * m.q_WB.y),
+                                  1.0 - 2.0 * (m.q_WB.y * m.q_WB.y + m.q_WB.z * m.q_WB.z));
+    plan(t_s, p, yaw, model::mode_from_msg(m.mode), reason);
+  }
+
+  void plan(double t_s, const Eigen::Vector3d& p, double yaw, model::Mode mode, ReplanReason reason) {
+    double start_time_s = 0.0;
+    const StartState start = replanner_.start_state(t_s, p, yaw, mode, &start_time_s);
+    Goal goal = *replanner_.goal();
+    if (!goal_has_heading_ && goal.mode != GoalMode::kAerial) {
+      // No heading asked: arrive heading from the start towards the goal.
+      const Eigen::Vector2d d = (goal.p_W - start.p_W).head<2>();
+      goal.heading_rad = d.norm() > 1e-3 ? std::atan2(d.y(), d.x()) : start.heading_rad;
+    }
+    const Eigen::AlignedBox3d window =
+        replanner_.window(start.p_W, goal.p_W, p_.limits.ground_height_m,
+                          p_.limits.max_flight_height_m + p_.limits.vehicle_radius_m + p_.limits.safety_distance_m);
+    double esdf_ms = 0.0;
+    field_ = field_for(window, &esdf_ms);
+    map_changed_ = false;
+    const PlanResult r = planner_.Plan(start, goal, field_.get());
+    ++plans_;
+    last_reason_ = ToString(reason);
+    last_frontend_ms_ = 1e3 * r.frontend_s;
+    last_backend_ms_ = 1e3 * r.backend_s;
+    last_esdf_ms_ = esdf_ms;
+    if (!r.ok()) {
+      ++failures_;
+      replanner_.plan_failed(t_s);
+      publish_status(StatusLevel::kWarn, std::string("plan failed (") + ToString(r.status) + "): " + r.message, t_s);
+      return;
+    }
+    model::trajectory_to_msg(r.trajectory->pieces(), r.trajectory->yaw_policy(), r.trajectory->yaw_rad(),
+                             &*traj_msg_);
+    traj_msg_->header.stamp_ns = static_cast<int64_t>(t_s * 1e9);
+    traj_msg_->id = ++trajectory_id_;
+    traj_msg_->start_time_ns = static_cast<int64_t>(std::llround(start_time_s * 1e9));
+    std::string error;
+    if (!traj_pub_.publish(*traj_msg_, &error)) {
+      publish_status(StatusLevel::kError, "cannot publish the trajectory: " + error, t_s);
+      return;
+    }
+    replanner_.set_trajectory(r.trajectory, start_time_s, t_s);
+    ctx_.log().info("trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms",
+                    static_cast<unsigned long long>(trajectory_id_), last_reason_.c_str(), r.trajectory->num_pieces(),
+                    r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_);
+    publish_status(StatusLevel::kInfo, std::string("planned (") + last_reason_ + ")", t_s);
+  }
+
+  void publish_status(StatusLevel level, const std::string& message, double t_s) {
+    next_status_s_ = t_s + p_.status_period_s;
+    status_.publish(level, message,
+                    {{"plans", static_cast<double>(plans_)},
+                     {"failures", static_cast<double>(failures_)},
+                     {"trajectory_id", static_cast<double>(trajectory_id_)},
+                     {"goal_id", static_cast<double>(replanner_.goal_id())},
+                     {"frontend_ms", last_frontend_ms_},
+                     {"backend_ms", last_backend_ms_},
+                     {"esdf_ms", last_esdf_ms_}});
+  }
+
+  Context& ctx_;
+  PlannerComponentParams p_;
+  model::VehicleParams vehicle_;
+  Planner planner_;
+  Replanner replanner_;
+  mapping::EsdfOptions esdf_options_;
+  Publisher<tabv_msgs_Trajectory> traj_pub_;
+  Message<tabv_msgs_Trajectory> traj_msg_;
+  StatusPublisher status_;
+  std::shared_ptr<mapping::OccupancyMap> map_;
+  std::shared_ptr<EsdfField> field_;
+  bool map_changed_ = false;
+  bool goal_has_heading_ = false;
+  double next_check_s_ = 0.0;
+  double next_status_s_ = 0.0;
+  std::uint64_t trajectory_id_ = 0;
+  int plans_ = 0;
+  int failures_ = 0;
+  std::string last_reason_ = "none";
+  double last_frontend_ms_ = 0.0;
+  double last_backend_ms_ = 0.0;
+  double last_esdf_ms_ = 0.0;
+};
+
+}  // namespace tabv::planner
+
+TABV_REGISTER_COMPONENT(tabv::planner::PlannerComponent, "tabv::planner::PlannerComponent")

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tabv/config/config.hpp"
+#include "tabv/mission/goal_sequencer.hpp"
 #include "tabv/mission/trajectory_file.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/graph.hpp"
@@ -23,17 +24,18 @@ namespace fs = std::filesystem;
 
 const fs::path kConfig = fs::path(TABV_SOURCE_DIR) / "config";
 
-enum class Kind { kGraph, kVehicle, kSimParams, kWorld, kTrajectory };
+enum class Kind { kGraph, kVehicle, kSimParams, kWorld, kTrajectory, kGoals };
 
 // What each file under config/ is. A new file must be added here (the test fails otherwise).
 Kind kind_of(const fs::path& rel) {
   const std::string dir = rel.parent_path().string();
   const std::string name = rel.filename().string();
-  if (dir == "graphs" || dir == "examples" || (dir == "bench" && name.rfind("control_", 0) == 0)) return Kind::kGraph;
+  if (rel == "navigation.yaml" || dir == "graphs" || dir == "examples" || (dir == "bench" && name.rfind("control_", 0) == 0)) return Kind::kGraph;
   if (rel == "vehicle.yaml") return Kind::kVehicle;
   if (rel == "bench/sim_bench.yaml") return Kind::kSimParams;
   if (dir == "worlds") return Kind::kWorld;
   if (dir == "trajectories") return Kind::kTrajectory;
+  if (dir == "goals") return Kind::kGoals;
   ADD_FAILURE() << "config/" << rel.string() << ": unknown kind of file; add it to kind_of() in " << __FILE__;
   return Kind::kGraph;
 }
@@ -66,6 +68,9 @@ void load(Kind kind, const std::string& path) {
       break;
     case Kind::kTrajectory:
       mission::load_trajectory_file(path);
+      break;
+    case Kind::kGoals:
+      mission::load_goal_file(path);
       break;
   }
 }
@@ -138,6 +143,7 @@ TEST(ConfigFiles, ATypoInEachKindOfFileNamesTheFileAndLine) {
   expect_typo_rejected(Kind::kWorld, "worlds/forest50.yaml", "ceiling_m");
   expect_typo_rejected(Kind::kWorld, "worlds/forest50.yaml", "pillar_density_per_m2");       // in forest:
   expect_typo_rejected(Kind::kTrajectory, "trajectories/hover_1m.yaml", "duration_s");        // in a piece
+  expect_typo_rejected(Kind::kGoals, "goals/forest20.yaml", "heading_tolerance_rad");          // in a goal
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 // | occupancy  | in  | tabv::msgs::OccupancyMap | mapping's publish rate            | latched  |
 // | trajectory | out | tabv::msgs::Trajectory   | per plan                          | latched  |
 // | ~/status   | out | tabv::msgs::Status       | per plan attempt and status_period_s | reliable |
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -181,6 +182,18 @@ class PlannerComponent final : public Component {
       publish_status(StatusLevel::kWarn, std::string("plan failed (") + ToString(r.status) + "): " + r.message, t_s);
       return;
     }
+    // Planning takes wall time while the simulator goes on: the start may have passed by now. From
+    // rest, any later start is the same state, so the trajectory starts now; a replan from the
+    // reference in force is continuous only at its start, so lateness is counted and reported.
+    const double now_s = static_cast<double>(ctx_.clock().now_ns()) * 1e-9;
+    const bool from_rest = replanner_.trajectory() == nullptr || start.v_W.norm() + std::abs(start.speed_mps) < 1e-6;
+    last_late_s_ = 0.0;
+    if (from_rest) {
+      start_time_s = std::max(start_time_s, now_s + 1.0 / p_.check_rate_hz);
+    } else if (now_s > start_time_s) {
+      last_late_s_ = now_s - start_time_s;
+      ++late_plans_;
+    }
     model::trajectory_to_msg(r.trajectory->pieces(), r.trajectory->yaw_policy(), r.trajectory->yaw_rad(),
                              &*traj_msg_);
     traj_msg_->header.stamp_ns = static_cast<int64_t>(t_s * 1e9);
@@ -195,7 +208,14 @@ class PlannerComponent final : public Component {
     ctx_.log().info("trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms",
                     static_cast<unsigned long long>(trajectory_id_), last_reason_.c_str(), r.trajectory->num_pieces(),
                     r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_);
-    publish_status(StatusLevel::kInfo, std::string("planned (") + last_reason_ + ")", t_s);
+    if (last_late_s_ > 0.0) {
+      publish_status(StatusLevel::kWarn,
+                     "planned (" + last_reason_ + "), published " + std::to_string(last_late_s_) +
+                         " s after its start: raise replan.lookahead_s",
+                     t_s);
+    } else {
+      publish_status(StatusLevel::kInfo, std::string("planned (") + last_reason_ + ")", t_s);
+    }
   }
 
   void publish_status(StatusLevel level, const std::string& message, double t_s) {
@@ -207,7 +227,9 @@ class PlannerComponent final : public Component {
                      {"goal_id", static_cast<double>(replanner_.goal_id())},
                      {"frontend_ms", last_frontend_ms_},
                      {"backend_ms", last_backend_ms_},
-                     {"esdf_ms", last_esdf_ms_}});
+                     {"esdf_ms", last_esdf_ms_},
+                     {"late_plans", static_cast<double>(late_plans_)},
+                     {"late_s", last_late_s_}});
   }
 
   Context& ctx_;
@@ -232,6 +254,8 @@ class PlannerComponent final : public Component {
   double last_frontend_ms_ = 0.0;
   double last_backend_ms_ = 0.0;
   double last_esdf_ms_ = 0.0;
+  int late_plans_ = 0;
+  double last_late_s_ = 0.0;
 };
 
 }  // namespace tabv::planner

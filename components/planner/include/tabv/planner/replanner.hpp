@@ -25,7 +25,7 @@ namespace tabv::planner {
 
 struct ReplanParams {
   double replan_period_s = 2.0;            ///< replan this often while a goal is active
-  double lookahead_s = 0.3;                ///< a new trajectory starts this far ahead of now
+  double lookahead_s = 0.6;                ///< a new trajectory starts this far ahead of now (> planning latency)
   double collision_check_horizon_s = 4.0;  ///< how far ahead the trajectory is checked on each new map
   double collision_check_step_s = 0.05;    ///< sampling of that check
   double min_replan_interval_s = 0.5;      ///< never more often than this (map-triggered replans)

@@ -1,0 +1,35 @@
+# Autonomous navigation in an unknown forest (the paper's Sec. VI-C): the map starts empty; the
+# depth camera's clouds build it as the vehicle goes, and the planner drives where it can and flies
+# over what it cannot drive around (the fence across the map).
+#   sim -> cloud, odom -> mapping -> occupancy -> planner -> trajectory -> nmpc -> indi -> sim
+#   mission (goal sequencer) -> goal -> planner
+#   build/bin/tabv run config/navigation.yaml [--seed S] [--realtime]
+graph: navigation
+clock: sim
+components:
+  - name: sim
+    library: tabv_sim_component
+    params:
+      world_file: config/worlds/forest20.yaml
+      start_x_m: -8.0
+      start_y_m: 0.0
+      wait_control_command: true
+      lockstep_timeout_s: 0.5
+  - name: mapping
+    library: tabv_mapping_component
+    params:
+      publish_rate_hz: 4.0
+  - name: planner
+    library: tabv_planner_component
+  - name: mission
+    library: tabv_mission_component
+    params:
+      goals_file: config/goals/forest20.yaml
+      start_delay_s: 0.5
+  - name: nmpc
+    library: tabv_nmpc_component
+  - name: indi
+    library: tabv_indi_component
+    params:
+      lockstep_control_period_s: 0.005
+      lockstep_timeout_s: 0.5

@@ -39,3 +39,11 @@ tabv_add_gtest(test_readme_params LABEL tools
   LIBS tabv::runtime tabv::test_support)
 target_compile_definitions(test_readme_params PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_readme_params tabv tabv_components)
+
+# The whole navigation graph on a short world (label navigation).
+if(TARGET tabv::system_bench)
+  tabv_add_gtest(test_navigation LABEL navigation TIMEOUT 600
+    SOURCES test_navigation.cpp
+    LIBS tabv::system_bench tabv::test_support)
+  add_dependencies(test_navigation tabv_components)
+endif()

@@ -123,6 +123,12 @@ std::string find_component_library(const std::string& library, const std::string
   throw Error("library '" + library + "' not found (searched: " + (list.empty() ? "nothing" : list) + ")");
 }
 
+std::uint64_t component_seed(std::uint64_t run_seed, const std::string& full_name) {
+  std::uint64_t h = 1469598103934665603ull ^ run_seed;
+  for (char ch : full_name) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  return h;
+}
+
 ComponentLibrary::ComponentLibrary(const std::string& library, const std::vector<std::string>& dirs)
     : lib_(open_library(find_component_library(library, fs::current_path().string(), dirs), "component library")) {}
 ComponentLibrary::~ComponentLibrary() = default;
@@ -278,10 +284,7 @@ detail::ComponentConfig component_config(const ComponentSpec& c, const GraphSpec
     config.remaps[resolve_topic_name(from, c.ns, c.name)] = resolve_topic_name(to, c.ns, c.name);
   }
   config.qos = c.qos;
-  // The component's seed: the run seed mixed with its name (FNV-1a), so components differ.
-  uint64_t h = 1469598103934665603ull ^ options.seed;
-  for (char ch : c.full_name()) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
-  config.seed = h;
+  config.seed = component_seed(options.seed, c.full_name());
   config.origin = spec.where(c);
   config.realtime = options.realtime;
   config.base_dir = base_dir;

@@ -27,6 +27,7 @@ constexpr BenchInfo kBenches[] = {
     {"control", "the paper's control benchmarks in full simulation (issue 7)"},
     {"planning", "the paper's planning benchmark"},
     {"mapping", "point cloud to occupancy to ESDF"},
+    {"navigation", "autonomous navigation in seeded unknown forests (the whole graph)"},
 };
 
 [[noreturn]] void exec_bench(const std::string& name, const std::vector<std::string>& args) {

@@ -1,7 +1,9 @@
-// `tabv run GRAPH.yaml [--only a,b] [--domain N] [--seed N] [--duration S] [--realtime] [--json FILE]`
+// `tabv run GRAPH.yaml [--only a,b] [--domain N] [--seed N] [--duration S] [--realtime] [--json FILE]
+//  [--report FILE] [--world FILE] [--goals FILE]`
 #include "run.hpp"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -13,6 +15,9 @@
 
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/graph.hpp"
+#ifdef TABV_HAVE_SYSTEM_BENCH
+#include "tabv/bench/navigation.hpp"
+#endif
 
 namespace tabv::cli {
 
@@ -25,7 +30,66 @@ struct RunArgs {
   double duration_s = 0.0;
   bool realtime = false;
   std::string json;
+  std::string report;
+  std::string world;
+  std::string goals;
 };
+
+bool has_component(const GraphSpec& spec, const std::string& library) {
+  for (const auto& c : spec.components) {
+    if (c.library == library) return true;
+  }
+  return false;
+}
+
+void write_file(const std::string& path, const std::string& text, const char* what) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw Error(std::string(what) + ": cannot write '" + path + "'");
+}
+
+#ifdef TABV_HAVE_SYSTEM_BENCH
+// A navigation graph (one with the mission component) runs through the navigation harness: a
+// progress line while it runs, a summary at the end, --json and --report.
+int run_navigation_graph(const RunArgs& args, sigset_t* stop_signals) {
+  bench::NavigationOptions o;
+  o.graph_file = args.graph;
+  if (!args.world.empty()) o.world_file = args.world;
+  if (!args.goals.empty()) o.goals_file = args.goals;
+  o.seed = args.seed;
+  o.realtime = args.realtime;
+  if (args.duration_s > 0.0) o.max_sim_time_s = args.duration_s;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  o.progress = [tty, last = std::chrono::steady_clock::time_point()](const bench::NavigationProgress& p) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty && now - last < std::chrono::seconds(5)) return;  // plain lines, every 5 s
+    last = now;
+    std::fprintf(stderr, "%ssim %6.1f s  wall %6.1f s  distance %6.1f m  goals %d/%d  %s  replans %d  collisions %d%s",
+                 tty ? "\r" : "", p.sim_time_s, p.wall_time_s, p.distance_m, p.goals_reached, p.goals_total,
+                 p.aerial ? "flying " : "driving", p.replans, p.collisions, tty ? "  " : "\n");
+    std::fflush(stderr);
+  };
+  o.should_stop = [stop_signals] {
+    timespec zero{0, 0};
+    const int sig = sigtimedwait(stop_signals, nullptr, &zero);
+    return sig == SIGINT || sig == SIGTERM;
+  };
+  const bench::NavigationResult r = bench::run_navigation(o);
+  std::fprintf(stderr, "\n");
+  std::fprintf(stderr,
+               "tabv run: navigation %s%s%s: %d of %d goals, %.1f m (%.1f m flown), %.1f s sim in %.1f s wall "
+               "(x%.1f), %d replans, %d collisions, tracking RMSE %.3f m, energy %.0f J\n",
+               r.success ? "succeeded" : "failed", r.success ? "" : " - ", r.failure.c_str(), r.goals_reached,
+               r.goals_total, r.distance_m, r.flight_distance_m, r.sim_time_s, r.wall_time_s, r.real_time_factor,
+               r.replans, r.collisions, r.tracking_rmse_m, r.energy_J);
+  if (!args.json.empty()) write_file(args.json, bench::to_json(r).dump(2) + "\n", "--json");
+  if (!args.report.empty()) {
+    write_file(args.report, bench::html_report(r), "--report");
+    std::fprintf(stderr, "tabv run: report in %s (open it in a browser)\n", args.report.c_str());
+  }
+  return r.success ? 0 : 1;
+}
+#endif
 
 int run(const RunArgs& args) {
   // Block the stop signals in every thread (DDS threads inherit the mask) and wait for them here.
@@ -36,6 +100,14 @@ int run(const RunArgs& args) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   GraphSpec spec = load_graph_file(args.graph);
+#ifdef TABV_HAVE_SYSTEM_BENCH
+  if (args.only.empty() && has_component(spec, "tabv_mission_component")) {
+    return run_navigation_graph(args, &stop_signals);
+  }
+#endif
+  if (!args.report.empty() || !args.world.empty() || !args.goals.empty()) {
+    throw Error("--report, --world and --goals need a navigation graph (one with tabv_mission_component)");
+  }
   RunOptions options;
   options.domain = args.domain;
   options.only = args.only;
@@ -97,7 +169,11 @@ void register_run_command(CLI::App& app, int* exit_code) {
   run_cmd->add_option("--duration", args->duration_s, "Stop after S seconds (sim time on a sim clock)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_flag("--realtime", args->realtime, "Pace simulated time to the wall clock");
-  run_cmd->add_option("--json", args->json, "Write a run summary to FILE");
+  run_cmd->add_option("--json", args->json, "Write a run summary to FILE (a navigation graph: its metrics)");
+  run_cmd->add_option("--report", args->report, "Navigation graphs: write an HTML run report to FILE");
+  run_cmd->add_option("--world", args->world, "Navigation graphs: the simulator's world file")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--goals", args->goals, "Navigation graphs: the mission's goal file")->check(CLI::ExistingFile);
   run_cmd->callback([args, exit_code] { *exit_code = run(*args); });
 }
 

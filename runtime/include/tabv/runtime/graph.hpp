@@ -25,6 +25,7 @@
 /// an error naming the file and the line.
 #include <dds/dds.h>
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -132,6 +133,10 @@ class Graph {
   std::unique_ptr<ClockSource> clock_source_;
   bool started_ = false;
 };
+
+/// The seed a component of a run gets (Context::seed()): the run's seed mixed with the component's
+/// full name (FNV-1a), so components differ and a harness can rebuild what a component drew.
+std::uint64_t component_seed(std::uint64_t run_seed, const std::string& full_name);
 
 /// A component library opened for what it registers (class name, params), without running it:
 /// `tabv params`, and the checks of graph files in tests.

@@ -1,0 +1,14 @@
+# System-level benchmark harnesses (the whole graph, as the paper's experiments): navigation here;
+# `tabv bench navigation` runs bench_navigation, `tabv run --json/--report` uses the same harness.
+add_library(tabv_system_bench STATIC src/navigation.cpp src/navigation_report.cpp)
+add_library(tabv::system_bench ALIAS tabv_system_bench)
+target_include_directories(tabv_system_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tabv_system_bench
+  PUBLIC tabv::runtime tabv::sim_world nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE tabv::msgs tabv::model tabv::model_msgs tabv::sim tabv::mapping tabv::warnings)
+target_compile_definitions(tabv_system_bench PRIVATE
+  TABV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TABV_COMPONENT_DIR="${PROJECT_BINARY_DIR}/lib")
+
+add_executable(bench_navigation src/bench_navigation_main.cpp)
+target_link_libraries(bench_navigation PRIVATE tabv::system_bench CLI11::CLI11 tabv::warnings)
+add_dependencies(bench_navigation tabv_components)

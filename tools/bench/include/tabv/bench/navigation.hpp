@@ -1,0 +1,107 @@
+#pragma once
+/// @file
+/// The navigation harness: runs a navigation graph (config/navigation.yaml: sim, mapping, planner,
+/// mission, nmpc, indi in sim-time lockstep) in this process until the mission ends, records it
+/// from outside the components (the simulator's ground truth and status, the trajectories, the
+/// rotor commands, the mission's and planner's statuses) and computes the run's metrics. Used by
+/// `tabv run --json/--report`, `tabv bench navigation` and the navigation test.
+///
+/// Energy model (energy_J): ideal momentum-theory hover power of each rotor, P_i = T_i^(3/2) /
+/// sqrt(2 rho A), with air density rho = 1.225 kg/m^3 and A the disc area of the simulator's rotor
+/// radius, divided by a figure of merit of 0.6 (small propellers: 0.5-0.7), summed over the four
+/// commanded rotor thrusts and integrated over sim time. It counts thrust, not wheel losses.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "tabv/sim/world.hpp"
+
+namespace tabv::bench {
+
+struct NavigationProgress {
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double distance_m = 0.0;
+  int goals_reached = 0;
+  int goals_total = 0;
+  bool aerial = false;
+  int replans = 0;
+  int collisions = 0;
+};
+
+struct NavigationOptions {
+  std::string graph_file;                 ///< default: config/navigation.yaml of the source tree
+  std::optional<std::string> world_file;  ///< replaces the sim component's world_file
+  std::optional<std::string> goals_file;  ///< replaces the mission component's goals_file
+  std::uint64_t seed = 1;                 ///< the run's seed (the forest of a seeded world too)
+  double max_sim_time_s = 150.0;          ///< the run fails when the mission has not ended by then
+  double max_wall_time_s = 900.0;
+  bool realtime = false;
+  /// Called about twice a wall second while the run goes.
+  std::function<void(const NavigationProgress&)> progress;
+  /// Polled while the run goes; true ends it (Ctrl-C in `tabv run`), with failure "stopped".
+  std::function<bool()> should_stop;
+};
+
+struct PathSample {
+  double t_s;
+  Eigen::Vector3d p_W;
+  double speed_mps;
+  bool aerial;
+  double tracking_error_m;  ///< NaN while no trajectory is in force
+};
+
+struct PlannedTrajectory {
+  std::uint64_t id = 0;
+  double start_time_s = 0.0;
+  std::vector<Eigen::Vector3d> points;  ///< sampled every 0.1 s
+  std::vector<bool> aerial;
+};
+
+struct NavigationResult {
+  bool success = false;  ///< every goal reached, no collision, no lockstep timeout, mission ended in time
+  std::string failure;   ///< why not (empty on success)
+  int goals_reached = 0;
+  int goals_total = 0;
+  int goals_unreachable = 0;
+  int collisions = 0;
+  int lockstep_timeouts = 0;
+  double distance_m = 0.0;
+  double flight_distance_m = 0.0;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;
+  int replans = 0;
+  int plan_failures = 0;
+  int late_plans = 0;
+  double tracking_rmse_m = 0.0;
+  double energy_J = 0.0;
+  int mode_switches = 0;  ///< takeoffs and landings (contact changes that last 0.1 s)
+  std::string world_file;
+  std::uint64_t seed = 0;
+  std::vector<PathSample> path;  ///< ground truth at 20 Hz
+  std::vector<PlannedTrajectory> trajectories;
+  std::vector<Eigen::Vector3d> mapped_voxels;  ///< occupied voxels of the last occupancy map
+  double map_resolution_m = 0.1;
+  std::vector<sim::Obstacle> obstacles;  ///< the true world (as the simulator built it)
+  Eigen::Vector2d bounds_min_xy_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d bounds_max_xy_m = Eigen::Vector2d::Zero();
+};
+
+/// Runs one navigation. Throws tabv::Error for a bad graph or options.
+NavigationResult run_navigation(const NavigationOptions& options);
+
+/// The JSON of issue 13 (goals_reached, goals_total, success, collisions, distance_m, ...).
+nlohmann::json to_json(const NavigationResult& result);
+
+/// A self-contained HTML report (inline SVG, no network): the map from above (true obstacles, what
+/// the map saw), the planned trajectories and the path coloured by mode, altitude and speed over
+/// time, the tracking error, and the summary table.
+std::string html_report(const NavigationResult& result);
+
+}  // namespace tabv::bench

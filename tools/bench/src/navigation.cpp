@@ -1,0 +1,376 @@
+#include "tabv/bench/navigation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <thread>
+
+#include "tabv/mapping/occupancy_map.hpp"
+#include "tabv/model/msg_conversions.hpp"
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/msgs.hpp"
+#include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/error.hpp"
+#include "tabv/runtime/graph.hpp"
+#include "tabv/sim/sim_params.hpp"
+#include "tabv/sim/world_file.hpp"
+
+#ifndef TABV_SOURCE_DIR
+#define TABV_SOURCE_DIR "."
+#endif
+#ifndef TABV_COMPONENT_DIR
+#define TABV_COMPONENT_DIR "."
+#endif
+
+namespace tabv::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using SteadyClock = std::chrono::steady_clock;
+
+constexpr double kAirDensity_kgpm3 = 1.225;
+constexpr double kFigureOfMerit = 0.6;
+constexpr double kModeDebounce_s = 0.1;
+
+ComponentSpec* find_component(GraphSpec* spec, const std::string& library) {
+  for (ComponentSpec& c : spec->components) {
+    if (c.library == library) return &c;
+  }
+  return nullptr;
+}
+
+// A path as the components resolve it (Context::resolve_path): beside the graph file, else in the
+// source tree.
+std::string resolve(const std::string& path, const std::string& graph_file) {
+  const fs::path p(path);
+  if (p.is_absolute()) return path;
+  const fs::path beside = fs::path(graph_file).parent_path() / p;
+  if (fs::exists(beside)) return beside.string();
+  return (fs::path(TABV_SOURCE_DIR) / p).string();
+}
+
+std::string param_string(const ComponentSpec& c, const char* key, const std::string& fallback) {
+  const YAML::Node n = config::detail::child(c.params, key);
+  return n.IsDefined() && n.IsScalar() ? n.Scalar() : fallback;
+}
+
+class Reader {
+ public:
+  Reader(dds_entity_t participant, const dds_topic_descriptor_t* desc, const std::string& topic, bool latched) {
+    const dds_entity_t t =
+        dds_create_topic(participant, desc, dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+    if (t < 0) throw Error("navigation harness: cannot create topic " + topic + ": " + dds_strretcode(t));
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    if (latched) dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    reader_ = dds_create_reader(participant, t, q, nullptr);
+    dds_delete_qos(q);
+    if (reader_ < 0) throw Error("navigation harness: cannot read " + topic + ": " + dds_strretcode(reader_));
+  }
+  bool matched() const {
+    dds_subscription_matched_status_t st{};
+    dds_get_subscription_matched_status(reader_, &st);
+    return st.current_count > 0;
+  }
+  template <class T, class F>
+  int take(F&& f) {
+    int total = 0;
+    for (;;) {
+      dds::LoanedSamples batch(reader_, 64);
+      if (batch.size() == 0) return total;
+      for (int i = 0; i < batch.size(); ++i) {
+        if (!batch.info(i).valid_data) continue;
+        f(*static_cast<const T*>(batch.sample(i)));
+        ++total;
+      }
+    }
+  }
+
+ private:
+  dds_entity_t reader_;
+};
+
+double value_of(const tabv_msgs_Status& m, const char* name, double fallback) {
+  for (uint32_t i = 0; i < m.values._length; ++i) {
+    if (m.values._buffer[i].name != nullptr && std::string(m.values._buffer[i].name) == name) {
+      return m.values._buffer[i].value;
+    }
+  }
+  return fallback;
+}
+
+struct ActiveTrajectory {
+  std::shared_ptr<const model::Trajectory> trajectory;
+  double start_time_s = 0.0;
+};
+
+}  // namespace
+
+NavigationResult run_navigation(const NavigationOptions& options) {
+  const std::string graph_file =
+      options.graph_file.empty() ? std::string(TABV_SOURCE_DIR) + "/config/navigation.yaml" : options.graph_file;
+  GraphSpec spec = load_graph_file(graph_file);
+  ComponentSpec* sim_c = find_component(&spec, "tabv_sim_component");
+  ComponentSpec* mission_c = find_component(&spec, "tabv_mission_component");
+  if (sim_c == nullptr || mission_c == nullptr) {
+    throw Error(graph_file + ": a navigation graph needs tabv_sim_component and tabv_mission_component");
+  }
+  if (options.world_file) sim_c->params["world_file"] = *options.world_file;
+  if (options.goals_file) mission_c->params["goals_file"] = *options.goals_file;
+
+  NavigationResult result;
+  result.seed = options.seed;
+  result.world_file = resolve(param_string(*sim_c, "world_file", ""), graph_file);
+  // The world as the simulator builds it: its file with the sim component's seed.
+  if (!param_string(*sim_c, "world_file", "").empty()) {
+    const sim::World world = sim::load_world(result.world_file, component_seed(options.seed, sim_c->full_name()));
+    result.obstacles = world.obstacles();
+    result.bounds_min_xy_m = world.info().bounds.min_xy_m;
+    result.bounds_max_xy_m = world.info().bounds.max_xy_m;
+  }
+  const ComponentSpec* nmpc_c = find_component(&spec, "tabv_nmpc_component");
+  const model::VehicleParams vehicle = model::load_vehicle_params(
+      resolve(nmpc_c ? param_string(*nmpc_c, "vehicle_file", "config/vehicle.yaml") : "config/vehicle.yaml", graph_file));
+  const double rotor_area_m2 = M_PI * std::pow(sim::SimParams{}.rotor_radius_m, 2);
+
+  RunOptions run;
+  run.seed = options.seed;
+  run.realtime = options.realtime;
+  run.library_dirs = {TABV_COMPONENT_DIR};
+  const dds_domainid_t domain = dds::resolve_domain_id(std::nullopt, spec.domain_id);
+  dds::ensure_domain(domain, spec.dds_config);
+  const dds_entity_t pp = dds::create_participant(domain, "/navigation_harness", dds::kUserDataTool);
+  if (pp < 0) throw Error(std::string("navigation harness: no DDS participant: ") + dds_strretcode(pp));
+  struct Participant {
+    dds_entity_t pp;
+    ~Participant() { dds_delete(pp); }
+  } participant{pp};
+  Reader truth(pp, &tabv_msgs_Odometry_desc, sim_c->full_name() + "/ground_truth", false);
+  Reader sim_status(pp, &tabv_msgs_Status_desc, sim_c->full_name() + "/status", false);
+  Reader mission_status(pp, &tabv_msgs_Status_desc, mission_c->full_name() + "/status", false);
+  const ComponentSpec* planner_c = find_component(&spec, "tabv_planner_component");
+  std::unique_ptr<Reader> planner_status;
+  if (planner_c != nullptr) {
+    planner_status = std::make_unique<Reader>(pp, &tabv_msgs_Status_desc, planner_c->full_name() + "/status", false);
+  }
+  Reader trajectory(pp, &tabv_msgs_Trajectory_desc, "/trajectory", true);
+  Reader thrust(pp, &tabv_msgs_RotorThrustCommand_desc, "/rotor_thrust_cmd", false);
+  Reader occupancy(pp, &tabv_msgs_OccupancyMap_desc, "/occupancy", true);
+
+  std::vector<uint8_t> last_map;
+  double last_map_resolution = 0.1;
+  ActiveTrajectory active, pending;
+  double sq_error_sum = 0.0;
+  int error_count = 0;
+  double last_path_t = -1.0;
+  bool have_prev = false;
+  Eigen::Vector3d prev_p = Eigen::Vector3d::Zero();
+  bool prev_aerial = false;
+  bool stable_aerial = false;
+  double candidate_since_s = std::numeric_limits<double>::quiet_NaN();
+  double last_thrust_t = std::numeric_limits<double>::quiet_NaN();
+  double last_power_W = 0.0;
+  bool mission_ended = false;
+  bool mission_stopped = false;
+  double sim_t = 0.0;
+
+  {
+    Graph graph(std::move(spec), run);
+    // The recorder must match before the simulator starts stepping.
+    const auto match_deadline = SteadyClock::now() + std::chrono::seconds(10);
+    while (!truth.matched() && SteadyClock::now() < match_deadline) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    graph.start();
+    const auto wall_start = SteadyClock::now();
+    auto next_progress = wall_start;
+    for (;;) {
+      int n = 0;
+      n += trajectory.take<tabv_msgs_Trajectory>([&](const tabv_msgs_Trajectory& m) {
+        ActiveTrajectory a;
+        try {
+          a.trajectory = std::make_shared<const model::Trajectory>(model::trajectory_from_msg(m, vehicle));
+        } catch (const std::exception&) {
+          return;  // the NMPC rejects it too (its status says so)
+        }
+        a.start_time_s = static_cast<double>(m.start_time_ns) * 1e-9;
+        PlannedTrajectory planned;
+        planned.id = m.id;
+        planned.start_time_s = a.start_time_s;
+        Eigen::Vector3d d[5];
+        for (double t = 0.0; t <= a.trajectory->duration_s(); t += 0.1) {
+          a.trajectory->flat_derivatives(t, d);
+          planned.points.push_back(d[0]);
+          planned.aerial.push_back(a.trajectory->mode_at(t) == model::Mode::kAerial);
+        }
+        result.trajectories.push_back(std::move(planned));
+        pending = a;  // in force from its start time on
+      });
+      n += truth.take<tabv_msgs_Odometry>([&](const tabv_msgs_Odometry& m) {
+        const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
+        sim_t = std::max(sim_t, t);
+        const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
+        const bool aerial = m.mode == tabv_msgs_MODE_AERIAL;
+        if (pending.trajectory && t >= pending.start_time_s) {
+          active = pending;
+          pending = {};
+        }
+        double err = std::numeric_limits<double>::quiet_NaN();
+        if (active.trajectory) {
+          Eigen::Vector3d d[5];
+          active.trajectory->flat_derivatives(std::clamp(t - active.start_time_s, 0.0, active.trajectory->duration_s()),
+                                              d);
+          // On the ground the reference height is the contact height (the polynomial's z is not used).
+          Eigen::Vector3d ref = d[0];
+          if (active.trajectory->mode_at(t - active.start_time_s) == model::Mode::kTerrestrial) {
+            ref.z() = vehicle.contact_height_m();
+          }
+          err = (ref - p).norm();
+          sq_error_sum += err * err;
+          ++error_count;
+        }
+        if (have_prev) {
+          const double step = (p - prev_p).norm();
+          result.distance_m += step;
+          if (aerial || prev_aerial) result.flight_distance_m += step;
+        }
+        // A mode switch counts when the new contact state has lasted kModeDebounce_s (a wheel
+        // bouncing off the ground for a few milliseconds is not a takeoff).
+        if (!have_prev) {
+          stable_aerial = aerial;
+        } else if (aerial != stable_aerial) {
+          if (!std::isfinite(candidate_since_s)) candidate_since_s = t;
+          if (t - candidate_since_s >= kModeDebounce_s) {
+            stable_aerial = aerial;
+            ++result.mode_switches;
+            candidate_since_s = std::numeric_limits<double>::quiet_NaN();
+          }
+        } else {
+          candidate_since_s = std::numeric_limits<double>::quiet_NaN();
+        }
+        have_prev = true;
+        prev_p = p;
+        prev_aerial = aerial;
+        if (t - last_path_t >= 0.05 - 1e-9) {
+          last_path_t = t;
+          result.path.push_back({t, p, Eigen::Vector3d(m.v_W.x, m.v_W.y, m.v_W.z).norm(), aerial, err});
+        }
+      });
+      n += thrust.take<tabv_msgs_RotorThrustCommand>([&](const tabv_msgs_RotorThrustCommand& m) {
+        const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
+        double power = 0.0;
+        for (double f : m.thrust_N) power += std::pow(std::max(0.0, f), 1.5) / std::sqrt(2.0 * kAirDensity_kgpm3 * rotor_area_m2);
+        power /= kFigureOfMerit;
+        if (std::isfinite(last_thrust_t) && t > last_thrust_t) result.energy_J += last_power_W * (t - last_thrust_t);
+        last_thrust_t = t;
+        last_power_W = power;
+      });
+      n += sim_status.take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
+        result.collisions = std::max(result.collisions, static_cast<int>(value_of(m, "collisions", 0.0)));
+        result.lockstep_timeouts =
+            std::max(result.lockstep_timeouts, static_cast<int>(value_of(m, "lockstep_timeouts", 0.0)));
+      });
+      n += mission_status.take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
+        result.goals_total = static_cast<int>(value_of(m, "goals_total", result.goals_total));
+        result.goals_reached = static_cast<int>(value_of(m, "goals_reached", result.goals_reached));
+        result.goals_unreachable = static_cast<int>(value_of(m, "goals_unreachable", result.goals_unreachable));
+        const std::string text = m.message != nullptr ? m.message : "";
+        if (value_of(m, "done", 0.0) > 0.5) mission_ended = true;
+        if (text.rfind("mission stopped", 0) == 0) {
+          mission_ended = true;
+          mission_stopped = true;
+        }
+      });
+      if (planner_status) {
+        n += planner_status->take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
+          result.replans = std::max(result.replans, static_cast<int>(value_of(m, "plans", 0.0)));
+          result.plan_failures = std::max(result.plan_failures, static_cast<int>(value_of(m, "failures", 0.0)));
+          result.late_plans = std::max(result.late_plans, static_cast<int>(value_of(m, "late_plans", 0.0)));
+        });
+      }
+      occupancy.take<tabv_msgs_OccupancyMap>([&](const tabv_msgs_OccupancyMap& m) {
+        last_map.assign(m.octomap_binary._buffer, m.octomap_binary._buffer + m.octomap_binary._length);
+        last_map_resolution = m.resolution_m;
+      });
+      const auto now = SteadyClock::now();
+      result.wall_time_s = std::chrono::duration<double>(now - wall_start).count();
+      if (options.progress && now >= next_progress) {
+        next_progress = now + std::chrono::milliseconds(500);
+        options.progress({sim_t, result.wall_time_s, result.distance_m, result.goals_reached, result.goals_total,
+                          prev_aerial, result.replans, result.collisions});
+      }
+      if (mission_ended) break;
+      if (options.should_stop && options.should_stop()) {
+        result.failure = "stopped before the mission ended";
+        break;
+      }
+      if (sim_t > options.max_sim_time_s) {
+        result.failure = "mission not over after " + std::to_string(options.max_sim_time_s) + " s of sim time";
+        break;
+      }
+      if (result.wall_time_s > options.max_wall_time_s) {
+        result.failure = "mission not over after " + std::to_string(options.max_wall_time_s) + " s of wall time";
+        break;
+      }
+      if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    graph.stop();
+  }
+  result.sim_time_s = sim_t;
+  result.real_time_factor = result.wall_time_s > 0.0 ? sim_t / result.wall_time_s : 0.0;
+  result.tracking_rmse_m = error_count > 0 ? std::sqrt(sq_error_sum / error_count) : 0.0;
+  result.map_resolution_m = last_map_resolution;
+  if (!last_map.empty()) {
+    try {
+      mapping::OccupancyMapOptions o;
+      o.resolution_m = last_map_resolution;
+      result.mapped_voxels = mapping::OccupancyMap::from_binary(last_map.data(), last_map.size(), o).occupied_voxels();
+    } catch (const std::exception&) {
+      // the report then shows no map; the mapping component's status tells why
+    }
+  }
+  if (result.failure.empty()) {
+    if (mission_stopped) {
+      result.failure = "mission stopped: a goal was unreachable";
+    } else if (result.goals_reached < result.goals_total) {
+      result.failure = std::to_string(result.goals_total - result.goals_reached) + " goal(s) not reached";
+    } else if (result.collisions > 0) {
+      result.failure = std::to_string(result.collisions) + " collision(s)";
+    } else if (result.lockstep_timeouts > 0) {
+      result.failure = std::to_string(result.lockstep_timeouts) + " lockstep timeout(s): the run is not valid";
+    }
+  }
+  result.success = result.failure.empty() && result.goals_total > 0;
+  if (!result.success && result.failure.empty()) result.failure = "no goal";
+  return result;
+}
+
+nlohmann::json to_json(const NavigationResult& r) {
+  nlohmann::json j;
+  j["goals_reached"] = r.goals_reached;
+  j["goals_total"] = r.goals_total;
+  j["goals_unreachable"] = r.goals_unreachable;
+  j["success"] = r.success;
+  j["failure"] = r.failure;
+  j["collisions"] = r.collisions;
+  j["lockstep_timeouts"] = r.lockstep_timeouts;
+  j["distance_m"] = r.distance_m;
+  j["flight_distance_m"] = r.flight_distance_m;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.real_time_factor;
+  j["replans"] = r.replans;
+  j["plan_failures"] = r.plan_failures;
+  j["late_plans"] = r.late_plans;
+  j["tracking_rmse_m"] = r.tracking_rmse_m;
+  j["energy_J"] = r.energy_J;
+  j["energy_model"] = "ideal momentum theory per rotor, rho 1.225 kg/m^3, figure of merit 0.6";
+  j["mode_switches"] = r.mode_switches;
+  j["world_file"] = r.world_file;
+  j["seed"] = r.seed;
+  return j;
+}
+
+}  // namespace tabv::bench

@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -18,6 +19,71 @@ octomap::point3d to_om(const Eigen::Vector3d& p) {
 }
 octomap::point3d to_om(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
 
+// A set of OcTree keys for one scan: open addressing on the packed 48-bit key, cleared in O(1)
+// by a generation counter and reused from scan to scan (octomap::KeySet, an unordered_set,
+// allocates a node per key: a third of the insertion time).
+class KeyTable {
+ public:
+  static std::uint64_t pack(const octomap::OcTreeKey& k) {
+    return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) | k[2];
+  }
+  static octomap::OcTreeKey unpack(std::uint64_t p) {
+    return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32), static_cast<octomap::key_type>(p >> 16),
+                              static_cast<octomap::key_type>(p));
+  }
+  void clear() {
+    keys_.clear();
+    if (++generation_ == 0) {  // wrapped: forget every slot
+      std::fill(gen_.begin(), gen_.end(), 0u);
+      generation_ = 1;
+    }
+  }
+  bool contains(std::uint64_t key) const {
+    if (slots_.empty()) return false;
+    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+      if (gen_[i] != generation_) return false;
+      if (slots_[i] == key) return true;
+    }
+  }
+  /// True if the key was not there yet.
+  bool insert(std::uint64_t key) {
+    if (2 * (keys_.size() + 1) > slots_.size()) grow();
+    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+      if (gen_[i] != generation_) {
+        gen_[i] = generation_;
+        slots_[i] = key;
+        keys_.push_back(key);
+        return true;
+      }
+      if (slots_[i] == key) return false;
+    }
+  }
+  const std::vector<std::uint64_t>& keys() const { return keys_; }
+
+ private:
+  static std::size_t hash(std::uint64_t k) {
+    k ^= k >> 29;
+    k *= 0xbf58476d1ce4e5b9ull;
+    k ^= k >> 32;
+    return static_cast<std::size_t>(k);
+  }
+  void grow() {
+    const std::size_t size = std::max<std::size_t>(1u << 12, 2 * slots_.size());
+    slots_.assign(size, 0);
+    gen_.assign(size, 0u);
+    mask_ = size - 1;
+    generation_ = 1;
+    const std::vector<std::uint64_t> keys = std::move(keys_);
+    keys_.clear();
+    for (std::uint64_t k : keys) insert(k);
+  }
+  std::vector<std::uint64_t> slots_;
+  std::vector<std::uint32_t> gen_;
+  std::vector<std::uint64_t> keys_;
+  std::size_t mask_ = 0;
+  std::uint32_t generation_ = 1;
+};
+
 std::unique_ptr<octomap::OcTree> make_tree(const OccupancyMapOptions& o) {
   if (!(o.resolution_m > 0.0)) throw std::invalid_argument("OccupancyMap: resolution_m must be > 0");
   auto tree = std::make_unique<octomap::OcTree>(o.resolution_m);
@@ -30,6 +96,12 @@ std::unique_ptr<octomap::OcTree> make_tree(const OccupancyMapOptions& o) {
 }
 }  // namespace
 
+struct OccupancyMap::Scratch {
+  KeyTable hits;
+  KeyTable free;
+  octomap::KeyRay ray;
+};
+
 OccupancyMapOptions OccupancyMapOptions::from(const MappingParams& p) {
   OccupancyMapOptions o;
   o.resolution_m = p.voxel_size_m;
@@ -41,7 +113,8 @@ OccupancyMapOptions OccupancyMapOptions::from(const MappingParams& p) {
   return o;
 }
 
-OccupancyMap::OccupancyMap(const OccupancyMapOptions& options) : options_(options), tree_(make_tree(options)) {}
+OccupancyMap::OccupancyMap(const OccupancyMapOptions& options)
+    : options_(options), tree_(make_tree(options)), scratch_(std::make_unique<Scratch>()) {}
 OccupancyMap::~OccupancyMap() = default;
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
@@ -51,34 +124,40 @@ InsertSummary OccupancyMap::insert(const Eigen::Vector3d& origin_W, const std::v
   const auto t0 = std::chrono::steady_clock::now();
   // Keys are collected first so that each voxel is updated once per scan, and a voxel both hit
   // and passed is a hit (a ray grazing an obstacle's surface voxel must not erase it).
-  octomap::KeySet free_cells;
-  octomap::KeySet hit_cells;
-  octomap::KeyRay ray;
+  KeyTable& hit_cells = scratch_->hits;
+  KeyTable& free_cells = scratch_->free;
+  hit_cells.clear();
+  free_cells.clear();
+  octomap::KeyRay& ray = scratch_->ray;
   const octomap::point3d origin = to_om(origin_W);
   for (const Eigen::Vector3f& p : hits_W) {
-    const octomap::point3d end = to_om(p);
     octomap::OcTreeKey key;
-    if (!tree_->coordToKeyChecked(end, key)) continue;
-    hit_cells.insert(key);
-    if (tree_->computeRayKeys(origin, end, ray)) free_cells.insert(ray.begin(), ray.end());
+    if (tree_->coordToKeyChecked(to_om(p), key)) hit_cells.insert(KeyTable::pack(key));
   }
-  for (const Eigen::Vector3f& p : free_rays_W) {
-    if (tree_->computeRayKeys(origin, to_om(p), ray)) free_cells.insert(ray.begin(), ray.end());
-  }
+  const auto add_ray = [&](const Eigen::Vector3f& p) {
+    if (!tree_->computeRayKeys(origin, to_om(p), ray)) return;
+    for (const octomap::OcTreeKey& key : ray) {
+      const std::uint64_t k = KeyTable::pack(key);
+      if (!hit_cells.contains(k)) free_cells.insert(k);
+    }
+  };
+  for (const Eigen::Vector3f& p : hits_W) add_ray(p);
+  for (const Eigen::Vector3f& p : free_rays_W) add_ray(p);
   InsertSummary s;
   // A voxel already at its clamping bound would not change: a read-only search skips the update
   // (which would also walk back up the tree and re-prune). A driving vehicle sees mostly the
   // same free space again, so this is most of the rays.
   const float min_log = tree_->getClampingThresMinLog();
   const float max_log = tree_->getClampingThresMaxLog();
-  for (const octomap::OcTreeKey& key : free_cells) {
-    if (hit_cells.count(key) != 0) continue;
+  for (std::uint64_t k : free_cells.keys()) {
+    const octomap::OcTreeKey key = KeyTable::unpack(k);
     const octomap::OcTreeNode* node = tree_->search(key);
     if (node != nullptr && node->getLogOdds() <= min_log) continue;
     tree_->updateNode(key, false, false);
     ++s.free_updates;
   }
-  for (const octomap::OcTreeKey& key : hit_cells) {
+  for (std::uint64_t k : hit_cells.keys()) {
+    const octomap::OcTreeKey key = KeyTable::unpack(k);
     const octomap::OcTreeNode* node = tree_->search(key);
     if (node != nullptr && node->getLogOdds() >= max_log) continue;
     tree_->updateNode(key, true, false);

@@ -78,8 +78,10 @@ class OccupancyMap {
   const octomap::OcTree& octree() const;
 
  private:
+  struct Scratch;  // per-scan key sets, reused
   OccupancyMapOptions options_;
   std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<Scratch> scratch_;
 };
 
 }  // namespace tabv::mapping

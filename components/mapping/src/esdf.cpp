@@ -76,25 +76,6 @@ void edt_1d(float* f, std::ptrdiff_t stride, int n, float cap, int* v, std::int6
   }
 }
 
-// Same, but only over the runs of f > 0 (each with its zero neighbours): valid when f is 0 at every
-// voxel outside the set whose depth is wanted, because a zero at the run's end already bounds
-// every value inside the run better than anything beyond it.
-void edt_1d_runs(float* f, std::ptrdiff_t stride, int n, float cap, int* v, std::int64_t* h, std::int64_t* zn,
-                 std::int64_t* zd) {
-  int q = 0;
-  while (q < n) {
-    if (f[q * stride] <= 0.0f) {
-      ++q;
-      continue;
-    }
-    const int a = q;
-    while (q < n && f[q * stride] > 0.0f) ++q;
-    const int s0 = std::max(a - 1, 0);
-    const int s1 = std::min(q, n - 1);
-    edt_1d(f + s0 * stride, stride, s1 - s0 + 1, cap, v, h, zn, zd);
-  }
-}
-
 }  // namespace
 
 Esdf::Esdf(const EsdfOptions& options) : options_(options) {
@@ -121,92 +102,98 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
   const std::size_t count = grid.cell_count();
   const std::size_t plane = static_cast<std::size_t>(n.x()) * static_cast<std::size_t>(n.y());
   dist_.resize(count);
-  work_.resize(count);
-  states_ = grid.cells();
-  const int longest = n.maxCoeff() + 1;
-
   const bool unknown_is_obstacle = options_.unknown_policy == UnknownPolicy::kOccupied;
-  const CellState* s = states_.data();
-  const auto obstacle = [s, unknown_is_obstacle](std::size_t i) {
-    return s[i] == CellState::kOccupied || (unknown_is_obstacle && s[i] == CellState::kUnknown);
-  };
+  // One byte per voxel: 1 where the policy makes it an obstacle.
+  obstacle_.resize(count);
+  std::size_t obstacles = 0;
+  {
+    const CellState* s = grid.cells().data();
+    for (std::size_t i = 0; i < count; ++i) {
+      const bool o = s[i] == CellState::kOccupied || (unknown_is_obstacle && s[i] == CellState::kUnknown);
+      obstacle_[i] = o ? 1 : 0;
+      obstacles += o ? 1 : 0;
+    }
+  }
+  states_ = grid.cells();
+  const std::uint8_t* ob = obstacle_.data();
   const double h = resolution_m_;
   // Truncation (voxels). Below it every value is a whole squared voxel distance (the envelope's
   // integer arithmetic relies on that); at and above it the value is cap.
   const float cap_lin = static_cast<float>(options_.max_distance_m / h);
   const float cap = cap_lin * cap_lin;
-  constexpr float kFar = 1.0e7f;  // "no obstacle in this column yet" (voxels), > any cap_lin
-  float* pos = dist_.data();      // squared distance of non-obstacle voxels to the obstacles
-  float* neg = work_.data();      // squared depth of obstacle voxels
+  constexpr float kFar = 1.0e7f;  // "no voxel of the other set in this column yet", > any cap_lin
+  // One field for both sets: for every voxel the squared distance to the nearest voxel of the
+  // other set (obstacle voxels: their depth; the others: their distance to the obstacles).
+  float* sq = dist_.data();
 
   // 1. z: exact 1-D distance by a forward and a backward sweep over whole xy planes (streaming).
-  lin_above_pos_.resize(plane);
-  lin_above_neg_.resize(plane);
-  float* lin_above_pos = lin_above_pos_.data();
-  float* lin_above_neg = lin_above_neg_.data();
-  std::size_t obstacles = 0;
-  for (std::size_t c = 0; c < plane; ++c) {
-    const bool o = obstacle(c);
-    obstacles += o ? 1 : 0;
-    pos[c] = o ? 0.0f : kFar;
-    neg[c] = o ? kFar : 0.0f;
-  }
+  plane_buffer_.resize(plane);
+  float* lin_above = plane_buffer_.data();
+  for (std::size_t c = 0; c < plane; ++c) sq[c] = kFar;
   for (int k = 1; k < n.z(); ++k) {
     const std::size_t base = static_cast<std::size_t>(k) * plane;
     for (std::size_t c = 0; c < plane; ++c) {
       const std::size_t i = base + c;
-      const bool o = obstacle(i);
-      obstacles += o ? 1 : 0;
-      pos[i] = o ? 0.0f : pos[i - plane] + 1.0f;
-      neg[i] = o ? neg[i - plane] + 1.0f : 0.0f;
+      sq[i] = ob[i] != ob[i - plane] ? 1.0f : sq[i - plane] + 1.0f;
     }
   }
   // Backward sweep, squaring (and truncating) each plane once it is final.
-  const auto finish = [cap_lin, cap](float x) { return x >= cap_lin ? cap : x * x; };
   for (int k = n.z() - 1; k >= 0; --k) {
     const std::size_t base = static_cast<std::size_t>(k) * plane;
-    if (k + 1 < n.z()) {
-      for (std::size_t c = 0; c < plane; ++c) {
-        const std::size_t i = base + c;
-        // The plane above is squared already: compare against its linear value.
-        pos[i] = std::min(pos[i], lin_above_pos[c] + 1.0f);
-        neg[i] = std::min(neg[i], lin_above_neg[c] + 1.0f);
-      }
-    }
     for (std::size_t c = 0; c < plane; ++c) {
       const std::size_t i = base + c;
-      lin_above_pos[c] = pos[i];
-      lin_above_neg[c] = neg[i];
-      pos[i] = finish(pos[i]);
-      neg[i] = finish(neg[i]);
+      float x = sq[i];
+      if (k + 1 < n.z()) x = std::min(x, ob[i] != ob[i + plane] ? 1.0f : lin_above[c] + 1.0f);
+      lin_above[c] = x;
+      sq[i] = x >= cap_lin ? cap : x * x;
     }
   }
 
   // 2. y (stride nx), 3. x (contiguous), plane by plane (planes are independent: split over
-  // threads, each with its own line scratch). The depth field only over runs of obstacle voxels.
-  const auto nx = static_cast<std::ptrdiff_t>(n.x());
+  // threads, each with its own line scratch). Each line is cut into runs of one set; a run is
+  // transformed with the voxels of the other set at its two ends as zeros: a zero there bounds
+  // every value inside the run better than anything beyond it, so the runs are independent and
+  // both fields come out of one pass over every voxel.
   const int threads = std::max(1, std::min(options_.threads, n.z()));
-  const std::size_t line = static_cast<std::size_t>(longest);
-  line_v_.resize(line * static_cast<std::size_t>(threads));
-  line_h_.resize(line * static_cast<std::size_t>(threads));
-  line_zn_.resize(line * static_cast<std::size_t>(threads));
-  line_zd_.resize(line * static_cast<std::size_t>(threads));
+  const std::size_t line = static_cast<std::size_t>(n.maxCoeff() + 2);
+  const auto T = static_cast<std::size_t>(threads);
+  line_v_.resize(line * T);
+  line_h_.resize(line * T);
+  line_zn_.resize(line * T);
+  line_zd_.resize(line * T);
+  line_f_.resize(line * T);
+  line_o_.resize(line * T);
   const auto planes = [&](int t, int k0, int k1) {
-    int* v = line_v_.data() + line * static_cast<std::size_t>(t);
-    std::int64_t* hh = line_h_.data() + line * static_cast<std::size_t>(t);
-    std::int64_t* zn = line_zn_.data() + line * static_cast<std::size_t>(t);
-    std::int64_t* zd = line_zd_.data() + line * static_cast<std::size_t>(t);
+    const std::size_t off = line * static_cast<std::size_t>(t);
+    int* v = line_v_.data() + off;
+    std::int64_t* hh = line_h_.data() + off;
+    std::int64_t* zn = line_zn_.data() + off;
+    std::int64_t* zd = line_zd_.data() + off;
+    float* f = line_f_.data() + off;
+    std::uint8_t* o = line_o_.data() + off;
+    // One line of length len, element e at base + e * stride.
+    const auto transform = [&](std::size_t base, std::ptrdiff_t stride, int len) {
+      float* data = sq + base;
+      const std::uint8_t* obl = ob + base;
+      for (int e = 0; e < len; ++e) o[e] = obl[e * stride];
+      int a = 0;
+      while (a < len) {
+        int b = a;
+        while (b + 1 < len && o[b + 1] == o[a]) ++b;
+        // Segment [a - 1, b + 1] (clipped), zeros at the ends of the other set.
+        const int s0 = a > 0 ? a - 1 : a;
+        const int s1 = b + 1 < len ? b + 1 : b;
+        for (int e = s0; e <= s1; ++e) f[e - s0] = (e < a || e > b) ? 0.0f : data[e * stride];
+        edt_1d(f, 1, s1 - s0 + 1, cap, v, hh, zn, zd);
+        for (int e = a; e <= b; ++e) data[e * stride] = f[e - s0];
+        a = b + 1;
+      }
+    };
+    const auto nx = static_cast<std::ptrdiff_t>(n.x());
     for (int k = k0; k < k1; ++k) {
-      float* pp = pos + static_cast<std::size_t>(k) * plane;
-      float* np = neg + static_cast<std::size_t>(k) * plane;
-      for (int i = 0; i < n.x(); ++i) {
-        edt_1d(pp + i, nx, n.y(), cap, v, hh, zn, zd);
-        if (obstacles > 0) edt_1d_runs(np + i, nx, n.y(), cap, v, hh, zn, zd);
-      }
-      for (int j = 0; j < n.y(); ++j) {
-        edt_1d(pp + j * nx, 1, n.x(), cap, v, hh, zn, zd);
-        if (obstacles > 0) edt_1d_runs(np + j * nx, 1, n.x(), cap, v, hh, zn, zd);
-      }
+      const std::size_t pbase = static_cast<std::size_t>(k) * plane;
+      for (int i = 0; i < n.x(); ++i) transform(pbase + static_cast<std::size_t>(i), nx, n.y());
+      for (int j = 0; j < n.y(); ++j) transform(pbase + static_cast<std::size_t>(j) * n.x(), 1, n.x());
     }
   };
   if (threads == 1) {
@@ -220,11 +207,12 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
     for (std::thread& th : pool) th.join();
   }
 
-  // 4. Signed metres, zero level on the faces between obstacle and non-obstacle voxels.
+  // 4. Signed metres in place, zero level on the faces between obstacle and non-obstacle voxels.
   const float hf = static_cast<float>(h);
   const float half = 0.5f * hf;
   for (std::size_t i = 0; i < count; ++i) {
-    dist_[i] = obstacle(i) ? half - std::sqrt(neg[i]) * hf : std::sqrt(pos[i]) * hf - half;
+    const float d = std::sqrt(sq[i]) * hf - half;
+    dist_[i] = ob[i] != 0 ? -d : d;
   }
 
   if (options_.smooth) smooth_field();
@@ -236,43 +224,51 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
   return summary;
 }
 
-// [1 2 1] / 4 along x, y and z (borders replicated), ping-ponging between dist_ and work_.
+// [1 2 1] / 4 along x, y and z (borders replicated), in place with a row / plane of the
+// unfiltered values kept aside.
 void Esdf::smooth_field() {
   const auto nx = static_cast<std::size_t>(size_.x());
   const auto ny = static_cast<std::size_t>(size_.y());
   const auto nz = static_cast<std::size_t>(size_.z());
   const std::size_t plane = nx * ny;
   float* a = dist_.data();
-  float* b = work_.data();
-  // x: a -> b
-  for (std::size_t line = 0; line < ny * nz; ++line) {
-    const float* in = a + line * nx;
-    float* out = b + line * nx;
-    out[0] = 0.25f * (3.0f * in[0] + in[1]);
-    for (std::size_t i = 1; i + 1 < nx; ++i) out[i] = 0.25f * (in[i - 1] + 2.0f * in[i] + in[i + 1]);
-    out[nx - 1] = 0.25f * (in[nx - 2] + 3.0f * in[nx - 1]);
+  plane_buffer_.resize(std::max(plane, 2 * nx));
+  float* keep = plane_buffer_.data();
+  // x: one line at a time.
+  for (std::size_t l = 0; l < ny * nz; ++l) {
+    float* d = a + l * nx;
+    std::copy(d, d + nx, keep);
+    d[0] = 0.25f * (3.0f * keep[0] + keep[1]);
+    for (std::size_t i = 1; i + 1 < nx; ++i) d[i] = 0.25f * (keep[i - 1] + 2.0f * keep[i] + keep[i + 1]);
+    d[nx - 1] = 0.25f * (keep[nx - 2] + 3.0f * keep[nx - 1]);
   }
-  // y: b -> a
+  // y: per plane, the previous row's unfiltered values in `keep`, the current one in keep + nx.
   for (std::size_t k = 0; k < nz; ++k) {
-    const float* in = b + k * plane;
-    float* out = a + k * plane;
+    float* p = a + k * plane;
+    float* prev = keep;
+    float* cur = keep + nx;
+    std::copy(p, p + nx, prev);  // row -1 replicates row 0
     for (std::size_t j = 0; j < ny; ++j) {
-      const float* prev = in + (j == 0 ? 0 : j - 1) * nx;
-      const float* cur = in + j * nx;
-      const float* next = in + (j + 1 == ny ? j : j + 1) * nx;
-      float* o = out + j * nx;
-      for (std::size_t i = 0; i < nx; ++i) o[i] = 0.25f * (prev[i] + 2.0f * cur[i] + next[i]);
+      float* row = p + j * nx;
+      const float* next = j + 1 < ny ? row + nx : row;
+      std::copy(row, row + nx, cur);
+      const float* nxt = j + 1 < ny ? next : cur;
+      for (std::size_t i = 0; i < nx; ++i) row[i] = 0.25f * (prev[i] + 2.0f * cur[i] + nxt[i]);
+      std::swap(prev, cur);
     }
   }
-  // z: a -> b
+  // z: the previous plane's unfiltered values in `keep`.
+  std::copy(a, a + plane, keep);
   for (std::size_t k = 0; k < nz; ++k) {
-    const float* prev = a + (k == 0 ? 0 : k - 1) * plane;
-    const float* cur = a + k * plane;
-    const float* next = a + (k + 1 == nz ? k : k + 1) * plane;
-    float* o = b + k * plane;
-    for (std::size_t c = 0; c < plane; ++c) o[c] = 0.25f * (prev[c] + 2.0f * cur[c] + next[c]);
+    float* p = a + k * plane;
+    const float* next = k + 1 < nz ? p + plane : p;
+    for (std::size_t c = 0; c < plane; ++c) {
+      const float cur = p[c];
+      const float nxt = k + 1 < nz ? next[c] : cur;
+      p[c] = 0.25f * (keep[c] + 2.0f * cur + nxt);
+      keep[c] = cur;
+    }
   }
-  dist_.swap(work_);
 }
 
 Esdf Esdf::from_world(const sim::World& world, const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W,
@@ -361,9 +357,10 @@ bool Esdf::contains(const Eigen::Vector3d& p_W) const {
 }
 
 std::size_t Esdf::memory_bytes() const {
-  return dist_.capacity() * sizeof(float) + work_.capacity() * sizeof(float) + states_.capacity() +
+  return dist_.capacity() * sizeof(float) + states_.capacity() + obstacle_.capacity() +
+         plane_buffer_.capacity() * sizeof(float) + line_f_.capacity() * sizeof(float) + line_o_.capacity() +
          (line_h_.capacity() + line_zn_.capacity() + line_zd_.capacity()) * sizeof(std::int64_t) +
-         line_v_.capacity() * sizeof(int) + (lin_above_pos_.capacity() + lin_above_neg_.capacity()) * sizeof(float);
+         line_v_.capacity() * sizeof(int);
 }
 
 }  // namespace tabv::mapping

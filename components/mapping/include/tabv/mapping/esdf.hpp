@@ -5,10 +5,11 @@
 ///
 /// Method: exact squared Euclidean distance transform of Felzenszwalb & Huttenlocher (2012,
 /// "Distance Transforms of Sampled Functions"): a linear 1-D transform along z, then the lower
-/// envelope of parabolas along y and along x, once for the distance of every non-obstacle voxel to
-/// the obstacles and once for the depth of every obstacle voxel (distance to the nearest
-/// non-obstacle voxel; computed only over runs of obstacle voxels, so it costs in proportion to the
-/// obstacles). Both are exact between voxel centres and truncated at max_distance_m.
+/// envelope of parabolas along y and along x. One field holds both the distance of every
+/// non-obstacle voxel to the obstacles and the depth of every obstacle voxel (distance to the
+/// nearest non-obstacle voxel): each line is cut into runs of one kind, transformed independently
+/// with the other kind's voxels at their ends as zeros. Exact between voxel centres, truncated at
+/// max_distance_m.
 ///
 /// Values (before smoothing, see EsdfOptions::smooth): with h the resolution, a voxel outside the obstacles holds (distance of its centre to
 /// the nearest obstacle voxel centre) - h/2 and an obstacle voxel -(distance to the nearest
@@ -108,7 +109,8 @@ class Esdf {
   double resolution_m() const { return resolution_m_; }
   const Eigen::Vector3i& size() const { return size_; }
   const EsdfOptions& options() const { return options_; }
-  /// Bytes held (field, states, workspace) - what a build of this size costs in memory.
+  /// Bytes held (field, states, obstacle flags, a plane of workspace) - what a build of this size
+  /// costs in memory: about 6 bytes per voxel.
   std::size_t memory_bytes() const;
 
  private:
@@ -126,11 +128,13 @@ class Esdf {
   double resolution_m_ = 0.1;
   std::vector<float> dist_;           // signed distance at voxel centres, m
   std::vector<CellState> states_;     // copy of the input states
-  std::vector<float> work_;           // squared depth of obstacle voxels (voxel units)
+  std::vector<std::uint8_t> obstacle_;  // 1 where the policy makes the voxel an obstacle
+  std::vector<float> plane_buffer_;     // z sweep and smoothing: one plane aside
   // 1-D transform scratch (size = longest dimension + 1)
   std::vector<std::int64_t> line_h_, line_zn_, line_zd_;
   std::vector<int> line_v_;
-  std::vector<float> lin_above_pos_, lin_above_neg_;  // z sweep: the plane above, unsquared
+  std::vector<float> line_f_;            // one run of a line, gathered
+  std::vector<std::uint8_t> line_o_;     // the line's obstacle flags
 };
 
 }  // namespace tabv::mapping

@@ -161,7 +161,6 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
   line_h_.resize(line * T);
   line_zn_.resize(line * T);
   line_zd_.resize(line * T);
-  line_f_.resize(line * T);
   line_o_.resize(line * T);
   const auto planes = [&](int t, int k0, int k1) {
     const std::size_t off = line * static_cast<std::size_t>(t);
@@ -169,9 +168,9 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
     std::int64_t* hh = line_h_.data() + off;
     std::int64_t* zn = line_zn_.data() + off;
     std::int64_t* zd = line_zd_.data() + off;
-    float* f = line_f_.data() + off;
     std::uint8_t* o = line_o_.data() + off;
-    // One line of length len, element e at base + e * stride.
+    // One line of length len, element e at base + e * stride. In place: the two end voxels of
+    // the other kind are set to 0 for the run's transform and restored afterwards.
     const auto transform = [&](std::size_t base, std::ptrdiff_t stride, int len) {
       float* data = sq + base;
       const std::uint8_t* obl = ob + base;
@@ -180,12 +179,14 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
       while (a < len) {
         int b = a;
         while (b + 1 < len && o[b + 1] == o[a]) ++b;
-        // Segment [a - 1, b + 1] (clipped), zeros at the ends of the other set.
         const int s0 = a > 0 ? a - 1 : a;
         const int s1 = b + 1 < len ? b + 1 : b;
-        for (int e = s0; e <= s1; ++e) f[e - s0] = (e < a || e > b) ? 0.0f : data[e * stride];
-        edt_1d(f, 1, s1 - s0 + 1, cap, v, hh, zn, zd);
-        for (int e = a; e <= b; ++e) data[e * stride] = f[e - s0];
+        const float keep0 = data[s0 * stride], keep1 = data[s1 * stride];
+        if (s0 < a) data[s0 * stride] = 0.0f;
+        if (s1 > b) data[s1 * stride] = 0.0f;
+        edt_1d(data + s0 * stride, stride, s1 - s0 + 1, cap, v, hh, zn, zd);
+        if (s0 < a) data[s0 * stride] = keep0;
+        if (s1 > b) data[s1 * stride] = keep1;
         a = b + 1;
       }
     };
@@ -358,7 +359,7 @@ bool Esdf::contains(const Eigen::Vector3d& p_W) const {
 
 std::size_t Esdf::memory_bytes() const {
   return dist_.capacity() * sizeof(float) + states_.capacity() + obstacle_.capacity() +
-         plane_buffer_.capacity() * sizeof(float) + line_f_.capacity() * sizeof(float) + line_o_.capacity() +
+         plane_buffer_.capacity() * sizeof(float) + line_o_.capacity() +
          (line_h_.capacity() + line_zn_.capacity() + line_zd_.capacity()) * sizeof(std::int64_t) +
          line_v_.capacity() * sizeof(int);
 }

@@ -133,7 +133,6 @@ class Esdf {
   // 1-D transform scratch (size = longest dimension + 1)
   std::vector<std::int64_t> line_h_, line_zn_, line_zd_;
   std::vector<int> line_v_;
-  std::vector<float> line_f_;            // one run of a line, gathered
   std::vector<std::uint8_t> line_o_;     // the line's obstacle flags
 };
 

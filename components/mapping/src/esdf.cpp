@@ -211,12 +211,17 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
   // 4. Signed metres in place, zero level on the faces between obstacle and non-obstacle voxels.
   const float hf = static_cast<float>(h);
   const float half = 0.5f * hf;
-  for (std::size_t i = 0; i < count; ++i) {
-    const float d = std::sqrt(sq[i]) * hf - half;
-    dist_[i] = ob[i] != 0 ? -d : d;
+  const auto to_signed = [ob, hf, half](const float* in, std::size_t first, std::size_t n_values, float* out) {
+    for (std::size_t i = 0; i < n_values; ++i) {
+      const float d = std::sqrt(in[i]) * hf - half;
+      out[i] = ob[first + i] != 0 ? -d : d;
+    }
+  };
+  if (options_.smooth) {
+    smooth_field(to_signed);  // converts each line on its first (x) pass
+  } else {
+    to_signed(sq, 0, count, dist_.data());
   }
-
-  if (options_.smooth) smooth_field();
 
   EsdfBuildSummary summary;
   summary.voxels = count;
@@ -226,8 +231,10 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
 }
 
 // [1 2 1] / 4 along x, y and z (borders replicated), in place with a row / plane of the
-// unfiltered values kept aside.
-void Esdf::smooth_field() {
+// unfiltered values kept aside. The x pass first turns each line into signed metres
+// (to_signed(in, first index, count, out)), which saves a pass over the volume.
+template <class ToSigned>
+void Esdf::smooth_field(const ToSigned& to_signed) {
   const auto nx = static_cast<std::size_t>(size_.x());
   const auto ny = static_cast<std::size_t>(size_.y());
   const auto nz = static_cast<std::size_t>(size_.z());
@@ -238,7 +245,7 @@ void Esdf::smooth_field() {
   // x: one line at a time.
   for (std::size_t l = 0; l < ny * nz; ++l) {
     float* d = a + l * nx;
-    std::copy(d, d + nx, keep);
+    to_signed(d, l * nx, nx, keep);
     d[0] = 0.25f * (3.0f * keep[0] + keep[1]);
     for (std::size_t i = 1; i + 1 < nx; ++i) d[i] = 0.25f * (keep[i - 1] + 2.0f * keep[i] + keep[i + 1]);
     d[nx - 1] = 0.25f * (keep[nx - 2] + 3.0f * keep[nx - 1]);

@@ -120,7 +120,8 @@ class Esdf {
            static_cast<std::size_t>(i);
   }
 
-  void smooth_field();
+  template <class ToSigned>
+  void smooth_field(const ToSigned& to_signed);
 
   EsdfOptions options_;
   Eigen::Vector3d min_W_ = Eigen::Vector3d::Zero();

@@ -74,6 +74,7 @@ class MappingComponent final : public Component {
                                                m.xyz._buffer, m.xyz._length, m.width, m.height);
     last_ = r;
     if (r.inserted()) {
+      last_inserted_ns_ = r.stamp_ns;
       insert_ms_max_ = std::max(insert_ms_max_, r.total_ms);
       if (!r.message.empty()) publish_status(StatusLevel::kWarn, r.message);
       return;
@@ -87,7 +88,7 @@ class MappingComponent final : public Component {
     if (mapper_.map_version() == published_version_) return;
     published_version_ = mapper_.map_version();
     binary_ = mapper_.map().to_binary();
-    map_msg_->header.stamp_ns = last_.stamp_ns;
+    map_msg_->header.stamp_ns = last_inserted_ns_;  // the newest cloud in the map
     borrow_sequence(map_msg_->octomap_binary, binary_.data(), binary_.size());
     map_pub_.publish(*map_msg_);
     known_volume_m3_ = mapper_.map().known_volume_m3();
@@ -118,6 +119,7 @@ class MappingComponent final : public Component {
   std::vector<std::uint8_t> binary_;
   CloudReport last_;
   std::uint64_t published_version_ = 0;
+  std::int64_t last_inserted_ns_ = 0;
   double known_volume_m3_ = 0.0;
   double insert_ms_max_ = 0.0;
   std::size_t drops_ = 0;

@@ -88,4 +88,61 @@ double PrimitiveField::distance_and_gradient(const Eigen::Vector3d& p_W, Eigen::
   return best;
 }
 
+SampledField::SampledField(const DistanceField& source, double resolution_m)
+    : bounds_(source.bounds()), resolution_m_(resolution_m) {
+  if (bounds_.isEmpty() || !(resolution_m > 0.0)) return;  // an empty field stays empty
+  const Eigen::Vector3d size = bounds_.sizes();
+  nx_ = static_cast<int>(std::ceil(size.x() / resolution_m)) + 1;
+  ny_ = static_cast<int>(std::ceil(size.y() / resolution_m)) + 1;
+  nz_ = static_cast<int>(std::ceil(size.z() / resolution_m)) + 1;
+  values_.resize(static_cast<std::size_t>(nx_) * ny_ * nz_);
+  for (int iz = 0; iz < nz_; ++iz) {
+    for (int iy = 0; iy < ny_; ++iy) {
+      for (int ix = 0; ix < nx_; ++ix) {
+        const Eigen::Vector3d p = bounds_.min() + resolution_m * Eigen::Vector3d(ix, iy, iz);
+        values_[static_cast<std::size_t>((iz * ny_ + iy) * nx_ + ix)] = static_cast<float>(source.distance(p));
+      }
+    }
+  }
+}
+
+double SampledField::distance(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3d unused;
+  return distance_and_gradient(p_W, &unused);
+}
+
+double SampledField::distance_and_gradient(const Eigen::Vector3d& p_W, Eigen::Vector3d* grad_W) const {
+  grad_W->setZero();
+  if (values_.empty()) return 0.0;
+  const Eigen::Vector3d u = (p_W - bounds_.min()) / resolution_m_;
+  const int n[3] = {nx_, ny_, nz_};
+  int i0[3];
+  double f[3];
+  bool inside = true;
+  for (int k = 0; k < 3; ++k) {
+    const double c = std::clamp(u[k], 0.0, static_cast<double>(n[k] - 1));
+    inside = inside && c == u[k];
+    i0[k] = std::min(static_cast<int>(std::floor(c)), n[k] - 2 < 0 ? 0 : n[k] - 2);
+    f[k] = c - i0[k];
+  }
+  const int x1 = std::min(i0[0] + 1, nx_ - 1), y1 = std::min(i0[1] + 1, ny_ - 1), z1 = std::min(i0[2] + 1, nz_ - 1);
+  const double c000 = at(i0[0], i0[1], i0[2]), c100 = at(x1, i0[1], i0[2]);
+  const double c010 = at(i0[0], y1, i0[2]), c110 = at(x1, y1, i0[2]);
+  const double c001 = at(i0[0], i0[1], z1), c101 = at(x1, i0[1], z1);
+  const double c011 = at(i0[0], y1, z1), c111 = at(x1, y1, z1);
+  const double fx = f[0], fy = f[1], fz = f[2];
+  const double c00 = c000 + fx * (c100 - c000), c10 = c010 + fx * (c110 - c010);
+  const double c01 = c001 + fx * (c101 - c001), c11 = c011 + fx * (c111 - c011);
+  const double c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+  const double value = c0 + fz * (c1 - c0);
+  if (inside) {
+    const double dx = (1 - fy) * (1 - fz) * (c100 - c000) + fy * (1 - fz) * (c110 - c010) +
+                      (1 - fy) * fz * (c101 - c001) + fy * fz * (c111 - c011);
+    const double dy = (1 - fz) * (c10 - c00) + fz * (c11 - c01);
+    const double dz = c1 - c0;
+    *grad_W = Eigen::Vector3d(dx, dy, dz) / resolution_m_;
+  }
+  return value;
+}
+
 }  // namespace tabv::planner

@@ -397,8 +397,9 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
           // Total acceleration (longitudinal and centripetal) within a_max.
           const double vpeak = std::max(std::abs(v0), std::abs(v1));
           if (std::hypot(a, vpeak * w) > amax * (1.0 + 1e-9)) continue;
-          // Integrate with small steps; check the field at `checks` of them.
-          const int sub = 4 * checks;
+          // Integrate with midpoint steps (heading change per step <= Omega tau / checks); check the
+          // field at the end of each.
+          const int sub = checks;
           const double dt = tau / sub;
           Vec3 p = current.p;
           double phi = current.heading, v = v0;
@@ -411,7 +412,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
             p.y() += v_mid * std::sin(phi_mid) * dt;
             phi += w * dt;
             v = v_next;
-            if (k % 4 == 0) ok = free(p, clearance);
+            ok = free(p, clearance);
           }
           if (!ok) continue;
           Node n;

@@ -3,7 +3,9 @@
 #include "tabv/planner/minco_refiner.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -166,23 +168,37 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
         }
       }
       if (mask_.nonholonomic && terrestrial) {  // eqs. 25-29
+        // eqs. 25-26 are singular at v = 0: the terms fade in with a smooth ramp rho(|v_xy|) from 0 at
+        // min_heading_speed to 1 at twice that, so that no sample switches its penalty on in a jump
+        // (a jump stalls the line search).
+        const double v0 = options_.min_heading_speed_mps;
+        const double speed = std::hypot(v.x(), v.y());
         double w = 0.0, wd = 0.0;
         Vec3 dw_dv, dw_da, dwd_dv, dwd_da, dwd_dj;
-        if (heading_derivatives(v, a, jr, options_.min_heading_speed_mps, &w, &wd, &dw_dv, &dw_da, &dwd_dv, &dwd_da,
-                                &dwd_dj)) {
+        if (speed > v0 &&
+            heading_derivatives(v, a, jr, v0, &w, &wd, &dw_dv, &dw_da, &dwd_dv, &dwd_da, &dwd_dj)) {
+          const double x = v0 > 0.0 ? std::min((speed - v0) / v0, 1.0) : 1.0;
+          const double rho = x * x * (3.0 - 2.0 * x);
+          const Vec3 drho_dv = x < 1.0 ? Vec3((6.0 * x * (1.0 - x) / v0) * Horizontal(v) / speed) : Vec3::Zero();
           const double ew = w * w - w2max;
-          if (ew > 0.0) {
-            j.nonholonomic += ew;
-            gv += options_.weight_nonholonomic * 2.0 * w * dw_dv;
-            ga += options_.weight_nonholonomic * 2.0 * w * dw_da;
-          }
           const double ea = wd * wd - al2max;
-          if (ea > 0.0) {
-            j.nonholonomic += ea;
-            gv += options_.weight_nonholonomic * 2.0 * wd * dwd_dv;
-            ga += options_.weight_nonholonomic * 2.0 * wd * dwd_da;
-            gj += options_.weight_nonholonomic * 2.0 * wd * dwd_dj;
+          double pen = 0.0;
+          Vec3 gv_n = Vec3::Zero(), ga_n = Vec3::Zero(), gj_n = Vec3::Zero();
+          if (ew > 0.0) {
+            pen += ew;
+            gv_n += 2.0 * w * dw_dv;
+            ga_n += 2.0 * w * dw_da;
           }
+          if (ea > 0.0) {
+            pen += ea;
+            gv_n += 2.0 * wd * dwd_dv;
+            ga_n += 2.0 * wd * dwd_da;
+            gj_n += 2.0 * wd * dwd_dj;
+          }
+          j.nonholonomic += rho * pen;
+          gv += options_.weight_nonholonomic * (rho * gv_n + pen * drho_dv);
+          ga += options_.weight_nonholonomic * rho * ga_n;
+          gj += options_.weight_nonholonomic * rho * gj_n;
         }
       }
       if (want_grad) {
@@ -296,15 +312,38 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
   solver_options.max_lbfgs_rank = options_.lbfgs_rank;
-  solver_options.max_num_iterations = options_.max_iterations;
-  solver_options.max_solver_time_in_seconds = options_.max_solver_time_s;
   solver_options.function_tolerance = options_.function_tolerance;
   solver_options.gradient_tolerance = options_.gradient_tolerance;
-  solver_options.parameter_tolerance = 1e-10;
+  solver_options.parameter_tolerance = 1e-14;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
+  // The penalties are piecewise smooth (max(., 0)), and a Wolfe line search can stall on a kink with
+  // the L-BFGS memory pointing the wrong way. While penalties remain and a run still improved the
+  // cost, restart from its result with a fresh memory, within the iteration and time budgets.
   ceres::GradientProblemSolver::Summary ceres_summary;
-  ceres::Solve(solver_options, gradient_problem, x.data(), &ceres_summary);
+  int iterations_left = options_.max_iterations;
+  double time_left = options_.max_solver_time_s;
+  double previous = std::numeric_limits<double>::infinity();
+  for (int run = 0; run < 4 && iterations_left > 0 && time_left > 0.0; ++run) {
+    solver_options.max_num_iterations = iterations_left;
+    solver_options.max_solver_time_in_seconds = time_left;
+    ceres::Solve(solver_options, gradient_problem, x.data(), &ceres_summary);
+    summary->iterations += static_cast<int>(ceres_summary.iterations.size()) - 1;
+    iterations_left -= std::max(1, static_cast<int>(ceres_summary.iterations.size()) - 1);
+    time_left -= ceres_summary.total_time_in_seconds;
+    if (ceres_summary.termination_type == ceres::FAILURE || ceres_summary.termination_type == ceres::NO_CONVERGENCE) {
+      break;
+    }
+    CostTerms now;
+    Eigen::Matrix3Xd q(3, m - 1);
+    Eigen::VectorXd T(m);
+    for (int k = 0; k < nq; ++k) q.data()[k] = x[static_cast<std::size_t>(k)];
+    for (int i = 0; i < m; ++i) T[i] = time_from_tau(x[static_cast<std::size_t>(nq + i)]);
+    cost.evaluate(q, T, nullptr, nullptr, &now);
+    const double penalties = now.state + now.collision + now.nonholonomic;
+    if (penalties < 1e-3 || now.total > previous * (1.0 - 1e-3)) break;
+    previous = now.total;
+  }
 
   switch (ceres_summary.termination_type) {
     case ceres::CONVERGENCE:
@@ -319,7 +358,6 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
       break;
   }
   summary->message = ceres_summary.message;
-  summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
   summary->cost_evaluations = evaluations;
 
   result->waypoints.resize(3, m - 1);

@@ -47,5 +47,26 @@ TEST(DistanceFieldTest, GradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(SampledFieldTest, MatchesTheSourceAndItsOwnGradient) {
+  const PrimitiveField source = MakeField();
+  const SampledField grid(source, 0.1);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> ux(-4, 4), uz(0.05, 2.95);
+  const double h = 1e-6;
+  for (int n = 0; n < 200; ++n) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    // Trilinear interpolation of a 1-Lipschitz field: error below the cell diagonal.
+    EXPECT_NEAR(grid.distance(p), source.distance(p), 0.1 * std::sqrt(3.0));
+    Eigen::Vector3d g;
+    grid.distance_and_gradient(p, &g);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
+      const double fd = (grid.distance(p + e) - grid.distance(p - e)) / (2 * h);
+      EXPECT_NEAR(g[k], fd, 1e-4) << "at " << p.transpose();
+    }
+  }
+  EXPECT_TRUE(SampledField(PrimitiveField(Eigen::AlignedBox3d()), 0.1).bounds().isEmpty());
+}
+
 }  // namespace
 }  // namespace tabv::planner

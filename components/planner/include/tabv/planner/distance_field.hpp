@@ -64,6 +64,29 @@ class PrimitiveField final : public DistanceField {
   std::vector<CylinderObstacle> cylinders_;
 };
 
+/// Any distance field sampled once on a regular grid over its bounds, then read by trilinear
+/// interpolation (the gradient is the exact gradient of the interpolant), as an ESDF is read. Turns
+/// the O(obstacles) PrimitiveField into an O(1) lookup for searches and benchmarks. Outside the
+/// bounds the nearest grid value is used with zero gradient.
+class SampledField final : public DistanceField {
+ public:
+  SampledField(const DistanceField& source, double resolution_m);
+
+  double distance(const Eigen::Vector3d& p_W) const override;
+  double distance_and_gradient(const Eigen::Vector3d& p_W, Eigen::Vector3d* grad_W) const override;
+  Eigen::AlignedBox3d bounds() const override { return bounds_; }
+  double resolution_m() const { return resolution_m_; }
+
+ private:
+  double at(int ix, int iy, int iz) const {
+    return values_[static_cast<std::size_t>((iz * ny_ + iy) * nx_ + ix)];
+  }
+  Eigen::AlignedBox3d bounds_;
+  double resolution_m_;
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<float> values_;
+};
+
 /// Signed distance (and gradient, if not null) of one box.
 double box_distance(const BoxObstacle& box, const Eigen::Vector3d& p_W, Eigen::Vector3d* grad_W);
 /// Signed distance (and gradient, if not null) of one capped vertical cylinder.

@@ -14,7 +14,9 @@
 ///   J_n = sum_ij l_i [max(phi_dot^2 - Omega_max^2, 0) + max(phi_ddot^2 - alpha_max^2, 0)] (eqs. 27-29)
 ///   J_e = sum_i int_0^T_i |p'''|^2 dt
 /// with samples p_ij = p_i(j T_i / kappa), j = 0..kappa-1 (the paper's sums), phi_dot and phi_ddot
-/// from eqs. 25-26 (eta cancels: atan2(eta y, eta x) has the same derivatives for eta = +-1).
+/// from eqs. 25-26 (eta cancels: atan2(eta y, eta x) has the same derivatives for eta = +-1). The J_n
+/// terms of a sample are faded in by a smooth ramp of its horizontal speed (0 below
+/// min_heading_speed_mps, 1 above twice that): the equations are singular at v = 0.
 
 #include <string>
 #include <vector>

@@ -113,7 +113,8 @@ struct RefinerOptions {
   /// the samples, and an exact penalty settles on the bound, so between samples it would be exceeded.
   double limit_margin = 0.85;
   int samples_per_piece = 16;         ///< kappa_i of the penalty sums
-  /// Heading-rate terms are skipped below this horizontal speed (eqs. 25-26 are singular at v = 0).
+  /// Heading-rate terms are off below this horizontal speed and fade in up to twice it (eqs. 25-26
+  /// are singular at v = 0).
   double min_heading_speed_mps = 0.05;
   /// Acceleration along the heading at a terrestrial start or goal at rest, so that the heading of
   /// eq. 8 is defined there and equals the goal heading ("align the velocity with the heading").

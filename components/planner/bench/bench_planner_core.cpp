@@ -3,8 +3,8 @@
 //   build/bin/bench_planner_core --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <cmath>
 #include <memory>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
@@ -94,8 +94,8 @@ void BM_Refine(benchmark::State& state) {
 
 void BM_Plan(benchmark::State& state) {
   const Scenario s = Make(static_cast<int>(state.range(0)), state.range(1) != 0);
-  const Planner planner{PlannerLimits(), SearchParams(), RefinerOptions(), VerifyParams(), RetryParams(),
-                        model::VehicleParams()};
+  const Planner planner{PlannerLimits(), SearchParams(), RefinerOptions(),
+                        VerifyParams(),  RetryParams(),  model::VehicleParams()};
   int attempts = 0;
   for (auto _ : state) {
     const PlanResult r = planner.Plan(s.start, s.goal, s.world);

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <sstream>
 #include <stdexcept>
@@ -103,9 +103,7 @@ KinodynamicSearch::KinodynamicSearch(const SearchParams& params, const PlannerLi
   if (!params_.IsValid(&error)) throw std::invalid_argument("KinodynamicSearch: SearchParams." + error);
   if (!limits_.IsValid(&error)) throw std::invalid_argument("KinodynamicSearch: PlannerLimits." + error);
   if (!now_s_) {
-    now_s_ = [] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    };
+    now_s_ = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
   }
 }
 
@@ -262,10 +260,12 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     return params_.heuristic_weight * (std::isfinite(grid) ? std::max(straight, grid - hr / vmax) : 1e6 + straight);
   };
   auto is_goal = [&](const Node& n) {
-    const bool terrestrial_ok = goal.mode != GoalMode::kAerial && n.mode == Mode::kTerrestrial &&
-                                (n.p - goal_p).head<2>().norm() <= params_.goal_tolerance_m &&
-                                std::abs(WrapAngle(n.heading - goal.heading_rad)) <= params_.goal_heading_tolerance_rad &&
-                                std::abs(n.speed) <= 0.5 * vmax;
+    // A terrestrial arrival is driven (the last primitive on the ground, not a touchdown).
+    const bool terrestrial_ok =
+        goal.mode != GoalMode::kAerial && n.mode == Mode::kTerrestrial && n.piece_mode == Mode::kTerrestrial &&
+        (n.p - goal_p).head<2>().norm() <= params_.goal_tolerance_m &&
+        std::abs(WrapAngle(n.heading - goal.heading_rad)) <= params_.goal_heading_tolerance_rad &&
+        std::abs(n.speed) <= 0.5 * vmax;
     const bool aerial_ok = goal.mode != GoalMode::kTerrestrial && n.mode == Mode::kAerial &&
                            (n.p - goal.p_W).norm() <= params_.goal_tolerance_m && n.v.norm() <= 0.5 * vmax;
     return terrestrial_ok || aerial_ok;

@@ -2,8 +2,8 @@
 // Ceres L-BFGS solve over (q, tau).
 #include "tabv/planner/minco_refiner.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -50,26 +50,26 @@ std::string RefinerSummary::BriefReport() const {
   std::ostringstream s;
   s << "MINCO refinement: " << ToString(status) << ", " << iterations << " iterations, " << cost_evaluations
     << " evaluations, cost " << initial.total << " -> " << final.total << " (J_t " << final.time << ", J_s "
-    << final.state << ", J_c " << final.collision << ", J_n " << final.nonholonomic << ", J_e " << final.energy
-    << "), " << time_s * 1e3 << " ms";
+    << final.state << ", J_c " << final.collision << ", J_n " << final.nonholonomic << ", J_e " << final.energy << "), "
+    << time_s * 1e3 << " ms";
   if (!message.empty()) s << ": " << message;
   return s.str();
 }
 
 bool heading_derivatives(const Vec3& v, const Vec3& a, const Vec3& j, double min_speed, double* phi_dot,
-                         double* phi_ddot, Vec3* dphi_dot_dv, Vec3* dphi_dot_da, Vec3* dphi_ddot_dv,
-                         Vec3* dphi_ddot_da, Vec3* dphi_ddot_dj) {
+                         double* phi_ddot, Vec3* dphi_dot_dv, Vec3* dphi_dot_da, Vec3* dphi_ddot_dv, Vec3* dphi_ddot_da,
+                         Vec3* dphi_ddot_dj) {
   const double s = v.x() * v.x() + v.y() * v.y();  // p'^T p' (horizontal)
   if (!(s > 0.0) || s < min_speed * min_speed) return false;
-  const Vec3 Bv(-v.y(), v.x(), 0.0);         // B p'
-  const Vec3 BTa(a.y(), -a.x(), 0.0);        // B^T p''
-  const Vec3 BTj(j.y(), -j.x(), 0.0);        // B^T p'''
+  const Vec3 Bv(-v.y(), v.x(), 0.0);   // B p'
+  const Vec3 BTa(a.y(), -a.x(), 0.0);  // B^T p''
+  const Vec3 BTj(j.y(), -j.x(), 0.0);  // B^T p'''
   const Vec3 vh = Horizontal(v), ah = Horizontal(a);
-  const double c1 = ah.dot(Bv);  // p''^T B p'
+  const double c1 = ah.dot(Bv);             // p''^T B p'
   const double c2 = Horizontal(j).dot(Bv);  // p'''^T B p'
-  const double d = ah.dot(vh);  // p''^T p'
+  const double d = ah.dot(vh);              // p''^T p'
   const double s2 = s * s;
-  *phi_dot = c1 / s;                        // eq. 25
+  *phi_dot = c1 / s;                       // eq. 25
   *phi_ddot = c2 / s - 2.0 * c1 * d / s2;  // eq. 26
   if (dphi_dot_dv != nullptr) *dphi_dot_dv = BTa / s - 2.0 * c1 * vh / s2;
   if (dphi_dot_da != nullptr) *dphi_dot_da = Bv / s;
@@ -175,8 +175,7 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
         const double speed = std::hypot(v.x(), v.y());
         double w = 0.0, wd = 0.0;
         Vec3 dw_dv, dw_da, dwd_dv, dwd_da, dwd_dj;
-        if (speed > v0 &&
-            heading_derivatives(v, a, jr, v0, &w, &wd, &dw_dv, &dw_da, &dwd_dv, &dwd_da, &dwd_dj)) {
+        if (speed > v0 && heading_derivatives(v, a, jr, v0, &w, &wd, &dw_dv, &dw_da, &dwd_dv, &dwd_da, &dwd_dj)) {
           const double x = v0 > 0.0 ? std::min((speed - v0) / v0, 1.0) : 1.0;
           const double rho = x * x * (3.0 - 2.0 * x);
           const Vec3 drho_dv = x < 1.0 ? Vec3((6.0 * x * (1.0 - x) / v0) * Horizontal(v) / speed) : Vec3::Zero();
@@ -203,8 +202,8 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
       }
       if (want_grad) {
         // d/dc_i of a sample: beta^(k) (dK/dp^(k))^T; d/dT_i through t = alpha T_i.
-        grad_c_.block<6, 3>(6 * i, 0) += beta[0] * gp.transpose() + beta[1] * gv.transpose() +
-                                         beta[2] * ga.transpose() + beta[3] * gj.transpose();
+        grad_c_.block<6, 3>(6 * i, 0) +=
+            beta[0] * gp.transpose() + beta[1] * gv.transpose() + beta[2] * ga.transpose() + beta[3] * gj.transpose();
         partial_T_[i] += alpha * (gp.dot(v) + gv.dot(a) + ga.dot(jr) + gj.dot(sn));
       }
     }
@@ -266,7 +265,8 @@ std::vector<model::TrajectoryPiece> to_pieces(const MincoS3& minco, const std::v
   for (int i = 0; i < minco.num_pieces(); ++i) {
     model::TrajectoryPiece& piece = pieces[static_cast<std::size_t>(i)];
     piece.duration_s = minco.durations()[i];
-    for (int k = 0; k < 6; ++k) piece.coeffs[static_cast<std::size_t>(k)] = minco.coefficients().row(6 * i + k).transpose();
+    for (int k = 0; k < 6; ++k)
+      piece.coeffs[static_cast<std::size_t>(k)] = minco.coefficients().row(6 * i + k).transpose();
     piece.mode = modes[static_cast<std::size_t>(i)];
     piece.direction = directions[static_cast<std::size_t>(i)];
   }

@@ -231,7 +231,8 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
     }
     last_failure = PlanStatus::kInfeasible;
     last_reason = "verification: " + result.verify.reason;
-    result.attempt_reasons.push_back(attempt == 1 ? last_reason : last_reason + " (" + result.refine.BriefReport() + ")");
+    result.attempt_reasons.push_back(attempt == 1 ? last_reason
+                                                  : last_reason + " (" + result.refine.BriefReport() + ")");
   }
   result.status = last_failure;
   result.message = last_reason;

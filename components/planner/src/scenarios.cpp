@@ -21,10 +21,11 @@ PrimitiveField open_world() {
 }
 
 PrimitiveField random_forest_world(unsigned seed, double size_m, double density_per_m2) {
-  PrimitiveField f(Eigen::AlignedBox3d(Eigen::Vector3d(0.0, -0.5 * size_m, 0.0), Eigen::Vector3d(size_m, 0.5 * size_m, 3.5)));
+  PrimitiveField f(
+      Eigen::AlignedBox3d(Eigen::Vector3d(0.0, -0.5 * size_m, 0.0), Eigen::Vector3d(size_m, 0.5 * size_m, 3.5)));
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(0.0, size_m), uy(-0.5 * size_m, 0.5 * size_m), ur(0.3, 0.6),
-      uh(0.8, 1.25), u01(0.0, 1.0);
+  std::uniform_real_distribution<double> ux(0.0, size_m), uy(-0.5 * size_m, 0.5 * size_m), ur(0.3, 0.6), uh(0.8, 1.25),
+      u01(0.0, 1.0);
   const Eigen::Vector2d start(1.0, 0.0), goal(size_m - 1.0, 0.0);
   const int count = static_cast<int>(density_per_m2 * size_m * size_m);
   for (int k = 0; k < count; ++k) {

@@ -59,7 +59,8 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
     if (terrestrial) {
       const double dev = std::abs(d[0].z() - ground_body_height_m);
       r.max_ground_deviation_m = std::max(r.max_ground_deviation_m, dev);
-      if (dev > params.ground_height_tolerance_m) fail(t, "ground height deviation", dev, params.ground_height_tolerance_m);
+      if (dev > params.ground_height_tolerance_m)
+        fail(t, "ground height deviation", dev, params.ground_height_tolerance_m);
       double w = 0.0, wd = 0.0;
       if (heading_derivatives(d[1], d[2], d[3], params.min_heading_speed_mps, &w, &wd)) {
         r.max_heading_rate_radps = std::max(r.max_heading_rate_radps, std::abs(w));

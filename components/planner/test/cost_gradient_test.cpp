@@ -33,12 +33,13 @@ Fixture MakeFixture() {
   f.problem.tail.col(0) = Eigen::Vector3d(6.0, 1.0, 0.12);
   f.problem.waypoints.resize(3, m - 1);
   for (int i = 0; i < m - 1; ++i) {
-    f.problem.waypoints.col(i) = Eigen::Vector3d(1.0 * (i + 1) + u(rng), 0.8 * std::sin(i + 1.0) + u(rng), 0.3 + u(rng));
+    f.problem.waypoints.col(i) =
+        Eigen::Vector3d(1.0 * (i + 1) + u(rng), 0.8 * std::sin(i + 1.0) + u(rng), 0.3 + u(rng));
   }
   f.problem.durations = Eigen::VectorXd::Constant(m, 0.9);
   for (int i = 0; i < m; ++i) f.problem.durations[i] += 0.5 * u(rng);
-  f.problem.modes = {Mode::kTerrestrial, Mode::kTerrestrial, Mode::kAerial, Mode::kAerial, Mode::kTerrestrial,
-                     Mode::kTerrestrial};
+  f.problem.modes = {Mode::kTerrestrial, Mode::kTerrestrial, Mode::kAerial,
+                     Mode::kAerial,      Mode::kTerrestrial, Mode::kTerrestrial};
   f.problem.directions = std::vector<int>(m, 1);
   f.field.add_cylinder({Eigen::Vector2d(2.0, 0.9), 0.4, 0.0, 2.0});
   f.field.add_box({Eigen::Vector3d(3.5, -1.0, 0.0), Eigen::Vector3d(3.8, 0.0, 0.8)});
@@ -60,7 +61,9 @@ void CheckGradient(const CostMask& mask, const char* name) {
   CostTerms terms;
   const double value = cost.evaluate(f.problem.waypoints, f.problem.durations, &gq, &gT, &terms);
   ASSERT_GT(value, 0.0) << name << ": the term must be active for the check to mean anything";
-  auto eval = [&](const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T) { return cost.evaluate(q, T, nullptr, nullptr); };
+  auto eval = [&](const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T) {
+    return cost.evaluate(q, T, nullptr, nullptr);
+  };
   const double h = 1e-6;
   double max_abs = 0.0;
   for (int i = 0; i < gq.cols(); ++i) {

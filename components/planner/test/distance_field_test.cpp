@@ -17,13 +17,13 @@ PrimitiveField MakeField() {
 
 TEST(DistanceFieldTest, KnownDistances) {
   const PrimitiveField f = MakeField();
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(0, 0, 0.5)), 1.0, 1e-12);      // 1 m in front of the box face
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 0.5)), -0.5, 1e-12);   // inside the box, 0.5 m from faces
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 2.0)), 1.0, 1e-12);    // 1 m above the box
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(0, 0, 0.5)), 1.0, 1e-12);           // 1 m in front of the box face
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 0.5)), -0.5, 1e-12);        // inside the box, 0.5 m from faces
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 2.0)), 1.0, 1e-12);         // 1 m above the box
   EXPECT_NEAR(f.distance(Eigen::Vector3d(3, 2, 1)), std::sqrt(2.0), 1e-12);  // off the edge
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 1.5, 1.0)), 1.0, 1e-12);   // beside the cylinder
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0, 2.5)), 0.5, 1e-12);     // above the cylinder
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0.3, 1.0)), -0.2, 1e-12);  // inside the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 1.5, 1.0)), 1.0, 1e-12);        // beside the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0, 2.5)), 0.5, 1e-12);          // above the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0.3, 1.0)), -0.2, 1e-12);       // inside the cylinder
 }
 
 TEST(DistanceFieldTest, GradientMatchesFiniteDifferences) {

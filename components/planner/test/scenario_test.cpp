@@ -39,12 +39,13 @@ Goal GroundGoal(double x, double y, double heading) {
 
 void Print(const char* name, const PlanResult& r) {
   std::cout << name << ": " << ToString(r.status) << " " << r.message << " | search " << ToString(r.search.status)
-            << " " << r.search.expanded_nodes << " nodes (" << r.search.expanded_aerial_nodes << " aerial) " << r.search.time_s * 1e3 << " ms, path "
-            << r.search.path.size() << " | " << r.refine.BriefReport() << " | attempts " << r.attempts
-            << " | verify: v " << r.verify.max_speed_mps << " a " << r.verify.max_accel_mps2 << " w "
-            << r.verify.max_heading_rate_radps << " dw " << r.verify.max_heading_accel_radps2 << " clr "
-            << r.verify.min_clearance_m << " dz " << r.verify.max_ground_deviation_m << " Fn "
-            << r.verify.min_normal_force_N << " flight " << r.verify.flight_time_s << " s" << std::endl;
+            << " " << r.search.expanded_nodes << " nodes (" << r.search.expanded_aerial_nodes << " aerial) "
+            << r.search.time_s * 1e3 << " ms, path " << r.search.path.size() << " | " << r.refine.BriefReport()
+            << " | attempts " << r.attempts << " | verify: v " << r.verify.max_speed_mps << " a "
+            << r.verify.max_accel_mps2 << " w " << r.verify.max_heading_rate_radps << " dw "
+            << r.verify.max_heading_accel_radps2 << " clr " << r.verify.min_clearance_m << " dz "
+            << r.verify.max_ground_deviation_m << " Fn " << r.verify.min_normal_force_N << " flight "
+            << r.verify.flight_time_s << " s" << std::endl;
   for (const std::string& reason : r.attempt_reasons) std::cout << "  rejected: " << reason << std::endl;
   std::cout << "  path:";
   for (const PathPoint& p : r.search.path) {
@@ -169,6 +170,77 @@ TEST(ScenarioTest, NoReversingByDefault) {
   Print("no reverse", r);
   ASSERT_TRUE(r.ok()) << r.message;
   for (const auto& piece : r.trajectory->pieces()) EXPECT_EQ(piece.direction, 1);
+}
+
+}  // namespace
+}  // namespace tabv::planner
+
+namespace tabv::planner {
+namespace {
+
+// From a hover to a terrestrial goal beyond the fence: the first piece is aerial, it lands and arrives.
+TEST(ScenarioTest, AerialStartLandsAtATerrestrialGoal) {
+  const PrimitiveField world = fence_world();
+  const Planner planner = MakePlanner();
+  StartState start;
+  start.mode = Mode::kAerial;
+  start.p_W = Eigen::Vector3d(4.0, 0.0, 2.0);  // hovering before the fence
+  Goal goal = GroundGoal(9.0, 0.0, 0.0);
+  const PlanResult r = planner.Plan(start, goal, &world);
+  Print("aerial start", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.trajectory->pieces().front().mode, Mode::kAerial);
+  EXPECT_EQ(r.trajectory->pieces().back().mode, Mode::kTerrestrial);
+  Eigen::Vector3d d[5];
+  r.trajectory->flat_derivatives(0.0, d);
+  EXPECT_NEAR((d[0] - start.p_W).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(d[1].norm(), 0.0, 1e-9);
+}
+
+// From the ground to a hover point: it takes off and ends in the air at rest.
+TEST(ScenarioTest, TakeoffToAnAerialGoal) {
+  const PrimitiveField world = open_world();
+  const Planner planner = MakePlanner();
+  Goal goal;
+  goal.p_W = Eigen::Vector3d(3.0, 0.0, 1.5);
+  goal.mode = GoalMode::kAerial;
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), goal, &world);
+  Print("aerial goal", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.trajectory->pieces().back().mode, Mode::kAerial);
+  Eigen::Vector3d d[5];
+  r.trajectory->flat_derivatives(r.trajectory->duration_s(), d);
+  EXPECT_NEAR((d[0] - goal.p_W).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(d[1].norm(), 0.0, 1e-6);
+}
+
+// A path with a cusp (forward, stop, backward) is refined as two stretches between rest states.
+TEST(RefinerProblemsTest, CuspSplitsIntoStretchesWithRestEnds) {
+  std::vector<PathPoint> path(5);
+  const double xs[5] = {0.0, 0.5, 1.0, 0.6, 0.2};
+  const int dirs[5] = {1, 1, 1, -1, -1};
+  for (int k = 0; k < 5; ++k) {
+    path[static_cast<std::size_t>(k)].p_W = Eigen::Vector3d(xs[k], 0.0, 0.12);
+    path[static_cast<std::size_t>(k)].direction = dirs[k];
+    path[static_cast<std::size_t>(k)].duration_s = k == 0 ? 0.0 : 0.5;
+  }
+  StartState start = GroundStart(0, 0, 0);
+  Goal goal = GroundGoal(0.2, 0, 0);
+  const std::vector<RefinerProblem> problems = make_refiner_problems(path, start, goal, 0.12, 1.0, 1.0);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].durations.size(), 2);
+  EXPECT_EQ(problems[1].durations.size(), 2);
+  // The cusp at x = 1: the first stretch arrives at rest decelerating forwards (a along -x) ...
+  EXPECT_NEAR(problems[0].tail(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(problems[0].tail.col(1).norm(), 0.0, 1e-12);
+  EXPECT_LT(problems[0].tail(0, 2), 0.0);
+  // ... and the second leaves it at rest accelerating backwards (also along -x), to the goal.
+  EXPECT_NEAR(problems[1].head(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(problems[1].head.col(1).norm(), 0.0, 1e-12);
+  EXPECT_LT(problems[1].head(0, 2), 0.0);
+  EXPECT_NEAR(problems[1].tail(0, 0), 0.2, 1e-12);
+  EXPECT_GT(problems[1].tail(0, 2), 0.0);  // decelerating a backward motion
+  for (int eta : problems[1].directions) EXPECT_EQ(eta, -1);
 }
 
 }  // namespace

@@ -32,8 +32,8 @@ model::Trajectory Make(const model::TrajectoryPiece& piece) {
 
 TEST(VerifyTest, FeasibleDriveAndClosedFormPeaks) {
   const PrimitiveField world = open_world();
-  const auto traj = Make(MinimumJerkPiece(Eigen::Vector3d(-3, 0, kGroundZ), Eigen::Vector3d(6, 0, 0), 6.0,
-                                          model::Mode::kTerrestrial));
+  const auto traj = Make(
+      MinimumJerkPiece(Eigen::Vector3d(-3, 0, kGroundZ), Eigen::Vector3d(6, 0, 0), 6.0, model::Mode::kTerrestrial));
   const VerifyReport r = verify(traj, world, PlannerLimits(), kGroundZ);
   EXPECT_TRUE(r.ok) << r.reason;
   EXPECT_NEAR(r.max_speed_mps, 1.875 * 6.0 / 6.0, 1e-3);
@@ -46,8 +46,8 @@ TEST(VerifyTest, FeasibleDriveAndClosedFormPeaks) {
 
 TEST(VerifyTest, TooFast) {
   const PrimitiveField world = open_world();
-  const auto traj = Make(MinimumJerkPiece(Eigen::Vector3d(-3, 0, kGroundZ), Eigen::Vector3d(6, 0, 0), 3.0,
-                                          model::Mode::kTerrestrial));
+  const auto traj = Make(
+      MinimumJerkPiece(Eigen::Vector3d(-3, 0, kGroundZ), Eigen::Vector3d(6, 0, 0), 3.0, model::Mode::kTerrestrial));
   PlannerLimits limits;
   limits.max_accel_mps2 = 4.0;  // peak 3.85 m/s^2: only the speed is violated
   const VerifyReport r = verify(traj, world, limits, kGroundZ);
@@ -68,8 +68,8 @@ TEST(VerifyTest, OffTheGround) {
 TEST(VerifyTest, ThroughAnObstacle) {
   PrimitiveField world = open_world();
   world.add_cylinder({Eigen::Vector2d(0, 0), 0.3, 0.0, 2.0});
-  const auto traj = Make(MinimumJerkPiece(Eigen::Vector3d(-3, 0, kGroundZ), Eigen::Vector3d(6, 0, 0), 6.0,
-                                          model::Mode::kTerrestrial));
+  const auto traj = Make(
+      MinimumJerkPiece(Eigen::Vector3d(-3, 0, kGroundZ), Eigen::Vector3d(6, 0, 0), 6.0, model::Mode::kTerrestrial));
   const VerifyReport r = verify(traj, world, PlannerLimits(), kGroundZ);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("clearance"), std::string::npos) << r.reason;
@@ -83,8 +83,8 @@ TEST(VerifyTest, ThrustBeyondTheRotors) {
   PlannerLimits limits;
   limits.max_accel_mps2 = 20.0;
   limits.max_speed_mps = 20.0;
-  const auto traj = Make(MinimumJerkPiece(Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0, 0, 4.0), 1.2,
-                                          model::Mode::kAerial));
+  const auto traj =
+      Make(MinimumJerkPiece(Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0, 0, 4.0), 1.2, model::Mode::kAerial));
   const VerifyReport r = verify(traj, world, limits, kGroundZ);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("thrust"), std::string::npos) << r.reason;

@@ -78,9 +78,7 @@ class SampledField final : public DistanceField {
   double resolution_m() const { return resolution_m_; }
 
  private:
-  double at(int ix, int iy, int iz) const {
-    return values_[static_cast<std::size_t>((iz * ny_ + iy) * nx_ + ix)];
-  }
+  double at(int ix, int iy, int iz) const { return values_[static_cast<std::size_t>((iz * ny_ + iy) * nx_ + ix)]; }
   Eigen::AlignedBox3d bounds_;
   double resolution_m_;
   int nx_ = 0, ny_ = 0, nz_ = 0;

@@ -35,9 +35,9 @@ namespace tabv::planner {
 /// How a search ended.
 enum class SearchStatus {
   kSuccess,
-  kEmptyMap,          ///< no field or empty bounds
-  kInvalidStart,      ///< non-finite start
-  kInvalidGoal,       ///< non-finite goal, NaN heading of a terrestrial goal
+  kEmptyMap,      ///< no field or empty bounds
+  kInvalidStart,  ///< non-finite start
+  kInvalidGoal,   ///< non-finite goal, NaN heading of a terrestrial goal
   kStartOutsideMap,
   kGoalOutsideMap,
   kStartInCollision,  ///< closer than the vehicle radius to an obstacle
@@ -56,10 +56,10 @@ struct SearchSummary {
   int expanded_aerial_nodes = 0;  ///< of expanded_nodes, those in the air
   int generated_nodes = 0;
   double time_s = 0.0;
-  double cost = 0.0;              ///< g of the goal node
-  double length_m = 0.0;          ///< polyline length of the path
-  double flight_time_s = 0.0;     ///< time spent in aerial primitives
-  std::vector<PathPoint> path;    ///< start first; empty unless kSuccess
+  double cost = 0.0;            ///< g of the goal node
+  double length_m = 0.0;        ///< polyline length of the path
+  double flight_time_s = 0.0;   ///< time spent in aerial primitives
+  std::vector<PathPoint> path;  ///< start first; empty unless kSuccess
   bool ok() const { return status == SearchStatus::kSuccess; }
 };
 

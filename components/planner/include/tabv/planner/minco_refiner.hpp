@@ -53,11 +53,11 @@ struct CostMask {
 
 /// Initial guess and fixed data of one refinement.
 struct RefinerProblem {
-  Pva head = Pva::Zero();  ///< [p v a] at the start
-  Pva tail = Pva::Zero();  ///< [p v a] at the goal
-  Eigen::Matrix3Xd waypoints;  ///< inner waypoints, 3 x (M-1)
-  Eigen::VectorXd durations;   ///< M piece durations, s
-  std::vector<Mode> modes;     ///< l_i per piece
+  Pva head = Pva::Zero();       ///< [p v a] at the start
+  Pva tail = Pva::Zero();       ///< [p v a] at the goal
+  Eigen::Matrix3Xd waypoints;   ///< inner waypoints, 3 x (M-1)
+  Eigen::VectorXd durations;    ///< M piece durations, s
+  std::vector<Mode> modes;      ///< l_i per piece
   std::vector<int> directions;  ///< eta per piece
 };
 

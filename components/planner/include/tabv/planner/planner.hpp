@@ -29,10 +29,10 @@ namespace tabv::planner {
 
 /// Retry policy of the facade.
 struct RetryParams {
-  int max_attempts = 4;               ///< 1..4, see the file comment
-  double retime_scale = 1.15;         ///< duration factor of attempt 1
-  double relaxed_time_scale = 1.5;    ///< duration factor of attempt 2
-  double reseed_clearance_m = 0.2;    ///< extra search clearance of attempt 3
+  int max_attempts = 4;             ///< 1..4, see the file comment
+  double retime_scale = 1.15;       ///< duration factor of attempt 1
+  double relaxed_time_scale = 1.5;  ///< duration factor of attempt 2
+  double reseed_clearance_m = 0.2;  ///< extra search clearance of attempt 3
 
   template <class V>
   void visit(V& v) {
@@ -46,11 +46,11 @@ struct RetryParams {
 /// How a plan ended.
 enum class PlanStatus {
   kSuccess,
-  kAtGoal,         ///< start already satisfies the goal: nothing to plan
-  kInvalidInput,   ///< see search.status / message (empty map, NaN heading, outside map, in collision)
-  kNoPath,         ///< the front end found no path
-  kRefineFailed,   ///< the back end failed on every attempt
-  kInfeasible,     ///< trajectories were found but none passed verify(); message has the reason
+  kAtGoal,        ///< start already satisfies the goal: nothing to plan
+  kInvalidInput,  ///< see search.status / message (empty map, NaN heading, outside map, in collision)
+  kNoPath,        ///< the front end found no path
+  kRefineFailed,  ///< the back end failed on every attempt
+  kInfeasible,    ///< trajectories were found but none passed verify(); message has the reason
 };
 const char* ToString(PlanStatus status);
 
@@ -58,13 +58,13 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kNoPath;
   std::string message;
   int attempts = 0;
-  std::vector<std::string> attempt_reasons;  ///< why each rejected attempt was rejected
-  SearchSummary search;    ///< last search
-  RefinerSummary refine;   ///< last refinement (of the last stretch)
-  VerifyReport verify;     ///< last verification
+  std::vector<std::string> attempt_reasons;             ///< why each rejected attempt was rejected
+  SearchSummary search;                                 ///< last search
+  RefinerSummary refine;                                ///< last refinement (of the last stretch)
+  VerifyReport verify;                                  ///< last verification
   std::shared_ptr<const model::Trajectory> trajectory;  ///< null unless kSuccess
-  double frontend_s = 0.0;  ///< total search time over attempts
-  double backend_s = 0.0;   ///< total refinement time over attempts
+  double frontend_s = 0.0;                              ///< total search time over attempts
+  double backend_s = 0.0;                               ///< total refinement time over attempts
   bool ok() const { return status == PlanStatus::kSuccess; }
 };
 
@@ -93,7 +93,7 @@ class Planner {
 /// The refinement problems of a search path: one per stretch between cusps, with the head and tail
 /// conditions of the start, the goal and the stops (time_scale multiplies the durations).
 std::vector<RefinerProblem> make_refiner_problems(const std::vector<PathPoint>& path, const StartState& start,
-                                                  const Goal& goal, double ground_body_height_m,
-                                                  double rest_accel_mps2, double time_scale);
+                                                  const Goal& goal, double ground_body_height_m, double rest_accel_mps2,
+                                                  double time_scale);
 
 }  // namespace tabv::planner

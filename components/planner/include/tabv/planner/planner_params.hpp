@@ -15,15 +15,15 @@ namespace tabv::planner {
 /// model's 4.5 N ground thrust (flatness needs m a_l < T), and v_max * Omega_max = 3 m/s^2 of lateral
 /// acceleration needs m v Omega = 2.7 N of lateral wheel force, below mu F_n = 0.8 (m g - T) = 3.5 N.
 struct PlannerLimits {
-  double max_speed_mps = 2.0;                  ///< v_max of eq. 22 (paper Sec. VI-B: 2.0 m/s)
-  double max_accel_mps2 = 2.0;                 ///< a_max of eq. 23
-  double max_heading_rate_radps = 1.5;         ///< Omega_max of eq. 28
-  double max_heading_accel_radps2 = 3.0;       ///< alpha_max of eq. 29
-  double safety_distance_m = 0.5;              ///< d_s of eq. 24, from the body centre to obstacles
-  double vehicle_radius_m = 0.35;              ///< collision radius (arm 0.23 m + propeller; half track 0.28 m)
-  double ground_height_m = 0.0;                ///< height of the ground plane in W
-  double max_flight_height_m = 3.0;            ///< highest body height above the ground
-  bool allow_reverse = false;                  ///< eta = -1 allowed (the paper uses eta = 1 only)
+  double max_speed_mps = 2.0;             ///< v_max of eq. 22 (paper Sec. VI-B: 2.0 m/s)
+  double max_accel_mps2 = 2.0;            ///< a_max of eq. 23
+  double max_heading_rate_radps = 1.5;    ///< Omega_max of eq. 28
+  double max_heading_accel_radps2 = 3.0;  ///< alpha_max of eq. 29
+  double safety_distance_m = 0.5;         ///< d_s of eq. 24, from the body centre to obstacles
+  double vehicle_radius_m = 0.35;         ///< collision radius (arm 0.23 m + propeller; half track 0.28 m)
+  double ground_height_m = 0.0;           ///< height of the ground plane in W
+  double max_flight_height_m = 3.0;       ///< highest body height above the ground
+  bool allow_reverse = false;             ///< eta = -1 allowed (the paper uses eta = 1 only)
 
   template <class V>
   void visit(V& v) {
@@ -44,30 +44,30 @@ struct PlannerLimits {
 
 /// Kinodynamic hybrid-state A* (paper Sec. IV-A).
 struct SearchParams {
-  double primitive_duration_s = 0.5;   ///< duration of one motion primitive
-  int accel_levels = 5;                ///< samples of a_l in [-a_max, a_max] (eq. 15), odd
-  int yaw_rate_levels = 5;             ///< samples of Omega in [-Omega_max, Omega_max] (eq. 15), odd
-  int aerial_accel_levels = 3;         ///< samples per axis of a in [-a_max, a_max]^3 (eq. 16), odd
+  double primitive_duration_s = 0.5;  ///< duration of one motion primitive
+  int accel_levels = 5;               ///< samples of a_l in [-a_max, a_max] (eq. 15), odd
+  int yaw_rate_levels = 5;            ///< samples of Omega in [-Omega_max, Omega_max] (eq. 15), odd
+  int aerial_accel_levels = 3;        ///< samples per axis of a in [-a_max, a_max]^3 (eq. 16), odd
   /// The primitives use this fraction of v_max, a_max and Omega_max, so that the seed path lies inside
   /// what the refinement aims at (RefinerOptions::limit_margin) and the refinement need not slow it.
   double limit_fraction = 0.8;
-  double min_turn_speed_mps = 0.2;     ///< no heading change below this speed (the flat heading follows v)
-  double aerial_cost_per_s = 1.0;      ///< energy cost per second of flight, on top of the time (1 per s)
-  double takeoff_cost_s = 1.0;         ///< one-off cost of a takeoff, in seconds of driving
-  double reverse_cost_per_s = 1.0;     ///< extra cost per second of reversing (when allowed)
-  double heuristic_weight = 2.0;       ///< weight on the time-to-go estimate (> 1: greedier)
+  double min_turn_speed_mps = 0.2;  ///< no heading change below this speed (the flat heading follows v)
+  double aerial_cost_per_s = 1.0;   ///< energy cost per second of flight, on top of the time (1 per s)
+  double takeoff_cost_s = 1.0;      ///< one-off cost of a takeoff, in seconds of driving
+  double reverse_cost_per_s = 1.0;  ///< extra cost per second of reversing (when allowed)
+  double heuristic_weight = 2.0;    ///< weight on the time-to-go estimate (> 1: greedier)
   /// Cell size of the 2-D obstacle-aware heuristic (Dolgov et al. 2008's "holonomic with
   /// obstacles" cost-to-go, with cells blocked on the ground costed as flight).
   double heuristic_resolution_m = 0.25;
-  double position_resolution_m = 0.2;  ///< cell size of the closed set
-  double yaw_resolution_rad = 0.3927;  ///< yaw bin of terrestrial states (pi / 8)
-  double speed_resolution_mps = 0.5;   ///< speed bin of terrestrial states
-  double goal_tolerance_m = 0.4;       ///< position tolerance of the goal test
+  double position_resolution_m = 0.2;       ///< cell size of the closed set
+  double yaw_resolution_rad = 0.3927;       ///< yaw bin of terrestrial states (pi / 8)
+  double speed_resolution_mps = 0.5;        ///< speed bin of terrestrial states
+  double goal_tolerance_m = 0.4;            ///< position tolerance of the goal test
   double goal_heading_tolerance_rad = 0.5;  ///< heading tolerance of terrestrial goals
-  double max_landing_height_m = 2.0;   ///< landing primitives start from at most this height above ground
-  int collision_checks_per_primitive = 8;  ///< distance-field samples per primitive
-  int max_expansions = 200000;         ///< node expansions before giving up
-  double max_time_s = 1.0;             ///< wall-time budget
+  double max_landing_height_m = 2.0;        ///< landing primitives start from at most this height above ground
+  int collision_checks_per_primitive = 8;   ///< distance-field samples per primitive
+  int max_expansions = 200000;              ///< node expansions before giving up
+  double max_time_s = 1.0;                  ///< wall-time budget
 
   template <class V>
   void visit(V& v) {
@@ -97,10 +97,10 @@ struct SearchParams {
 
 /// MINCO refinement (paper Sec. IV-B) solved with Ceres L-BFGS.
 struct RefinerOptions {
-  double weight_time = 5.0;           ///< lambda_t (Sec. VI-A)
-  double weight_state = 6.0;          ///< lambda_s
-  double weight_collision = 100.0;    ///< lambda_c
-  double weight_nonholonomic = 5.0;   ///< lambda_n
+  double weight_time = 5.0;          ///< lambda_t (Sec. VI-A)
+  double weight_state = 6.0;         ///< lambda_s
+  double weight_collision = 100.0;   ///< lambda_c
+  double weight_nonholonomic = 5.0;  ///< lambda_n
   /// Weight of the jerk energy int ||p'''||^2 dt (the control effort MINCO minimises), 1/(m^2/s^5).
   double weight_energy = 0.01;
   /// Height term inside J_s on terrestrial pieces: (p_z - z_ground)^2 times this (eq. 22 note).
@@ -112,7 +112,7 @@ struct RefinerOptions {
   /// The penalties aim at this fraction of v_max, a_max, Omega_max and alpha_max: the sums only see
   /// the samples, and an exact penalty settles on the bound, so between samples it would be exceeded.
   double limit_margin = 0.85;
-  int samples_per_piece = 16;         ///< kappa_i of the penalty sums
+  int samples_per_piece = 16;  ///< kappa_i of the penalty sums
   /// Heading-rate terms are off below this horizontal speed and fade in up to twice it (eqs. 25-26
   /// are singular at v = 0).
   double min_heading_speed_mps = 0.05;
@@ -151,10 +151,10 @@ struct RefinerOptions {
 
 /// Acceptance of a refined trajectory (verify()).
 struct VerifyParams {
-  double limit_tolerance = 1.05;         ///< limits are checked at this multiple (the benchmark's 1.05)
+  double limit_tolerance = 1.05;            ///< limits are checked at this multiple (the benchmark's 1.05)
   double ground_height_tolerance_m = 0.05;  ///< |p_z - z_ground| on terrestrial pieces
-  double sample_period_s = 0.01;         ///< sampling of the check
-  double min_heading_speed_mps = 0.1;    ///< heading rate and acceleration are checked above this speed
+  double sample_period_s = 0.01;            ///< sampling of the check
+  double min_heading_speed_mps = 0.1;       ///< heading rate and acceleration are checked above this speed
   /// Terrestrial normal force accepted down to -this: the model's thrust blend (model/trajectory.hpp)
   /// meets the aerial thrust m |a + g| exactly at a takeoff, so F_n crosses 0 there by construction.
   double normal_force_tolerance_N = 0.1;

@@ -40,8 +40,8 @@ struct Goal {
 struct PathPoint {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
-  double heading_rad = 0.0;  ///< unicycle heading (terrestrial), heading of the velocity (aerial)
-  double speed_mps = 0.0;    ///< signed longitudinal speed (terrestrial)
+  double heading_rad = 0.0;              ///< unicycle heading (terrestrial), heading of the velocity (aerial)
+  double speed_mps = 0.0;                ///< signed longitudinal speed (terrestrial)
   Mode mode = Mode::kTerrestrial;        ///< mode of this state
   Mode piece_mode = Mode::kTerrestrial;  ///< mode of the primitive that led here
   int direction = 1;                     ///< eta of that primitive

@@ -21,13 +21,13 @@ struct VerifyReport {
   std::string reason;  ///< first violation, with its time and value
   double max_speed_mps = 0.0;
   double max_accel_mps2 = 0.0;
-  double max_heading_rate_radps = 0.0;   ///< terrestrial pieces
+  double max_heading_rate_radps = 0.0;    ///< terrestrial pieces
   double max_heading_accel_radps2 = 0.0;  ///< terrestrial pieces
   double min_clearance_m = 0.0;
-  double max_ground_deviation_m = 0.0;   ///< terrestrial pieces
+  double max_ground_deviation_m = 0.0;  ///< terrestrial pieces
   double min_thrust_N = 0.0;
   double max_thrust_N = 0.0;
-  double min_normal_force_N = 0.0;       ///< terrestrial pieces
+  double min_normal_force_N = 0.0;  ///< terrestrial pieces
   double flight_time_s = 0.0;
   double length_m = 0.0;
   int samples = 0;

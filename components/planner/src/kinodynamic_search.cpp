@@ -175,7 +175,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
   if (goal.mode == GoalMode::kTerrestrial) goal_p.z() = ground_z_;
 
   std::vector<Node> nodes;
-  nodes.reserve(static_cast<std::size_t>(std::min(params_.max_expansions, 1000000)) * 4);
+  nodes.reserve(static_cast<std::size_t>(std::min(params_.max_expansions, 4096)) * 8);
   std::unordered_map<Key, int, KeyHash> best;
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
 

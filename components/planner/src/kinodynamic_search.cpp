@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <sstream>
 #include <stdexcept>
@@ -103,9 +103,7 @@ KinodynamicSearch::KinodynamicSearch(const SearchParams& params, const PlannerLi
   if (!params_.IsValid(&error)) throw std::invalid_argument("KinodynamicSearch: SearchParams." + error);
   if (!limits_.IsValid(&error)) throw std::invalid_argument("KinodynamicSearch: PlannerLimits." + error);
   if (!now_s_) {
-    now_s_ = [] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    };
+    now_s_ = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
   }
 }
 
@@ -177,7 +175,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
   if (goal.mode == GoalMode::kTerrestrial) goal_p.z() = ground_z_;
 
   std::vector<Node> nodes;
-  nodes.reserve(static_cast<std::size_t>(std::min(params_.max_expansions, 1000000)) * 4);
+  nodes.reserve(static_cast<std::size_t>(std::min(params_.max_expansions, 4096)) * 8);
   std::unordered_map<Key, int, KeyHash> best;
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
 
@@ -262,10 +260,12 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     return params_.heuristic_weight * (std::isfinite(grid) ? std::max(straight, grid - hr / vmax) : 1e6 + straight);
   };
   auto is_goal = [&](const Node& n) {
-    const bool terrestrial_ok = goal.mode != GoalMode::kAerial && n.mode == Mode::kTerrestrial &&
-                                (n.p - goal_p).head<2>().norm() <= params_.goal_tolerance_m &&
-                                std::abs(WrapAngle(n.heading - goal.heading_rad)) <= params_.goal_heading_tolerance_rad &&
-                                std::abs(n.speed) <= 0.5 * vmax;
+    // A terrestrial arrival is driven (the last primitive on the ground, not a touchdown).
+    const bool terrestrial_ok =
+        goal.mode != GoalMode::kAerial && n.mode == Mode::kTerrestrial && n.piece_mode == Mode::kTerrestrial &&
+        (n.p - goal_p).head<2>().norm() <= params_.goal_tolerance_m &&
+        std::abs(WrapAngle(n.heading - goal.heading_rad)) <= params_.goal_heading_tolerance_rad &&
+        std::abs(n.speed) <= 0.5 * vmax;
     const bool aerial_ok = goal.mode != GoalMode::kTerrestrial && n.mode == Mode::kAerial &&
                            (n.p - goal.p_W).norm() <= params_.goal_tolerance_m && n.v.norm() <= 0.5 * vmax;
     return terrestrial_ok || aerial_ok;
@@ -397,8 +397,9 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
           // Total acceleration (longitudinal and centripetal) within a_max.
           const double vpeak = std::max(std::abs(v0), std::abs(v1));
           if (std::hypot(a, vpeak * w) > amax * (1.0 + 1e-9)) continue;
-          // Integrate with small steps; check the field at `checks` of them.
-          const int sub = 4 * checks;
+          // Integrate with midpoint steps (heading change per step <= Omega tau / checks); check the
+          // field at the end of each.
+          const int sub = checks;
           const double dt = tau / sub;
           Vec3 p = current.p;
           double phi = current.heading, v = v0;
@@ -411,7 +412,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
             p.y() += v_mid * std::sin(phi_mid) * dt;
             phi += w * dt;
             v = v_next;
-            if (k % 4 == 0) ok = free(p, clearance);
+            ok = free(p, clearance);
           }
           if (!ok) continue;
           Node n;

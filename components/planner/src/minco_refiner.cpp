@@ -2,8 +2,10 @@
 // Ceres L-BFGS solve over (q, tau).
 #include "tabv/planner/minco_refiner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -48,26 +50,26 @@ std::string RefinerSummary::BriefReport() const {
   std::ostringstream s;
   s << "MINCO refinement: " << ToString(status) << ", " << iterations << " iterations, " << cost_evaluations
     << " evaluations, cost " << initial.total << " -> " << final.total << " (J_t " << final.time << ", J_s "
-    << final.state << ", J_c " << final.collision << ", J_n " << final.nonholonomic << ", J_e " << final.energy
-    << "), " << time_s * 1e3 << " ms";
+    << final.state << ", J_c " << final.collision << ", J_n " << final.nonholonomic << ", J_e " << final.energy << "), "
+    << time_s * 1e3 << " ms";
   if (!message.empty()) s << ": " << message;
   return s.str();
 }
 
 bool heading_derivatives(const Vec3& v, const Vec3& a, const Vec3& j, double min_speed, double* phi_dot,
-                         double* phi_ddot, Vec3* dphi_dot_dv, Vec3* dphi_dot_da, Vec3* dphi_ddot_dv,
-                         Vec3* dphi_ddot_da, Vec3* dphi_ddot_dj) {
+                         double* phi_ddot, Vec3* dphi_dot_dv, Vec3* dphi_dot_da, Vec3* dphi_ddot_dv, Vec3* dphi_ddot_da,
+                         Vec3* dphi_ddot_dj) {
   const double s = v.x() * v.x() + v.y() * v.y();  // p'^T p' (horizontal)
   if (!(s > 0.0) || s < min_speed * min_speed) return false;
-  const Vec3 Bv(-v.y(), v.x(), 0.0);         // B p'
-  const Vec3 BTa(a.y(), -a.x(), 0.0);        // B^T p''
-  const Vec3 BTj(j.y(), -j.x(), 0.0);        // B^T p'''
+  const Vec3 Bv(-v.y(), v.x(), 0.0);   // B p'
+  const Vec3 BTa(a.y(), -a.x(), 0.0);  // B^T p''
+  const Vec3 BTj(j.y(), -j.x(), 0.0);  // B^T p'''
   const Vec3 vh = Horizontal(v), ah = Horizontal(a);
-  const double c1 = ah.dot(Bv);  // p''^T B p'
+  const double c1 = ah.dot(Bv);             // p''^T B p'
   const double c2 = Horizontal(j).dot(Bv);  // p'''^T B p'
-  const double d = ah.dot(vh);  // p''^T p'
+  const double d = ah.dot(vh);              // p''^T p'
   const double s2 = s * s;
-  *phi_dot = c1 / s;                        // eq. 25
+  *phi_dot = c1 / s;                       // eq. 25
   *phi_ddot = c2 / s - 2.0 * c1 * d / s2;  // eq. 26
   if (dphi_dot_dv != nullptr) *dphi_dot_dv = BTa / s - 2.0 * c1 * vh / s2;
   if (dphi_dot_da != nullptr) *dphi_dot_da = Bv / s;
@@ -166,29 +168,42 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
         }
       }
       if (mask_.nonholonomic && terrestrial) {  // eqs. 25-29
+        // eqs. 25-26 are singular at v = 0: the terms fade in with a smooth ramp rho(|v_xy|) from 0 at
+        // min_heading_speed to 1 at twice that, so that no sample switches its penalty on in a jump
+        // (a jump stalls the line search).
+        const double v0 = options_.min_heading_speed_mps;
+        const double speed = std::hypot(v.x(), v.y());
         double w = 0.0, wd = 0.0;
         Vec3 dw_dv, dw_da, dwd_dv, dwd_da, dwd_dj;
-        if (heading_derivatives(v, a, jr, options_.min_heading_speed_mps, &w, &wd, &dw_dv, &dw_da, &dwd_dv, &dwd_da,
-                                &dwd_dj)) {
+        if (speed > v0 && heading_derivatives(v, a, jr, v0, &w, &wd, &dw_dv, &dw_da, &dwd_dv, &dwd_da, &dwd_dj)) {
+          const double x = v0 > 0.0 ? std::min((speed - v0) / v0, 1.0) : 1.0;
+          const double rho = x * x * (3.0 - 2.0 * x);
+          const Vec3 drho_dv = x < 1.0 ? Vec3((6.0 * x * (1.0 - x) / v0) * Horizontal(v) / speed) : Vec3::Zero();
           const double ew = w * w - w2max;
-          if (ew > 0.0) {
-            j.nonholonomic += ew;
-            gv += options_.weight_nonholonomic * 2.0 * w * dw_dv;
-            ga += options_.weight_nonholonomic * 2.0 * w * dw_da;
-          }
           const double ea = wd * wd - al2max;
-          if (ea > 0.0) {
-            j.nonholonomic += ea;
-            gv += options_.weight_nonholonomic * 2.0 * wd * dwd_dv;
-            ga += options_.weight_nonholonomic * 2.0 * wd * dwd_da;
-            gj += options_.weight_nonholonomic * 2.0 * wd * dwd_dj;
+          double pen = 0.0;
+          Vec3 gv_n = Vec3::Zero(), ga_n = Vec3::Zero(), gj_n = Vec3::Zero();
+          if (ew > 0.0) {
+            pen += ew;
+            gv_n += 2.0 * w * dw_dv;
+            ga_n += 2.0 * w * dw_da;
           }
+          if (ea > 0.0) {
+            pen += ea;
+            gv_n += 2.0 * wd * dwd_dv;
+            ga_n += 2.0 * wd * dwd_da;
+            gj_n += 2.0 * wd * dwd_dj;
+          }
+          j.nonholonomic += rho * pen;
+          gv += options_.weight_nonholonomic * (rho * gv_n + pen * drho_dv);
+          ga += options_.weight_nonholonomic * rho * ga_n;
+          gj += options_.weight_nonholonomic * rho * gj_n;
         }
       }
       if (want_grad) {
         // d/dc_i of a sample: beta^(k) (dK/dp^(k))^T; d/dT_i through t = alpha T_i.
-        grad_c_.block<6, 3>(6 * i, 0) += beta[0] * gp.transpose() + beta[1] * gv.transpose() +
-                                         beta[2] * ga.transpose() + beta[3] * gj.transpose();
+        grad_c_.block<6, 3>(6 * i, 0) +=
+            beta[0] * gp.transpose() + beta[1] * gv.transpose() + beta[2] * ga.transpose() + beta[3] * gj.transpose();
         partial_T_[i] += alpha * (gp.dot(v) + gv.dot(a) + ga.dot(jr) + gj.dot(sn));
       }
     }
@@ -250,7 +265,8 @@ std::vector<model::TrajectoryPiece> to_pieces(const MincoS3& minco, const std::v
   for (int i = 0; i < minco.num_pieces(); ++i) {
     model::TrajectoryPiece& piece = pieces[static_cast<std::size_t>(i)];
     piece.duration_s = minco.durations()[i];
-    for (int k = 0; k < 6; ++k) piece.coeffs[static_cast<std::size_t>(k)] = minco.coefficients().row(6 * i + k).transpose();
+    for (int k = 0; k < 6; ++k)
+      piece.coeffs[static_cast<std::size_t>(k)] = minco.coefficients().row(6 * i + k).transpose();
     piece.mode = modes[static_cast<std::size_t>(i)];
     piece.direction = directions[static_cast<std::size_t>(i)];
   }
@@ -296,15 +312,38 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
   solver_options.max_lbfgs_rank = options_.lbfgs_rank;
-  solver_options.max_num_iterations = options_.max_iterations;
-  solver_options.max_solver_time_in_seconds = options_.max_solver_time_s;
   solver_options.function_tolerance = options_.function_tolerance;
   solver_options.gradient_tolerance = options_.gradient_tolerance;
-  solver_options.parameter_tolerance = 1e-10;
+  solver_options.parameter_tolerance = 1e-14;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
+  // The penalties are piecewise smooth (max(., 0)), and a Wolfe line search can stall on a kink with
+  // the L-BFGS memory pointing the wrong way. While penalties remain and a run still improved the
+  // cost, restart from its result with a fresh memory, within the iteration and time budgets.
   ceres::GradientProblemSolver::Summary ceres_summary;
-  ceres::Solve(solver_options, gradient_problem, x.data(), &ceres_summary);
+  int iterations_left = options_.max_iterations;
+  double time_left = options_.max_solver_time_s;
+  double previous = std::numeric_limits<double>::infinity();
+  for (int run = 0; run < 4 && iterations_left > 0 && time_left > 0.0; ++run) {
+    solver_options.max_num_iterations = iterations_left;
+    solver_options.max_solver_time_in_seconds = time_left;
+    ceres::Solve(solver_options, gradient_problem, x.data(), &ceres_summary);
+    summary->iterations += static_cast<int>(ceres_summary.iterations.size()) - 1;
+    iterations_left -= std::max(1, static_cast<int>(ceres_summary.iterations.size()) - 1);
+    time_left -= ceres_summary.total_time_in_seconds;
+    if (ceres_summary.termination_type == ceres::FAILURE || ceres_summary.termination_type == ceres::NO_CONVERGENCE) {
+      break;
+    }
+    CostTerms now;
+    Eigen::Matrix3Xd q(3, m - 1);
+    Eigen::VectorXd T(m);
+    for (int k = 0; k < nq; ++k) q.data()[k] = x[static_cast<std::size_t>(k)];
+    for (int i = 0; i < m; ++i) T[i] = time_from_tau(x[static_cast<std::size_t>(nq + i)]);
+    cost.evaluate(q, T, nullptr, nullptr, &now);
+    const double penalties = now.state + now.collision + now.nonholonomic;
+    if (penalties < 1e-3 || now.total > previous * (1.0 - 1e-3)) break;
+    previous = now.total;
+  }
 
   switch (ceres_summary.termination_type) {
     case ceres::CONVERGENCE:
@@ -319,7 +358,6 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
       break;
   }
   summary->message = ceres_summary.message;
-  summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
   summary->cost_evaluations = evaluations;
 
   result->waypoints.resize(3, m - 1);

@@ -17,13 +17,13 @@ PrimitiveField MakeField() {
 
 TEST(DistanceFieldTest, KnownDistances) {
   const PrimitiveField f = MakeField();
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(0, 0, 0.5)), 1.0, 1e-12);      // 1 m in front of the box face
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 0.5)), -0.5, 1e-12);   // inside the box, 0.5 m from faces
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 2.0)), 1.0, 1e-12);    // 1 m above the box
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(0, 0, 0.5)), 1.0, 1e-12);           // 1 m in front of the box face
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 0.5)), -0.5, 1e-12);        // inside the box, 0.5 m from faces
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(1.5, 0, 2.0)), 1.0, 1e-12);         // 1 m above the box
   EXPECT_NEAR(f.distance(Eigen::Vector3d(3, 2, 1)), std::sqrt(2.0), 1e-12);  // off the edge
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 1.5, 1.0)), 1.0, 1e-12);   // beside the cylinder
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0, 2.5)), 0.5, 1e-12);     // above the cylinder
-  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0.3, 1.0)), -0.2, 1e-12);  // inside the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 1.5, 1.0)), 1.0, 1e-12);        // beside the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0, 2.5)), 0.5, 1e-12);          // above the cylinder
+  EXPECT_NEAR(f.distance(Eigen::Vector3d(-2, 0.3, 1.0)), -0.2, 1e-12);       // inside the cylinder
 }
 
 TEST(DistanceFieldTest, GradientMatchesFiniteDifferences) {
@@ -45,6 +45,27 @@ TEST(DistanceFieldTest, GradientMatchesFiniteDifferences) {
       EXPECT_NEAR(g[k], fd, 1e-5) << "at " << p.transpose();
     }
   }
+}
+
+TEST(SampledFieldTest, MatchesTheSourceAndItsOwnGradient) {
+  const PrimitiveField source = MakeField();
+  const SampledField grid(source, 0.1);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> ux(-4, 4), uz(0.05, 2.95);
+  const double h = 1e-6;
+  for (int n = 0; n < 200; ++n) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    // Trilinear interpolation of a 1-Lipschitz field: error below the cell diagonal.
+    EXPECT_NEAR(grid.distance(p), source.distance(p), 0.1 * std::sqrt(3.0));
+    Eigen::Vector3d g;
+    grid.distance_and_gradient(p, &g);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
+      const double fd = (grid.distance(p + e) - grid.distance(p - e)) / (2 * h);
+      EXPECT_NEAR(g[k], fd, 1e-4) << "at " << p.transpose();
+    }
+  }
+  EXPECT_TRUE(SampledField(PrimitiveField(Eigen::AlignedBox3d()), 0.1).bounds().isEmpty());
 }
 
 }  // namespace

@@ -14,7 +14,10 @@ components:
       start_x_m: -8.0
       start_y_m: 0.0
       wait_control_command: true
-      lockstep_timeout_s: 0.5
+      wait_mapping: true             # each cloud is mapped, and each planner check done, before the
+      wait_planner: true             # next step: perception and planning take no sim time, runs repeat
+      planner_period_s: 0.1          # = the planner's 1 / check_rate_hz
+      lockstep_timeout_s: 2.0        # planning may take a while on a loaded machine
   - name: mapping
     library: tabv_mapping_component
     params:

@@ -41,7 +41,10 @@ class MappingComponent final : public Component {
                                                   [this](const tabv_msgs_Odometry& m) { on_odom(m); }, odom_options());
     ctx.subscribe<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2},
                                         [this](const tabv_msgs_PointCloud& m) { on_cloud(m); });
-    ctx.add_timer(1.0 / params_.publish_rate_hz, [this] { publish_map(); });
+    // The map is published from the cloud callback at most every 1 / publish_rate_hz of cloud time,
+    // so what a lockstep run publishes depends on the sim time only; the ack tells the simulator
+    // that this cloud is done (sim parameter wait_mapping).
+    ack_pub_ = ctx.advertise<tabv_msgs_Clock>("mapping_ack", QosProfile::reliable());
   }
 
  private:
@@ -70,6 +73,16 @@ class MappingComponent final : public Component {
   }
 
   void on_cloud(const tabv_msgs_PointCloud& m) {
+    process_cloud(m);
+    if (m.header.stamp_ns >= next_publish_ns_) {
+      publish_map();
+      next_publish_ns_ = m.header.stamp_ns + static_cast<int64_t>(1e9 / params_.publish_rate_hz);
+    }
+    tabv_msgs_Clock ack{m.header.stamp_ns};
+    ack_pub_.publish(ack);
+  }
+
+  void process_cloud(const tabv_msgs_PointCloud& m) {
     odom_sub_.poll();
     const CloudReport r = mapper_.insert_cloud(m.header.stamp_ns, m.header.frame_id != nullptr ? m.header.frame_id : "",
                                                m.xyz._buffer, m.xyz._length, m.width, m.height);
@@ -114,6 +127,8 @@ class MappingComponent final : public Component {
   MappingParams params_;
   Mapper mapper_;
   Publisher<tabv_msgs_OccupancyMap> map_pub_;
+  Publisher<tabv_msgs_Clock> ack_pub_;
+  int64_t next_publish_ns_ = 0;
   StatusPublisher status_;
   Subscription odom_sub_;
   Message<tabv_msgs_OccupancyMap> map_msg_;

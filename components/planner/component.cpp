@@ -9,6 +9,7 @@
 // | goal       | in  | tabv::msgs::Goal         | per goal                          | latched  |
 // | occupancy  | in  | tabv::msgs::OccupancyMap | mapping's publish rate            | latched  |
 // | trajectory | out | tabv::msgs::Trajectory   | per plan                          | latched  |
+// | planner_ack| out | tabv::msgs::Clock        | check_rate_hz (stamp checked)     | reliable |
 // | ~/status   | out | tabv::msgs::Status       | per plan attempt and status_period_s | reliable |
 #include <algorithm>
 #include <chrono>
@@ -45,7 +46,8 @@ struct PlannerComponentParams {
   template <class V>
   void visit(V& v) {
     v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
-    v("check_rate_hz", check_rate_hz, {"Hz", 0.1, 1000.0, "how often odometry triggers a replanning check"});
+    v("check_rate_hz", check_rate_hz,
+      {"Hz", 0.1, 1000.0, "replanning checks on odometry stamps that are multiples of 1 / rate (sim: planner_period_s)"});
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
     v("esdf_max_distance_m", esdf_max_distance_m, {"m", 0.2, 20.0, "ESDF truncation"});
     v("unknown_is_occupied", unknown_is_occupied, {"", {}, {}, "plan around unseen space (else through it)"});
@@ -75,11 +77,14 @@ class PlannerComponent final : public Component {
     eo.max_distance_m = p_.esdf_max_distance_m;
     eo.unknown_policy = p_.unknown_is_occupied ? mapping::UnknownPolicy::kOccupied : mapping::UnknownPolicy::kFree;
     esdf_options_ = eo;
-    ctx.subscribe<tabv_msgs_Goal>("goal", QosProfile::latched(), [this](const tabv_msgs_Goal& m) { on_goal(m); });
+    goal_sub_ = ctx.subscribe<tabv_msgs_Goal>("goal", QosProfile::latched(),
+                                              [this](const tabv_msgs_Goal& m) { on_goal(m); });
     SubscribeOptions optional;
     optional.required = false;  // without a map the planner plans in free space (bounded by the window)
-    ctx.subscribe<tabv_msgs_OccupancyMap>(
+    map_sub_ = ctx.subscribe<tabv_msgs_OccupancyMap>(
         "occupancy", QosProfile::latched(), [this](const tabv_msgs_OccupancyMap& m) { on_map(m); }, optional);
+    ack_pub_ = ctx.advertise<tabv_msgs_Clock>("planner_ack", QosProfile::reliable());
+    check_period_ns_ = static_cast<int64_t>(std::llround(1e9 / p_.check_rate_hz));
     ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
                                       [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
   }
@@ -133,10 +138,20 @@ class PlannerComponent final : public Component {
     return std::make_shared<EsdfField>(esdf);
   }
 
+  // Checks run on the odometry samples whose stamps are multiples of 1 / check_rate_hz (the ones
+  // the simulator waits for with wait_planner), after the goal and map that came with them; the
+  // ack follows the check, and the plan if there is one.
   void on_odometry(const tabv_msgs_Odometry& m) {
+    if (m.header.stamp_ns % check_period_ns_ != 0) return;
+    goal_sub_.poll();
+    map_sub_.poll();
+    check(m);
+    tabv_msgs_Clock ack{m.header.stamp_ns};
+    ack_pub_.publish(ack);
+  }
+
+  void check(const tabv_msgs_Odometry& m) {
     const double t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
-    if (t_s < next_check_s_) return;
-    next_check_s_ = t_s + 1.0 / p_.check_rate_hz;
     const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
     if (!p.allFinite()) return;
     // The collision check runs on the field of the last plan, refreshed with each new map.
@@ -239,13 +254,16 @@ class PlannerComponent final : public Component {
   Replanner replanner_;
   mapping::EsdfOptions esdf_options_;
   Publisher<tabv_msgs_Trajectory> traj_pub_;
+  Publisher<tabv_msgs_Clock> ack_pub_;
+  Subscription goal_sub_;
+  Subscription map_sub_;
+  int64_t check_period_ns_ = 100'000'000;
   Message<tabv_msgs_Trajectory> traj_msg_;
   StatusPublisher status_;
   std::shared_ptr<mapping::OccupancyMap> map_;
   std::shared_ptr<EsdfField> field_;
   bool map_changed_ = false;
   bool goal_has_heading_ = false;
-  double next_check_s_ = 0.0;
   double next_status_s_ = 0.0;
   std::uint64_t trajectory_id_ = 0;
   int plans_ = 0;

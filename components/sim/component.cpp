@@ -54,6 +54,9 @@ struct SimComponentParams {
   bool lockstep = true;
   double lockstep_timeout_s = 0.05;
   bool wait_control_command = false;
+  bool wait_mapping = false;
+  bool wait_planner = false;
+  double planner_period_s = 0.1;
   double startup_wait_s = 0.3;
   double status_period_s = 1.0;
   Eigen::Vector3d disturbance_torque_B_Nm = Eigen::Vector3d::Zero();
@@ -72,6 +75,10 @@ struct SimComponentParams {
     v("lockstep", lockstep, {"", {}, {}, "wait for the controllers' answer to every tick"});
     v("lockstep_timeout_s", lockstep_timeout_s, {"s", 1e-4, 10.0, "longest wait for an answer (wall time)"});
     v("wait_control_command", wait_control_command, {"", {}, {}, "lockstep also on control_cmd (NMPC)"});
+    v("wait_mapping", wait_mapping, {"", {}, {}, "lockstep also on mapping_ack: each cloud is mapped before the next step"});
+    v("wait_planner", wait_planner,
+      {"", {}, {}, "lockstep also on planner_ack every planner_period_s: planning takes no sim time"});
+    v("planner_period_s", planner_period_s, {"s", 0.005, 10.0, "odometry period the planner answers (its check rate)"});
     v("startup_wait_s", startup_wait_s,
       {"s", 0.0, 60.0, "wall time to let discovery and latched data settle before the first step"});
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status topic period (sim time)"});
@@ -142,6 +149,23 @@ class SimComponent final : public Component {
           if (started_) run();
         },
         optional);
+    // Lockstep with the mapping and the planner (navigation graphs): their acks carry the stamp of
+    // the cloud or odometry sample they have processed (tabv::msgs::Clock).
+    mapping_ack_sub_ = ctx.subscribe<tabv_msgs_Clock>(
+        "mapping_ack", QosProfile::reliable(),
+        [this](const tabv_msgs_Clock& m) {
+          last_mapping_ack_ns_ = std::max(last_mapping_ack_ns_, m.now_ns);
+          if (started_) run();
+        },
+        optional);
+    planner_ack_sub_ = ctx.subscribe<tabv_msgs_Clock>(
+        "planner_ack", QosProfile::reliable(),
+        [this](const tabv_msgs_Clock& m) {
+          last_planner_ack_ns_ = std::max(last_planner_ack_ns_, m.now_ns);
+          if (started_) run();
+        },
+        optional);
+    planner_period_ns_ = static_cast<int64_t>(std::llround(p_.planner_period_s * 1e9));
     ctx.add_wall_timer(0.001, [this] { pump(); });
   }
 
@@ -169,7 +193,11 @@ class SimComponent final : public Component {
     const bool rotor_ok = expect_rotor_ns_ < 0 || last_command_stamp_ns_ >= expect_rotor_ns_;
     const bool control_ok =
         !p_.wait_control_command || expect_control_ns_ < 0 || last_control_stamp_ns_ >= expect_control_ns_;
-    return rotor_ok && control_ok;
+    if (p_.wait_mapping && expect_mapping_ns_ >= 0) mapping_ack_sub_.poll();
+    if (p_.wait_planner && expect_planner_ns_ >= 0) planner_ack_sub_.poll();
+    const bool mapping_ok = !p_.wait_mapping || expect_mapping_ns_ < 0 || last_mapping_ack_ns_ >= expect_mapping_ns_;
+    const bool planner_ok = !p_.wait_planner || expect_planner_ns_ < 0 || last_planner_ack_ns_ >= expect_planner_ns_;
+    return rotor_ok && control_ok && mapping_ok && planner_ok;
   }
 
   // Steps while nothing is awaited, up to a bound per call so that callbacks keep flowing.
@@ -200,7 +228,9 @@ class SimComponent final : public Component {
     const auto wait_ns = static_cast<int64_t>(p_.startup_wait_s * 1e9);
     if (waited < wait_ns) return false;
     const bool connected =
-        !p_.lockstep || (command_sub_.matched() > 0 && (!p_.wait_control_command || control_sub_.matched() > 0));
+        !p_.lockstep || (command_sub_.matched() > 0 && (!p_.wait_control_command || control_sub_.matched() > 0) &&
+                         (!p_.wait_mapping || mapping_ack_sub_.matched() > 0) &&
+                         (!p_.wait_planner || planner_ack_sub_.matched() > 0));
     if (!connected && waited < 10 * wait_ns + 1'000'000'000) return false;
     if (!connected) ctx_.log().warn("lockstep: no controller connected; stepping on timeouts");
     started_ = true;
@@ -218,6 +248,8 @@ class SimComponent final : public Component {
     clock_pub_.publish(clock_msg_);
     expect_rotor_ns_ = -1;
     expect_control_ns_ = -1;
+    expect_mapping_ns_ = -1;
+    expect_planner_ns_ = -1;
     if (out.rotor_speeds) {
       const RotorSpeedSample& s = sim_->rotor_speeds();
       speed_->header.stamp_ns = s.stamp_ns;
@@ -234,6 +266,7 @@ class SimComponent final : public Component {
       odom_->mode = s.on_ground ? tabv_msgs_MODE_TERRESTRIAL : tabv_msgs_MODE_AERIAL;
       odom_pub_.publish(*odom_);
       expect_control_ns_ = s.stamp_ns;
+      if (p_.wait_planner && planner_period_ns_ > 0 && s.stamp_ns % planner_period_ns_ == 0) expect_planner_ns_ = s.stamp_ns;
       // The true state at the same time, for evaluation (slip, bounce, tracking error).
       const TrueState& t = sim_->true_state();
       odom_->p_W = {t.p_W.x(), t.p_W.y(), t.p_W.z()};
@@ -250,6 +283,7 @@ class SimComponent final : public Component {
       cloud_->height = static_cast<uint32_t>(f.height);
       borrow_sequence(cloud_->xyz, f.xyz.data(), f.xyz.size());
       cloud_pub_.publish(*cloud_);
+      if (p_.wait_mapping) expect_mapping_ns_ = f.stamp_ns;
     }
     // IMU last: it triggers the INDI step, which must find this step's rotor speeds already there.
     if (out.imu) {
@@ -305,6 +339,13 @@ class SimComponent final : public Component {
   StatusPublisher status_;
   Subscription command_sub_;
   Subscription control_sub_;
+  Subscription mapping_ack_sub_;
+  Subscription planner_ack_sub_;
+  int64_t last_mapping_ack_ns_ = -1;
+  int64_t last_planner_ack_ns_ = -1;
+  int64_t expect_mapping_ns_ = -1;
+  int64_t expect_planner_ns_ = -1;
+  int64_t planner_period_ns_ = 0;
   bool started_ = false;
   int64_t first_pump_ns_ = -1;
   Message<tabv_msgs_Odometry> odom_;

@@ -99,10 +99,12 @@ int main(int argc, char** argv) {
   std::string world_path = std::string(TABV_SOURCE_DIR) + "/config/worlds/forest50.yaml";
   int clouds = 300;
   int repeats = 5;
+  double max_distance_m = mapping::EsdfOptions{}.max_distance_m;
   app.add_option("--json", json_path, "write the results to this JSON file");
   app.add_option("--world", world_path, "world file (the forest by default)")->capture_default_str();
   app.add_option("--clouds", clouds, "clouds inserted")->capture_default_str();
   app.add_option("--repeats", repeats, "ESDF builds per figure (median kept)")->capture_default_str();
+  app.add_option("--max-distance", max_distance_m, "ESDF truncation, m")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const sim::World world = sim::load_world(world_path);
@@ -154,7 +156,8 @@ int main(int argc, char** argv) {
 
     // ---- 2. ESDF window 20 x 20 x 4 m at 0.1 m ----
     const double h = 0.1;
-    mapping::EsdfOptions options;  // max_distance 4 m, unknown = free
+    mapping::EsdfOptions options;  // unknown = free, smoothed
+    options.max_distance_m = max_distance_m;
     const Eigen::Vector3d centre(xy.x(), xy.y(), 0.0);
     mapping::OccupancyGrid window =
         mapping::OccupancyGrid::aligned(centre + Eigen::Vector3d(-10, -10, 0), centre + Eigen::Vector3d(10, 10, 4), h);

@@ -36,8 +36,9 @@ class MappingComponent final : public Component {
     map_msg_->resolution_m = params_.voxel_size_m;
     // Deep odometry history: while a cloud is inserted (milliseconds) the 200 Hz odometry of a sim
     // running faster than real time must not overwrite the poses the next cloud needs.
-    odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile{Reliability::kReliable, Durability::kVolatile, 400},
-                                                  [this](const tabv_msgs_Odometry& m) { on_odom(m); }, odom_options());
+    odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>(
+        "odom", QosProfile{Reliability::kReliable, Durability::kVolatile, 400},
+        [this](const tabv_msgs_Odometry& m) { on_odom(m); }, odom_options());
     ctx.subscribe<tabv_msgs_PointCloud>("cloud", QosProfile{Reliability::kReliable, Durability::kVolatile, 2},
                                         [this](const tabv_msgs_PointCloud& m) { on_cloud(m); });
     ctx.add_timer(1.0 / params_.publish_rate_hz, [this] { publish_map(); });

@@ -4,8 +4,8 @@
 // 50 x 50 x 5 m map at 0.1 m, by the exact Felzenszwalb-Huttenlocher transform of tabv::mapping::Esdf
 // and by dynamicEDT3D (Lau et al., from the OctoMap project) on the same grids.
 // `tabv bench mapping` wraps it.
-#include <CLI/CLI.hpp>
 #include <dynamicEDT3D/dynamicEDT3D.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -39,7 +39,9 @@ double percentile(std::vector<double> v, double p) {
 }
 double median(const std::vector<double>& v) { return percentile(v, 0.5); }
 nlohmann::json stats(const std::vector<double>& v) {
-  return {{"median", median(v)}, {"p95", percentile(v, 0.95)}, {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+  return {{"median", median(v)},
+          {"p95", percentile(v, 0.95)},
+          {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
 }
 
 // dynamicEDT3D on the same grid (free/unknown = free, occupied = obstacle, the kFree policy).
@@ -136,9 +138,9 @@ int main(int argc, char** argv) {
       t_ns += 66'666'667;
       mapper.add_pose({t_ns, p, q});
       camera.render(world, p, q, t_ns, &frame);
-      const mapping::CloudReport r = mapper.insert_cloud(t_ns, "world", frame.xyz.data(), frame.xyz.size(),
-                                                         static_cast<std::uint32_t>(frame.width),
-                                                         static_cast<std::uint32_t>(frame.height));
+      const mapping::CloudReport r =
+          mapper.insert_cloud(t_ns, "world", frame.xyz.data(), frame.xyz.size(),
+                              static_cast<std::uint32_t>(frame.width), static_cast<std::uint32_t>(frame.height));
       if (!r.inserted()) throw std::runtime_error("cloud " + std::to_string(c) + " dropped: " + r.message);
       total_ms.push_back(r.total_ms);
       filter_ms.push_back(r.filter_ms);

@@ -18,8 +18,10 @@ namespace tabv::mapping {
 
 const char* to_string(UnknownPolicy policy) {
   switch (policy) {
-    case UnknownPolicy::kFree: return "free";
-    case UnknownPolicy::kOccupied: return "occupied";
+    case UnknownPolicy::kFree:
+      return "free";
+    case UnknownPolicy::kOccupied:
+      return "occupied";
   }
   return "?";
 }
@@ -80,7 +82,8 @@ void edt_1d(float* f, std::ptrdiff_t stride, int n, float cap, int* v, std::int6
 
 Esdf::Esdf(const EsdfOptions& options) : options_(options) {
   if (options.threads < 1 || options.threads > 64) {
-    throw std::invalid_argument("EsdfOptions: threads must be in [1, 64] (got " + std::to_string(options.threads) + ")");
+    throw std::invalid_argument("EsdfOptions: threads must be in [1, 64] (got " + std::to_string(options.threads) +
+                                ")");
   }
   if (!(options.max_distance_m > 0.0) || !std::isfinite(options.max_distance_m)) {
     throw std::invalid_argument("EsdfOptions: max_distance_m must be > 0 and finite (got " +
@@ -92,9 +95,8 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
   const auto t0 = std::chrono::steady_clock::now();
   const Eigen::Vector3i n = grid.size();
   if ((n.array() < 2).any()) {
-    throw std::invalid_argument("Esdf::build: the grid needs at least 2 voxels per axis (got " +
-                                std::to_string(n.x()) + " x " + std::to_string(n.y()) + " x " +
-                                std::to_string(n.z()) + ")");
+    throw std::invalid_argument("Esdf::build: the grid needs at least 2 voxels per axis (got " + std::to_string(n.x()) +
+                                " x " + std::to_string(n.y()) + " x " + std::to_string(n.z()) + ")");
   }
   min_W_ = grid.min_W();
   size_ = n;

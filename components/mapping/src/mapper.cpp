@@ -8,14 +8,22 @@ namespace tabv::mapping {
 
 const char* to_string(CloudStatus status) {
   switch (status) {
-    case CloudStatus::kInserted: return "inserted";
-    case CloudStatus::kEmpty: return "empty cloud";
-    case CloudStatus::kOversized: return "oversized cloud";
-    case CloudStatus::kMalformed: return "malformed cloud";
-    case CloudStatus::kUnknownFrame: return "unknown frame";
-    case CloudStatus::kNoPose: return "no pose";
-    case CloudStatus::kOutOfOrder: return "out-of-order stamp";
-    case CloudStatus::kNoValidPoints: return "no valid points";
+    case CloudStatus::kInserted:
+      return "inserted";
+    case CloudStatus::kEmpty:
+      return "empty cloud";
+    case CloudStatus::kOversized:
+      return "oversized cloud";
+    case CloudStatus::kMalformed:
+      return "malformed cloud";
+    case CloudStatus::kUnknownFrame:
+      return "unknown frame";
+    case CloudStatus::kNoPose:
+      return "no pose";
+    case CloudStatus::kOutOfOrder:
+      return "out-of-order stamp";
+    case CloudStatus::kNoValidPoints:
+      return "no valid points";
   }
   return "?";
 }
@@ -39,10 +47,7 @@ const MappingParams& checked(const MappingParams& p) {
 }  // namespace
 
 Mapper::Mapper(const MappingParams& params)
-    : params_(checked(params)),
-      poses_(params.pose_buffer_s),
-      filter_(params),
-      map_(OccupancyMapOptions::from(params)) {
+    : params_(checked(params)), poses_(params.pose_buffer_s), filter_(params), map_(OccupancyMapOptions::from(params)) {
   T_BC_.linear() = camera_rotation_BC(params.camera_tilt_down_rad);
   T_BC_.translation() =
       Eigen::Vector3d(params.camera_position_B_m[0], params.camera_position_B_m[1], params.camera_position_B_m[2]);

@@ -23,8 +23,8 @@ bool MappingParams::IsValid(std::string* error) const {
     } else if (min_range_m >= max_range_m) {
       s << "min_range_m: must be below max_range_m " << max_range_m << " m (got " << min_range_m << ")";
     } else if (clamping_min >= occupancy_threshold || clamping_max <= occupancy_threshold) {
-      s << "occupancy_threshold: must lie between clamping_min " << clamping_min << " and clamping_max "
-        << clamping_max << " (got " << occupancy_threshold << ")";
+      s << "occupancy_threshold: must lie between clamping_min " << clamping_min << " and clamping_max " << clamping_max
+        << " (got " << occupancy_threshold << ")";
     } else if (prob_hit <= occupancy_threshold) {
       s << "prob_hit: must exceed occupancy_threshold " << occupancy_threshold << " (got " << prob_hit << ")";
     }

@@ -11,9 +11,12 @@ namespace tabv::mapping {
 
 const char* to_string(CellState state) {
   switch (state) {
-    case CellState::kUnknown: return "unknown";
-    case CellState::kFree: return "free";
-    case CellState::kOccupied: return "occupied";
+    case CellState::kUnknown:
+      return "unknown";
+    case CellState::kFree:
+      return "free";
+    case CellState::kOccupied:
+      return "occupied";
   }
   return "?";
 }
@@ -36,9 +39,9 @@ void OccupancyGrid::reset(const Eigen::Vector3d& min_W, const Eigen::Vector3i& s
   min_W_ = min_W;
   size_ = size;
   resolution_m_ = resolution_m;
-  cells_.assign(static_cast<std::size_t>(size.x()) * static_cast<std::size_t>(size.y()) *
-                    static_cast<std::size_t>(size.z()),
-                fill);
+  cells_.assign(
+      static_cast<std::size_t>(size.x()) * static_cast<std::size_t>(size.y()) * static_cast<std::size_t>(size.z()),
+      fill);
 }
 
 OccupancyGrid OccupancyGrid::aligned(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W, double resolution_m,

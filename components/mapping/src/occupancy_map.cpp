@@ -3,9 +3,9 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -249,13 +249,12 @@ std::vector<std::uint8_t> OccupancyMap::to_binary() const {
   return std::vector<std::uint8_t>(s.begin(), s.end());
 }
 
-OccupancyMap OccupancyMap::from_binary(const std::uint8_t* data, std::size_t size,
-                                       const OccupancyMapOptions& options) {
+OccupancyMap OccupancyMap::from_binary(const std::uint8_t* data, std::size_t size, const OccupancyMapOptions& options) {
   OccupancyMap map(options);
   if (size == 0) return map;  // an empty tree writes nothing
-  if (data == nullptr) throw std::runtime_error("OccupancyMap::from_binary: null data with size " + std::to_string(size));
-  std::stringstream ss(std::string(reinterpret_cast<const char*>(data), size),
-                       std::ios::in | std::ios::binary);
+  if (data == nullptr)
+    throw std::runtime_error("OccupancyMap::from_binary: null data with size " + std::to_string(size));
+  std::stringstream ss(std::string(reinterpret_cast<const char*>(data), size), std::ios::in | std::ios::binary);
   map.tree_->readBinaryData(ss);
   if (ss.fail()) {
     throw std::runtime_error("OccupancyMap::from_binary: " + std::to_string(size) +

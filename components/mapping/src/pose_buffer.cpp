@@ -7,20 +7,28 @@ namespace tabv::mapping {
 
 const char* to_string(PoseLookup lookup) {
   switch (lookup) {
-    case PoseLookup::kOk: return "ok";
-    case PoseLookup::kEmpty: return "no pose received yet";
-    case PoseLookup::kTooOld: return "cloud older than every pose kept";
-    case PoseLookup::kTooNew: return "cloud newer than the newest pose by more than pose_tolerance_s";
-    case PoseLookup::kGap: return "no pose within pose_tolerance_s of the cloud stamp";
+    case PoseLookup::kOk:
+      return "ok";
+    case PoseLookup::kEmpty:
+      return "no pose received yet";
+    case PoseLookup::kTooOld:
+      return "cloud older than every pose kept";
+    case PoseLookup::kTooNew:
+      return "cloud newer than the newest pose by more than pose_tolerance_s";
+    case PoseLookup::kGap:
+      return "no pose within pose_tolerance_s of the cloud stamp";
   }
   return "?";
 }
 
 const char* to_string(PoseInsert insert) {
   switch (insert) {
-    case PoseInsert::kOk: return "ok";
-    case PoseInsert::kNotFinite: return "pose with NaN/Inf or a zero quaternion";
-    case PoseInsert::kOutOfOrder: return "pose not newer than the newest one";
+    case PoseInsert::kOk:
+      return "ok";
+    case PoseInsert::kNotFinite:
+      return "pose with NaN/Inf or a zero quaternion";
+    case PoseInsert::kOutOfOrder:
+      return "pose not newer than the newest one";
   }
   return "?";
 }

@@ -159,25 +159,26 @@ TEST_P(EsdfPrimitive, DistanceAndGradientAgainstAnalytic) {
     const bool thin = o.shape == Obstacle::Shape::kCylinder && o.radius_m < 0.4;  // inside is all near the axis
     EXPECT_GT(s->inside, thin ? -1 : 20);
     EXPECT_GT(s->gradients, 1000);
-    std::printf("%s %s: %d distances (%d inside), worst error %.4f m; %d gradients, worst angle %.2f deg "
-                "(|d| < 0.5 m) %.2f deg (beyond), mean %.2f deg\n",
-                GetParam().name, s == &t ? "from_world" : "from_grid", s->distances, s->inside, s->worst_distance,
-                s->gradients, s->worst_angle_near, s->worst_angle_far, s->sum_angle / s->gradients);
+    std::printf(
+        "%s %s: %d distances (%d inside), worst error %.4f m; %d gradients, worst angle %.2f deg "
+        "(|d| < 0.5 m) %.2f deg (beyond), mean %.2f deg\n",
+        GetParam().name, s == &t ? "from_world" : "from_grid", s->distances, s->inside, s->worst_distance, s->gradients,
+        s->worst_angle_near, s->worst_angle_far, s->sum_angle / s->gradients);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Primitives, EsdfPrimitive,
-    ::testing::Values(PrimitiveCase{"box", Obstacle::box({0.13, -0.21}, {1.6, 1.0}, 1.5, 0.0)},
-                      PrimitiveCase{"rotated_box", Obstacle::box({0.13, -0.21}, {1.6, 1.0}, 1.5, 0.4)},
-                      PrimitiveCase{"cylinder", Obstacle::cylinder({0.07, 0.11}, 0.6, 1.8)},
-                      PrimitiveCase{"thin_cylinder", Obstacle::cylinder({-0.5, 0.4}, 0.25, 2.2)}),
-    [](const auto& test_info) { return std::string(test_info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Primitives, EsdfPrimitive,
+                         ::testing::Values(PrimitiveCase{"box", Obstacle::box({0.13, -0.21}, {1.6, 1.0}, 1.5, 0.0)},
+                                           PrimitiveCase{"rotated_box",
+                                                         Obstacle::box({0.13, -0.21}, {1.6, 1.0}, 1.5, 0.4)},
+                                           PrimitiveCase{"cylinder", Obstacle::cylinder({0.07, 0.11}, 0.6, 1.8)},
+                                           PrimitiveCase{"thin_cylinder", Obstacle::cylinder({-0.5, 0.4}, 0.25, 2.2)}),
+                         [](const auto& test_info) { return std::string(test_info.param.name); });
 
 // The gradient is the derivative of the interpolated distance (central differences).
 TEST(Esdf, GradientMatchesFiniteDifferences) {
-  const World world(sim::WorldInfo{}, {Obstacle::box({0.0, 0.0}, {1.0, 0.6}, 1.2, 0.3),
-                                       Obstacle::cylinder({1.2, 1.0}, 0.4, 2.0)});
+  const World world(sim::WorldInfo{},
+                    {Obstacle::box({0.0, 0.0}, {1.0, 0.6}, 1.2, 0.3), Obstacle::cylinder({1.2, 1.0}, 0.4, 2.0)});
   const Esdf esdf = Esdf::from_world(world, {-2, -2, 0}, {2.5, 2.5, 2.5}, kH);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.9, 2.4), uz(0.1, 2.4);
@@ -273,7 +274,7 @@ TEST(Esdf, UnknownSpacePolicy) {
   Esdf b(conservative);
   b.build(grid);
   EXPECT_NEAR(b.distance(in_unknown), -0.45, 1e-6);  // 0.5 m deep in the 1 m thick block
-  EXPECT_NEAR(b.distance(before), 0.5, kH);  // 0.5 m before the unknown block's face at x = 2
+  EXPECT_NEAR(b.distance(before), 0.5, kH);          // 0.5 m before the unknown block's face at x = 2
   Eigen::Vector3d g;
   b.distance_and_gradient(before, &g);
   EXPECT_LT(angle_deg(g, Eigen::Vector3d(-1, 0, 0)), 5.0);
@@ -309,7 +310,8 @@ TEST(Esdf, OutsideTheBoxAndBadQueries) {
 
 // The result does not depend on the number of threads.
 TEST(Esdf, ThreadsGiveTheSameField) {
-  const World world(sim::WorldInfo{}, {Obstacle::box({1.0, 0.3}, {1.0, 0.7}, 1.5, 0.2), Obstacle::cylinder({-1.0, -0.5}, 0.5, 2.5)});
+  const World world(sim::WorldInfo{},
+                    {Obstacle::box({1.0, 0.3}, {1.0, 0.7}, 1.5, 0.2), Obstacle::cylinder({-1.0, -0.5}, 0.5, 2.5)});
   OccupancyGrid grid = OccupancyGrid::aligned({-3, -3, 0}, {3, 3, 3}, kH);
   rasterise_world(world, &grid);
   EsdfOptions one;
@@ -328,8 +330,9 @@ TEST(Esdf, ThreadsGiveTheSameField) {
 // A window moved around keeps its buffers and equals a fresh build; a window sees the same
 // field as the full map away from its border.
 TEST(Esdf, MovingWindowEqualsFullMapAwayFromItsBorder) {
-  const World world(sim::WorldInfo{}, {Obstacle::box({2.0, 0.0}, {1.0, 1.0}, 2.0), Obstacle::cylinder({6.0, 1.0}, 0.4, 2.5),
-                                       Obstacle::box({9.0, -1.0}, {0.6, 2.0}, 1.0, 0.5)});
+  const World world(sim::WorldInfo{},
+                    {Obstacle::box({2.0, 0.0}, {1.0, 1.0}, 2.0), Obstacle::cylinder({6.0, 1.0}, 0.4, 2.5),
+                     Obstacle::box({9.0, -1.0}, {0.6, 2.0}, 1.0, 0.5)});
   EsdfOptions options;
   options.max_distance_m = 1.0;
   OccupancyGrid full_grid = OccupancyGrid::aligned({-2, -4, 0}, {12, 4, 3}, kH);

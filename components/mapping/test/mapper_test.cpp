@@ -143,8 +143,7 @@ TEST(Mapper, CellSeenFreeAfterBeingOccupiedIsCleared) {
 
 TEST(Mapper, CameraFrameCloudGivesTheSameMapAsAWorldFrameCloud) {
   // Off the voxel lattice: a face on a voxel boundary would flip voxels on float rounding.
-  const World world =
-      world_of({Obstacle::cylinder({3.04, 0.43}, 0.3, 2.0), Obstacle::box({4.03, -1.17}, {1, 1}, 1.0)});
+  const World world = world_of({Obstacle::cylinder({3.04, 0.43}, 0.3, 2.0), Obstacle::box({4.03, -1.17}, {1, 1}, 1.0)});
   sim::DepthCameraParams in_c;
   in_c.points_in_world_frame = false;
   in_c.tilt_down_rad = 0.2;
@@ -190,8 +189,7 @@ TEST(Mapper, EsdfFromTheMappedOctreeAgreesWithTheWorldInFrontOfThePillar) {
     }
   }
   const std::uint8_t junk[5] = {1, 2, 3, 4, 5};
-  EXPECT_THROW(OccupancyMap::from_binary(junk, sizeof junk, OccupancyMapOptions::from(rig.params)),
-               std::runtime_error);
+  EXPECT_THROW(OccupancyMap::from_binary(junk, sizeof junk, OccupancyMapOptions::from(rig.params)), std::runtime_error);
 }
 
 // Bad input is dropped (or filtered) with a status naming the problem, never inserted.

@@ -45,7 +45,9 @@ TEST(MappingParams, ErrorsNameTheField) {
   EXPECT_NE(error_of([](MappingParams& p) { p.voxel_size_m = std::nan(""); }).find("voxel_size_m: must be a finite"),
             std::string::npos);
   EXPECT_NE(error_of([](MappingParams& p) { p.min_range_m = 9.0; }).find("min_range_m"), std::string::npos);
-  EXPECT_NE(error_of([](MappingParams& p) { p.camera_position_B_m = {0.1, 0.0}; }).find("camera_position_B_m"),
+  EXPECT_NE(error_of([](MappingParams& p) {
+              p.camera_position_B_m = {0.1, 0.0};
+            }).find("camera_position_B_m"),
             std::string::npos);
   EXPECT_NE(error_of([](MappingParams& p) { p.occupancy_threshold = 0.98; }).find("occupancy_threshold"),
             std::string::npos);

@@ -11,8 +11,8 @@
 /// with the other kind's voxels at their ends as zeros. Exact between voxel centres, truncated at
 /// max_distance_m.
 ///
-/// Values (before smoothing, see EsdfOptions::smooth): with h the resolution, a voxel outside the obstacles holds (distance of its centre to
-/// the nearest obstacle voxel centre) - h/2 and an obstacle voxel -(distance to the nearest
+/// Values (before smoothing, see EsdfOptions::smooth): with h the resolution, a voxel outside the obstacles holds
+/// (distance of its centre to the nearest obstacle voxel centre) - h/2 and an obstacle voxel -(distance to the nearest
 /// non-obstacle voxel centre - h/2): the zero level lies on the voxel faces between the two sets.
 /// distance() interpolates the 8 voxel centres around p trilinearly; distance_and_gradient()
 /// returns the exact gradient of that interpolant (continuous distance, piecewise-smooth gradient).
@@ -127,14 +127,14 @@ class Esdf {
   Eigen::Vector3d min_W_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
   double resolution_m_ = 0.1;
-  std::vector<float> dist_;           // signed distance at voxel centres, m
-  std::vector<CellState> states_;     // copy of the input states
+  std::vector<float> dist_;             // signed distance at voxel centres, m
+  std::vector<CellState> states_;       // copy of the input states
   std::vector<std::uint8_t> obstacle_;  // 1 where the policy makes the voxel an obstacle
   std::vector<float> plane_buffer_;     // z sweep and smoothing: one plane aside
   // 1-D transform scratch (size = longest dimension + 1)
   std::vector<std::int64_t> line_h_, line_zn_, line_zd_;
   std::vector<int> line_v_;
-  std::vector<std::uint8_t> line_o_;     // the line's obstacle flags
+  std::vector<std::uint8_t> line_o_;  // the line's obstacle flags
 };
 
 }  // namespace tabv::mapping

@@ -19,17 +19,17 @@ struct StampedPose {
 
 enum class PoseLookup {
   kOk,
-  kEmpty,        ///< no pose yet
-  kTooOld,       ///< t is before the oldest pose kept by more than the tolerance
-  kTooNew,       ///< t is after the newest pose by more than the tolerance
-  kGap,          ///< the poses around t are farther than the tolerance from it
+  kEmpty,   ///< no pose yet
+  kTooOld,  ///< t is before the oldest pose kept by more than the tolerance
+  kTooNew,  ///< t is after the newest pose by more than the tolerance
+  kGap,     ///< the poses around t are farther than the tolerance from it
 };
 const char* to_string(PoseLookup lookup);
 
 enum class PoseInsert {
   kOk,
-  kNotFinite,    ///< NaN/Inf in the position or the quaternion, or a zero quaternion
-  kOutOfOrder,   ///< not newer than the newest pose
+  kNotFinite,   ///< NaN/Inf in the position or the quaternion, or a zero quaternion
+  kOutOfOrder,  ///< not newer than the newest pose
 };
 const char* to_string(PoseInsert insert);
 

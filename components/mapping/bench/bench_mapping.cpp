@@ -4,8 +4,8 @@
 // 50 x 50 x 5 m map at 0.1 m, by the exact Felzenszwalb-Huttenlocher transform of tabv::mapping::Esdf
 // and by dynamicEDT3D (Lau et al., from the OctoMap project) on the same grids.
 // `tabv bench mapping` wraps it.
-#include <CLI/CLI.hpp>
 #include <dynamicEDT3D/dynamicEDT3D.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -39,7 +39,9 @@ double percentile(std::vector<double> v, double p) {
 }
 double median(const std::vector<double>& v) { return percentile(v, 0.5); }
 nlohmann::json stats(const std::vector<double>& v) {
-  return {{"median", median(v)}, {"p95", percentile(v, 0.95)}, {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+  return {{"median", median(v)},
+          {"p95", percentile(v, 0.95)},
+          {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
 }
 
 // dynamicEDT3D on the same grid (free/unknown = free, occupied = obstacle, the kFree policy).
@@ -99,10 +101,12 @@ int main(int argc, char** argv) {
   std::string world_path = std::string(TABV_SOURCE_DIR) + "/config/worlds/forest50.yaml";
   int clouds = 300;
   int repeats = 5;
+  double max_distance_m = mapping::EsdfOptions{}.max_distance_m;
   app.add_option("--json", json_path, "write the results to this JSON file");
   app.add_option("--world", world_path, "world file (the forest by default)")->capture_default_str();
   app.add_option("--clouds", clouds, "clouds inserted")->capture_default_str();
   app.add_option("--repeats", repeats, "ESDF builds per figure (median kept)")->capture_default_str();
+  app.add_option("--max-distance", max_distance_m, "ESDF truncation, m")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const sim::World world = sim::load_world(world_path);
@@ -134,9 +138,9 @@ int main(int argc, char** argv) {
       t_ns += 66'666'667;
       mapper.add_pose({t_ns, p, q});
       camera.render(world, p, q, t_ns, &frame);
-      const mapping::CloudReport r = mapper.insert_cloud(t_ns, "world", frame.xyz.data(), frame.xyz.size(),
-                                                         static_cast<std::uint32_t>(frame.width),
-                                                         static_cast<std::uint32_t>(frame.height));
+      const mapping::CloudReport r =
+          mapper.insert_cloud(t_ns, "world", frame.xyz.data(), frame.xyz.size(),
+                              static_cast<std::uint32_t>(frame.width), static_cast<std::uint32_t>(frame.height));
       if (!r.inserted()) throw std::runtime_error("cloud " + std::to_string(c) + " dropped: " + r.message);
       total_ms.push_back(r.total_ms);
       filter_ms.push_back(r.filter_ms);
@@ -154,7 +158,8 @@ int main(int argc, char** argv) {
 
     // ---- 2. ESDF window 20 x 20 x 4 m at 0.1 m ----
     const double h = 0.1;
-    mapping::EsdfOptions options;  // max_distance 4 m, unknown = free
+    mapping::EsdfOptions options;  // unknown = free, smoothed
+    options.max_distance_m = max_distance_m;
     const Eigen::Vector3d centre(xy.x(), xy.y(), 0.0);
     mapping::OccupancyGrid window =
         mapping::OccupancyGrid::aligned(centre + Eigen::Vector3d(-10, -10, 0), centre + Eigen::Vector3d(10, 10, 4), h);

@@ -47,3 +47,10 @@ if(TARGET tabv::system_bench)
     LIBS tabv::system_bench tabv::test_support)
   add_dependencies(test_navigation tabv_components)
 endif()
+
+# The planning benchmark harness (tabv bench planning) on a few trials of a small forest (label bench).
+if(TARGET tabv::system_bench AND TARGET tabv::planning_bench)
+  tabv_add_gtest(test_bench_planning LABEL bench TIMEOUT 300
+    SOURCES test_bench_planning.cpp
+    LIBS tabv::planning_bench)
+endif()

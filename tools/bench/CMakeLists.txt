@@ -12,3 +12,15 @@ target_compile_definitions(tabv_system_bench PRIVATE
 add_executable(bench_navigation src/bench_navigation_main.cpp)
 target_link_libraries(bench_navigation PRIVATE tabv::system_bench CLI11::CLI11 tabv::warnings)
 add_dependencies(bench_navigation tabv_components)
+
+# The paper's planning benchmark (Sec. VI-C, Fig. 8): `tabv bench planning` runs bench_planning.
+add_library(tabv_planning_bench STATIC src/planning.cpp)
+add_library(tabv::planning_bench ALIAS tabv_planning_bench)
+target_include_directories(tabv_planning_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tabv_planning_bench
+  PUBLIC tabv::planner tabv::sim_world tabv::model nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE tabv::mapping tabv::warnings)
+target_compile_definitions(tabv_planning_bench PRIVATE TABV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_planning src/bench_planning_main.cpp)
+target_link_libraries(bench_planning PRIVATE tabv::planning_bench CLI11::CLI11 tabv::warnings)

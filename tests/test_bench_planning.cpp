@@ -62,7 +62,7 @@ TEST(BenchPlanning, JsonFieldsExistAndAreConsistent) {
     return k.dump();
   }().c_str());
   for (const char* key : {"trials", "success_rate", "mean_length_m", "mean_flight_fraction", "frontend_ms",
-                          "backend_ms", "total_ms", "infeasible", "collisions", "failures", "per_trial"}) {
+                          "backend_ms", "total_ms", "infeasible", "collisions", "left_map", "failures", "per_trial"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   for (const char* key : {"frontend_ms", "backend_ms", "total_ms"}) {
@@ -152,10 +152,24 @@ TEST(BenchPlanning, IndependentCheckRejectsACollision) {
   EXPECT_EQ(c.reason, "collision");
   EXPECT_NEAR(c.length_m, 6.0, 1e-6);
 
-  // The same line 2 m aside is clear; too fast is infeasible.
+  // The same line 2 m aside is clear; beyond the map it is flagged (a failure only with strict_map);
+  // too fast is infeasible.
   piece.coeffs[0] = Eigen::Vector3d(-3, 2, 0.12);
   const model::Trajectory aside({piece}, model::YawPolicy::kAlongVelocity, 0.0, model::VehicleParams());
-  EXPECT_TRUE(bench::check_trajectory(aside, world, p).ok);
+  const bench::TrajectoryCheck a = bench::check_trajectory(aside, world, p);
+  EXPECT_TRUE(a.ok) << a.detail;
+  EXPECT_FALSE(a.left_map);
+  piece.coeffs[1] = Eigen::Vector3d(1.8, 0, 0);  // to x = 6, past the bound at 5
+  const model::Trajectory out({piece}, model::YawPolicy::kAlongVelocity, 0.0, model::VehicleParams());
+  const bench::TrajectoryCheck o = bench::check_trajectory(out, world, p);
+  EXPECT_TRUE(o.ok) << o.detail;
+  EXPECT_TRUE(o.left_map);
+  EXPECT_NEAR(o.max_map_excursion_m, 1.0, 1e-6);
+  p.strict_map = true;
+  const bench::TrajectoryCheck os = bench::check_trajectory(out, world, p);
+  EXPECT_FALSE(os.ok);
+  EXPECT_EQ(os.reason, "out_of_map");
+  p.strict_map = false;
   piece.coeffs[1] = Eigen::Vector3d(2.2, 0, 0);
   piece.duration_s = 2.0;
   const model::Trajectory fast({piece}, model::YawPolicy::kAlongVelocity, 0.0, model::VehicleParams());

@@ -30,12 +30,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.02, 1.0));
   app.add_option("--check-period", o.check.check_period_s, "sampling of the independent check, s (default 0.002)")
       ->check(CLI::Range(1e-4, 0.1));
+  double search_budget = 0.0;
+  app.add_option("--search-time", search_budget, "wall-time budget of one search, s (default: the planner's, 1 s)")
+      ->check(CLI::Range(0.001, 600.0));
+  app.add_flag("--strict-map", o.check.strict_map,
+               "a trajectory that leaves the world's bounds or rises above its ceiling fails (default: reported only)");
   app.add_flag("--quiet", quiet, "no progress bar");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (search_budget > 0.0) o.search_time_budget_s = search_budget;
   if (o.planner == "previous") {
     std::fprintf(stderr,
                  "bench_planning: error: --planner previous (the RA-L 2022-style baseline) is not implemented yet; "

@@ -117,12 +117,17 @@ TrajectoryCheck check_trajectory(const model::Trajectory& trajectory, const sim:
     if (!ground && pos.z() < p.ground_body_height_m - p.ground_height_tolerance_m) {
       violate("below_ground", t, pos.z(), p.ground_body_height_m - p.ground_height_tolerance_m, true);
     }
-    // Map: xy bounds and the flight ceiling.
-    const bool inside_xy = pos.x() >= info.bounds.min_xy_m.x() && pos.x() <= info.bounds.max_xy_m.x() &&
-                           pos.y() >= info.bounds.min_xy_m.y() && pos.y() <= info.bounds.max_xy_m.y();
-    if (!inside_xy) violate("out_of_map", t, pos.x(), info.bounds.max_xy_m.x(), false);
-    if (pos.z() > info.ceiling_m + p.ground_height_tolerance_m) {
-      violate("out_of_map", t, pos.z(), info.ceiling_m + p.ground_height_tolerance_m, false);
+    // Map: xy bounds and the flight ceiling (a flag; a failure only with strict_map).
+    const Eigen::Vector2d below = info.bounds.min_xy_m - pos.head<2>();
+    const Eigen::Vector2d above = pos.head<2>() - info.bounds.max_xy_m;
+    const double excursion =
+        std::max({below.maxCoeff(), above.maxCoeff(), pos.z() - info.ceiling_m, 0.0});
+    if (excursion > 0.0) {
+      if (!c.left_map) c.left_map_detail = "at t = " + std::to_string(t) + " s, p = (" + std::to_string(pos.x()) +
+                                           ", " + std::to_string(pos.y()) + ", " + std::to_string(pos.z()) + ")";
+      c.left_map = true;
+      c.max_map_excursion_m = std::max(c.max_map_excursion_m, excursion);
+      if (p.strict_map) violate("out_of_map", t, excursion, 0.0, false);
     }
 
     Eigen::Vector3d v = d[1], a = d[2];
@@ -242,6 +247,9 @@ nlohmann::json trial_json(const PlanningTrial& t) {
                   {"max_heading_rate_radps", c.max_heading_rate_radps},
                   {"max_heading_accel_radps2", c.max_heading_accel_radps2},
                   {"max_ground_deviation_m", c.max_ground_deviation_m},
+                  {"left_map", c.left_map},
+                  {"max_map_excursion_m", c.max_map_excursion_m},
+                  {"left_map_detail", c.left_map_detail},
                   {"samples", c.samples}};
   }
   return j;
@@ -281,8 +289,11 @@ PlanningResult run_planning(const PlanningOptions& options) {
   const model::VehicleParams vehicle = model::load_vehicle_params(TABV_SOURCE_DIR "/config/vehicle.yaml");
   planner::PlannerLimits limits;  // the planner component's defaults
   limits.max_flight_height_m = info.ceiling_m - limits.ground_height_m;
-  const planner::Planner planner(limits, planner::SearchParams(), planner::RefinerOptions(), planner::VerifyParams(),
+  planner::SearchParams search;  // the planner component's defaults
+  if (options.search_time_budget_s) search.max_time_s = *options.search_time_budget_s;
+  const planner::Planner planner(limits, search, planner::RefinerOptions(), planner::VerifyParams(),
                                  planner::RetryParams(), vehicle);
+  result.search_time_budget_s = search.max_time_s;
   CheckParams check = options.check;
   check.max_speed_mps = limits.max_speed_mps;
   check.max_accel_mps2 = limits.max_accel_mps2;
@@ -343,6 +354,7 @@ PlanningResult run_planning(const PlanningOptions& options) {
         t.detail = t.check.detail;
         if (t.check.collision) ++result.collisions;
         if (t.check.infeasible) ++result.infeasible;
+        if (t.check.left_map) ++result.left_map;
       } else {
         t.failure = planner_failure(r);
         t.detail = r.message;
@@ -420,6 +432,7 @@ nlohmann::json to_json(const PlanningResult& result) {
                                {"total", stats_json(stats(total_ok))}};
   j["esdf_build_ms"] = stats_json(stats(esdf));
   j["infeasible"] = result.infeasible;
+  j["left_map"] = result.left_map;
   j["collisions"] = result.collisions;
   j["failures"] = result.failures;
   j["wall_time_s"] = result.wall_time_s;
@@ -429,19 +442,22 @@ nlohmann::json to_json(const PlanningResult& result) {
                    {"check_period_s", c.check_period_s},
                    {"limit_tolerance", c.limit_tolerance},
                    {"ground_height_tolerance_m", c.ground_height_tolerance_m},
+                   {"strict_map", c.strict_map},
                    {"vehicle_radius_m", c.vehicle_radius_m},
                    {"max_speed_mps", c.max_speed_mps},
                    {"max_accel_mps2", c.max_accel_mps2},
                    {"max_heading_rate_radps", c.max_heading_rate_radps},
                    {"max_heading_accel_radps2", c.max_heading_accel_radps2},
-                   {"ceiling_m", result.ceiling_m}};
+                   {"ceiling_m", result.ceiling_m},
+                   {"search_time_budget_s", result.search_time_budget_s}};
   j["notes"] =
       "frontend_ms/backend_ms are the PlanResult's own search and refinement times summed over the planner's "
       "attempts; total_ms is the wall time of Planner::Plan (search, refinement, verification, retries); the "
       "three are over every trial that reached the planner, successful_trials_ms over the successes only. "
       "Lengths and flight fractions (of length) are over successes. collisions and infeasible count returned "
       "trajectories that the independent check on the true world rejected (obstacle/ground; limits at "
-      "limit_tolerance x, ground height, map); failures counts every failed trial by its first reason.";
+      "limit_tolerance x, ground height; the map too with strict_map); left_map counts returned trajectories that "
+      "leave the world's xy bounds or rise above its ceiling (not a failure unless strict_map); failures counts every failed trial by its first reason.";
   nlohmann::json per = nlohmann::json::array();
   for (const PlanningTrial& t : result.trials) per.push_back(trial_json(t));
   j["per_trial"] = per;
@@ -547,6 +563,8 @@ std::string summary_table(const PlanningResult& result) {
   o << "| back end | " << st("backend_ms") << " ms | 70.8 ms |\n";
   o << "| total (Plan) | " << st("total_ms") << " ms | - |\n";
   o << "| collisions / infeasible | " << result.collisions << " / " << result.infeasible << " | - |\n";
+  o << "| left the map (" << (result.options.check.strict_map ? "a failure" : "flag only") << ") | " << result.left_map
+    << " | - |\n";
   for (const auto& [kind, count] : result.failures) o << "| failure: " << kind << " | " << count << " | |\n";
   o << fmt("| wall time | %.1f s | |\n", result.wall_time_s, 0, 0);
   return o.str();

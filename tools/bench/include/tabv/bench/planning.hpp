@@ -7,7 +7,9 @@
 ///
 ///   * collision: sim::World::signed_distance(p) >= vehicle radius at every sample (the ground is
 ///     not an obstacle), aerial samples not below the ground contact height;
-///   * map: inside the world's xy bounds and below its ceiling;
+///   * map: inside the world's xy bounds and below its ceiling; reported (left_map), a failure
+///     only with CheckParams::strict_map (the success criterion does not include it, and
+///     the true world is free beyond the bounds);
 ///   * limits (x limit_tolerance, 1.05): speed and acceleration (horizontal on terrestrial pieces,
 ///     where the reference holds the contact height; 3-D in the air), and on terrestrial pieces the
 ///     heading rate and heading acceleration of eq. 8 (phi = atan2(v_y, v_x), computed here from the
@@ -42,7 +44,10 @@ struct TrajectoryCheck {
   std::string reason;
   std::string detail;  ///< the first violation with its time and value
   bool collision = false;   ///< any obstacle or ground violation
-  bool infeasible = false;  ///< any limit, ground-height or map violation
+  bool infeasible = false;  ///< any limit or ground-height violation (map too with strict_map)
+  bool left_map = false;    ///< outside the xy bounds or above the ceiling somewhere
+  double max_map_excursion_m = 0.0;
+  std::string left_map_detail;  ///< where it first left
   double min_clearance_m = 0.0;
   double max_speed_mps = 0.0;
   double max_accel_mps2 = 0.0;
@@ -60,6 +65,7 @@ struct CheckParams {
   double check_period_s = 0.002;
   double limit_tolerance = 1.05;
   double ground_height_tolerance_m = 0.05;
+  bool strict_map = false;  ///< leaving the map fails the trial
   double min_heading_speed_mps = 0.1;
   double max_speed_mps = 2.0;
   double max_accel_mps2 = 2.0;
@@ -83,6 +89,8 @@ struct PlanningOptions {
   std::string planner = "proposed";  ///< only "proposed"; "previous" throws (not implemented yet)
   double esdf_resolution_m = 0.1;
   double esdf_max_distance_m = 2.0;  ///< as the planner component's default
+  /// Wall-time budget of one search (SearchParams::max_time_s); unset = the planner's default (1 s).
+  std::optional<double> search_time_budget_s;
   CheckParams check;                 ///< limits are taken from the planner's; the rest from here
   std::string dump_dir;              ///< if set: one JSON per trial (world + trajectory)
   /// Called after every trial (index, result so far).
@@ -124,10 +132,12 @@ struct PlanningResult {
   std::string world_file;
   sim::WorldFile world;  ///< the parsed world file
   double ceiling_m = 0.0;
+  double search_time_budget_s = 0.0;
   std::vector<PlanningTrial> trials;
   int successes = 0;
   int collisions = 0;  ///< returned trajectories that hit an obstacle or the ground
-  int infeasible = 0;  ///< returned trajectories that broke a limit, the ground height or the map
+  int infeasible = 0;  ///< returned trajectories that broke a limit or the ground height (the map with strict_map)
+  int left_map = 0;    ///< returned trajectories that left the map (see TrajectoryCheck::left_map)
   std::map<std::string, int> failures;
   double wall_time_s = 0.0;
 };

@@ -16,7 +16,8 @@ components:
       wait_control_command: true
       wait_mapping: true             # each cloud is mapped, and each planner check done, before the
       wait_planner: true             # next step: perception and planning take no sim time, runs repeat
-      planner_period_s: 0.1          # = the planner's 1 / check_rate_hz
+      wait_mission: true
+      planner_period_s: 0.1          # = the planner's 1 / check_rate_hz and the mission's check_period_s
       lockstep_timeout_s: 2.0        # planning may take a while on a loaded machine
   - name: mapping
     library: tabv_mapping_component
@@ -24,6 +25,15 @@ components:
       publish_rate_hz: 4.0
   - name: planner
     library: tabv_planner_component
+    params:
+      # Iteration budgets, not wall-time ones, so that a loaded machine plans the same trajectories
+      # (the simulator waits for the planner; see wait_planner above).
+      search: {max_time_s: 10.0}
+      refiner: {max_solver_time_s: 10.0}
+      # Gentler than the planner's defaults: at 2 m/s^2 on the ground the pitch of eq. 9 brings the
+      # front rotors within a few cm of the floor, and the sensed map is only as good as the last
+      # frames; 1.5 m/s, 1.5 m/s^2 and 0.6 m from obstacles leave room for both.
+      limits: {max_speed_mps: 1.5, max_accel_mps2: 1.5, safety_distance_m: 0.6}
   - name: mission
     library: tabv_mission_component
     params:

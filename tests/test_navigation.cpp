@@ -37,6 +37,9 @@ TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
   EXPECT_NE(html.find("class=\"path\""), std::string::npos);
   EXPECT_NE(html.find("class=\"obstacle\""), std::string::npos);
   std::ofstream(std::string(TABV_BINARY_DIR) + "/navigation_report_test.html") << html;
+  std::ofstream csv(std::string(TABV_BINARY_DIR) + "/navigation_path_test.csv");
+  csv.precision(17);
+  for (const bench::PathSample& p : r.path) csv << p.t_s << "," << p.p_W.x() << "," << p.p_W.y() << "," << p.p_W.z() << "\n";
   std::printf("navigation: %s\n", bench::to_json(r).dump().c_str());
 }
 

@@ -34,8 +34,8 @@ void expect_table(const std::string& readme, const std::string& library) {
   ASSERT_TRUE(p.wait(20s));
   ASSERT_EQ(p.exit_code(), 0) << p.output();
   EXPECT_EQ(text.substr(body, end - body), p.output())
-      << readme << " is out of date; replace its block with the output of `tabv params " << library
-      << " --markdown`";
+      << readme << " is out of date: run `bash tools/readme_params.sh` (it writes `tabv params " << library
+      << " --markdown` into the block)";
 }
 
 TEST(ReadmeParams, EachComponentReadmeMatchesTabvParams) {
@@ -44,6 +44,9 @@ TEST(ReadmeParams, EachComponentReadmeMatchesTabvParams) {
   expect_table("components/indi/README.md", "tabv_indi_component");
   expect_table("components/baseline/README.md", "tabv_cascaded_component");
   expect_table("components/mission/README.md", "tabv_trajectory_player");
+  expect_table("components/mission/README.md", "tabv_mission_component");
+  expect_table("components/mapping/README.md", "tabv_mapping_component");
+  expect_table("components/planner/README.md", "tabv_planner_component");
 }
 
 }  // namespace

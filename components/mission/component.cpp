@@ -8,8 +8,10 @@
 // |----------|-----|--------------------|-------------------------------|----------|
 // | odom     | in  | tabv::msgs::Odometry | odometry rate (drives it)   | reliable |
 // | goal     | out | tabv::msgs::Goal   | at each new goal              | latched  |
+// | mission_ack | out | tabv::msgs::Clock | check_period_s (stamp checked) | reliable |
 // | ~/status | out | tabv::msgs::Status | status_period_s and events    | reliable |
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "tabv/mission/goal_sequencer.hpp"
@@ -26,12 +28,15 @@ struct MissionParams {
   std::string vehicle_file = "config/vehicle.yaml";
   double start_delay_s = 0.5;
   double status_period_s = 0.5;
+  double check_period_s = 0.1;
   template <class V>
   void visit(V& v) {
     v("goals_file", goals_file, {"", {}, {}, "goal file (mission README)", config::kRequired});
     v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params: the body height of ground goals"});
     v("start_delay_s", start_delay_s, {"s", 0.0, 3600.0, "clock time of the first goal"});
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
+    v("check_period_s", check_period_s,
+      {"s", 0.005, 10.0, "goals are checked on odometry stamps that are multiples of this (sim: planner_period_s)"});
   }
 };
 
@@ -45,6 +50,8 @@ class MissionComponent final : public Component {
         vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
         sequencer_(load(ctx.resolve_path(p_.goals_file))),
         goal_pub_(ctx.advertise<tabv_msgs_Goal>("goal", QosProfile::latched())),
+        ack_pub_(ctx.advertise<tabv_msgs_Clock>("mission_ack", QosProfile::reliable())),
+        check_period_ns_(static_cast<int64_t>(std::llround(p_.check_period_s * 1e9))),
         status_(ctx) {
     set_string(goal_->header.frame_id, "world");
     ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
@@ -55,7 +62,17 @@ class MissionComponent final : public Component {
  private:
   static GoalSequencer load(const std::string& path) { return GoalSequencer(load_goal_file(path)); }
 
+  // Checks on the odometry stamps that are multiples of check_period_s, each acknowledged on
+  // mission_ack after any new goal is out (the simulator's wait_mission), so that goals change at
+  // the same sim times in every run.
   void on_odometry(const tabv_msgs_Odometry& m) {
+    if (m.header.stamp_ns % check_period_ns_ != 0) return;
+    check(m);
+    tabv_msgs_Clock ack{m.header.stamp_ns};
+    ack_pub_.publish(ack);
+  }
+
+  void check(const tabv_msgs_Odometry& m) {
     const double t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
     GoalEvent event = GoalEvent::kNone;
     if (sequencer_.state() == MissionState::kWaiting) {
@@ -115,6 +132,8 @@ class MissionComponent final : public Component {
   model::VehicleParams vehicle_;
   GoalSequencer sequencer_;
   Publisher<tabv_msgs_Goal> goal_pub_;
+  Publisher<tabv_msgs_Clock> ack_pub_;
+  int64_t check_period_ns_;
   Message<tabv_msgs_Goal> goal_;
   StatusPublisher status_;
   double next_status_s_ = 0.0;

@@ -88,8 +88,12 @@ class NmpcComponent final : public Component {
   void on_trajectory(const tabv_msgs_Trajectory& m) {
     try {
       auto trajectory = std::make_shared<const model::Trajectory>(model::trajectory_from_msg(m, vehicle_, flatness_));
-      controller_.set_reference(
-          std::make_shared<TrajectoryReference>(trajectory, static_cast<double>(m.start_time_ns) * 1e-9));
+      // Used from the first state after its stamp: a plan made on the state at t (the planner's
+      // check) may arrive while the tick at t runs, and must not be used by it in one run and not in
+      // another.
+      pending_reference_ =
+          std::make_shared<TrajectoryReference>(trajectory, static_cast<double>(m.start_time_ns) * 1e-9);
+      pending_stamp_ns_ = m.header.stamp_ns;
       ctx_.log().info("trajectory %llu: %zu pieces, %.2f s", static_cast<unsigned long long>(m.id),
                       trajectory->num_pieces(), trajectory->duration_s());
     } catch (const std::exception& e) {
@@ -100,6 +104,10 @@ class NmpcComponent final : public Component {
 
   void on_odometry(const tabv_msgs_Odometry& m) {
     trajectory_sub_.poll();  // a plan that arrived with this state is used for it (repeatable runs)
+    if (pending_reference_ && pending_stamp_ns_ < m.header.stamp_ns) {
+      controller_.set_reference(std::move(pending_reference_));
+      pending_reference_.reset();
+    }
     std::string why;
     if (!model::state_from_odometry(m, &estimate_.x, &estimate_.mode, &why)) {
       // Keep the old estimate; the controller's stale-state fallback handles a lasting gap.
@@ -140,6 +148,8 @@ class NmpcComponent final : public Component {
 
   Context& ctx_;
   NmpcComponentParams p_;
+  std::shared_ptr<TrajectoryReference> pending_reference_;
+  int64_t pending_stamp_ns_ = 0;
   model::VehicleParams vehicle_;
   NmpcParams params_;
   model::FlatnessParams flatness_;

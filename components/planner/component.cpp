@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "tabv/mapping/esdf.hpp"
@@ -90,7 +91,14 @@ class PlannerComponent final : public Component {
   }
 
  private:
+  // A goal is applied at the first check after its stamp (the mission's check that sent it has
+  // been acknowledged by then), so that a run does not depend on which component ran first.
   void on_goal(const tabv_msgs_Goal& m) {
+    pending_goal_ = m;
+    pending_goal_->header.frame_id = nullptr;  // the loaned string goes with the sample; not needed
+  }
+
+  void apply_goal(const tabv_msgs_Goal& m) {
     Goal g;
     g.p_W = Eigen::Vector3d(m.p_W.x, m.p_W.y, m.p_W.z);
     g.mode = m.allow_terrestrial && m.allow_aerial ? GoalMode::kAny
@@ -132,6 +140,7 @@ class PlannerComponent final : public Component {
         window.min(), window.max(), p_.replan.esdf_resolution_m,
         map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
     if (map_) map_->rasterise(&grid);
+    last_occupied_voxels_ = grid.count(mapping::CellState::kOccupied);
     auto esdf = std::make_shared<mapping::Esdf>(esdf_options_);
     esdf->build(grid);
     *build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -145,6 +154,10 @@ class PlannerComponent final : public Component {
     if (m.header.stamp_ns % check_period_ns_ != 0) return;
     goal_sub_.poll();
     map_sub_.poll();
+    if (pending_goal_ && pending_goal_->header.stamp_ns < m.header.stamp_ns) {
+      apply_goal(*pending_goal_);
+      pending_goal_.reset();
+    }
     check(m);
     tabv_msgs_Clock ack{m.header.stamp_ns};
     ack_pub_.publish(ack);
@@ -220,9 +233,9 @@ class PlannerComponent final : public Component {
       return;
     }
     replanner_.set_trajectory(r.trajectory, start_time_s, t_s);
-    ctx_.log().info("trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms",
+    ctx_.log().info("trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms; %zu occupied voxels",
                     static_cast<unsigned long long>(trajectory_id_), last_reason_.c_str(), r.trajectory->num_pieces(),
-                    r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_);
+                    r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_, last_occupied_voxels_);
     if (last_late_s_ > 0.0) {
       publish_status(StatusLevel::kWarn,
                      "planned (" + last_reason_ + "), published " + std::to_string(last_late_s_) +
@@ -243,6 +256,7 @@ class PlannerComponent final : public Component {
                      {"frontend_ms", last_frontend_ms_},
                      {"backend_ms", last_backend_ms_},
                      {"esdf_ms", last_esdf_ms_},
+                     {"occupied_voxels", static_cast<double>(last_occupied_voxels_)},
                      {"late_plans", static_cast<double>(late_plans_)},
                      {"late_s", last_late_s_}});
   }
@@ -256,6 +270,7 @@ class PlannerComponent final : public Component {
   Publisher<tabv_msgs_Trajectory> traj_pub_;
   Publisher<tabv_msgs_Clock> ack_pub_;
   Subscription goal_sub_;
+  std::optional<tabv_msgs_Goal> pending_goal_;  // numeric fields only
   Subscription map_sub_;
   int64_t check_period_ns_ = 100'000'000;
   Message<tabv_msgs_Trajectory> traj_msg_;
@@ -272,6 +287,7 @@ class PlannerComponent final : public Component {
   double last_frontend_ms_ = 0.0;
   double last_backend_ms_ = 0.0;
   double last_esdf_ms_ = 0.0;
+  std::size_t last_occupied_voxels_ = 0;
   int late_plans_ = 0;
   double last_late_s_ = 0.0;
 };

@@ -56,6 +56,7 @@ struct SimComponentParams {
   bool wait_control_command = false;
   bool wait_mapping = false;
   bool wait_planner = false;
+  bool wait_mission = false;
   double planner_period_s = 0.1;
   double startup_wait_s = 0.3;
   double status_period_s = 1.0;
@@ -78,6 +79,8 @@ struct SimComponentParams {
     v("wait_mapping", wait_mapping, {"", {}, {}, "lockstep also on mapping_ack: each cloud is mapped before the next step"});
     v("wait_planner", wait_planner,
       {"", {}, {}, "lockstep also on planner_ack every planner_period_s: planning takes no sim time"});
+    v("wait_mission", wait_mission,
+      {"", {}, {}, "lockstep also on mission_ack every planner_period_s: goals change at repeatable times"});
     v("planner_period_s", planner_period_s, {"s", 0.005, 10.0, "odometry period the planner answers (its check rate)"});
     v("startup_wait_s", startup_wait_s,
       {"s", 0.0, 60.0, "wall time to let discovery and latched data settle before the first step"});
@@ -165,6 +168,13 @@ class SimComponent final : public Component {
           if (started_) run();
         },
         optional);
+    mission_ack_sub_ = ctx.subscribe<tabv_msgs_Clock>(
+        "mission_ack", QosProfile::reliable(),
+        [this](const tabv_msgs_Clock& m) {
+          last_mission_ack_ns_ = std::max(last_mission_ack_ns_, m.now_ns);
+          if (started_) run();
+        },
+        optional);
     planner_period_ns_ = static_cast<int64_t>(std::llround(p_.planner_period_s * 1e9));
     ctx.add_wall_timer(0.001, [this] { pump(); });
   }
@@ -197,7 +207,9 @@ class SimComponent final : public Component {
     if (p_.wait_planner && expect_planner_ns_ >= 0) planner_ack_sub_.poll();
     const bool mapping_ok = !p_.wait_mapping || expect_mapping_ns_ < 0 || last_mapping_ack_ns_ >= expect_mapping_ns_;
     const bool planner_ok = !p_.wait_planner || expect_planner_ns_ < 0 || last_planner_ack_ns_ >= expect_planner_ns_;
-    return rotor_ok && control_ok && mapping_ok && planner_ok;
+    if (p_.wait_mission && expect_planner_ns_ >= 0) mission_ack_sub_.poll();
+    const bool mission_ok = !p_.wait_mission || expect_planner_ns_ < 0 || last_mission_ack_ns_ >= expect_planner_ns_;
+    return rotor_ok && control_ok && mapping_ok && planner_ok && mission_ok;
   }
 
   // Steps while nothing is awaited, up to a bound per call so that callbacks keep flowing.
@@ -230,7 +242,8 @@ class SimComponent final : public Component {
     const bool connected =
         !p_.lockstep || (command_sub_.matched() > 0 && (!p_.wait_control_command || control_sub_.matched() > 0) &&
                          (!p_.wait_mapping || mapping_ack_sub_.matched() > 0) &&
-                         (!p_.wait_planner || planner_ack_sub_.matched() > 0));
+                         (!p_.wait_planner || planner_ack_sub_.matched() > 0) &&
+                         (!p_.wait_mission || mission_ack_sub_.matched() > 0));
     if (!connected && waited < 10 * wait_ns + 1'000'000'000) return false;
     if (!connected) ctx_.log().warn("lockstep: no controller connected; stepping on timeouts");
     started_ = true;
@@ -266,7 +279,9 @@ class SimComponent final : public Component {
       odom_->mode = s.on_ground ? tabv_msgs_MODE_TERRESTRIAL : tabv_msgs_MODE_AERIAL;
       odom_pub_.publish(*odom_);
       expect_control_ns_ = s.stamp_ns;
-      if (p_.wait_planner && planner_period_ns_ > 0 && s.stamp_ns % planner_period_ns_ == 0) expect_planner_ns_ = s.stamp_ns;
+      if ((p_.wait_planner || p_.wait_mission) && planner_period_ns_ > 0 && s.stamp_ns % planner_period_ns_ == 0) {
+        expect_planner_ns_ = s.stamp_ns;
+      }
       // The true state at the same time, for evaluation (slip, bounce, tracking error).
       const TrueState& t = sim_->true_state();
       odom_->p_W = {t.p_W.x(), t.p_W.y(), t.p_W.z()};
@@ -341,6 +356,8 @@ class SimComponent final : public Component {
   Subscription control_sub_;
   Subscription mapping_ack_sub_;
   Subscription planner_ack_sub_;
+  Subscription mission_ack_sub_;
+  int64_t last_mission_ack_ns_ = -1;
   int64_t last_mapping_ack_ns_ = -1;
   int64_t last_planner_ack_ns_ = -1;
   int64_t expect_mapping_ns_ = -1;

@@ -7,11 +7,15 @@
 // | odom      | in  | tabv::msgs::Odometry     | 200 Hz (sim)                      | reliable, depth 400  |
 // | cloud     | in  | tabv::msgs::PointCloud   | 15 Hz (sim depth camera)          | reliable, depth 2    |
 // | occupancy | out | tabv::msgs::OccupancyMap | <= publish_rate_hz, when changed  | latched              |
+// | mapping_ack | out | tabv::msgs::Clock      | per cloud inserted or dropped     | reliable             |
 // | ~/status  | out | tabv::msgs::Status       | with occupancy + every drop       | reliable             |
 //
-// Before a cloud is used the odometry input is polled, so the pose buffer holds every pose up to
-// the cloud's time whatever order the executor served the two topics in. Times are message stamps.
+// A cloud is inserted once a pose at or after its stamp has arrived (it waits, copied, until then),
+// so its pose is interpolated between the two poses around it whatever order the executor served
+// the two topics in; then the map may be published and the cloud is acknowledged on mapping_ack.
+// Times are message stamps.
 #include <algorithm>
+#include <deque>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -67,26 +71,62 @@ class MappingComponent final : public Component {
     pose.p_WB = {m.p_W.x, m.p_W.y, m.p_W.z};
     pose.q_WB = Eigen::Quaterniond(m.q_WB.w, m.q_WB.x, m.q_WB.y, m.q_WB.z);
     const PoseInsert r = mapper_.add_pose(pose);
+    if (r == PoseInsert::kOk) newest_pose_ns_ = std::max(newest_pose_ns_, pose.stamp_ns);
     if (r != PoseInsert::kOk && bad_poses_++ < 10) {
       ctx_.log().warn("odometry at t = %.3f s ignored: %s", static_cast<double>(m.header.stamp_ns) * 1e-9,
                       to_string(r));
     }
-  }
-
-  void on_cloud(const tabv_msgs_PointCloud& m) {
-    process_cloud(m);
-    if (m.header.stamp_ns >= next_publish_ns_) {
-      publish_map();
-      next_publish_ns_ = m.header.stamp_ns + static_cast<int64_t>(1e9 / params_.publish_rate_hz);
+    if (!in_drain_ && !queue_.empty()) {
+      in_drain_ = true;  // drain() polls nothing, but keep it from running inside itself all the same
+      drain(false);
+      in_drain_ = false;
     }
-    tabv_msgs_Clock ack{m.header.stamp_ns};
-    ack_pub_.publish(ack);
   }
 
-  void process_cloud(const tabv_msgs_PointCloud& m) {
+  // A cloud newer than the newest pose waits (a copy, at most kMaxQueued) for the first pose after
+  // it, so that its pose is interpolated between the two that bracket it, whatever the order in
+  // which the topics arrive; the map is published and the cloud acknowledged (mapping_ack) once it
+  // is in. The simulator's wait_mapping waits for that ack at its next odometry sample.
+  void on_cloud(const tabv_msgs_PointCloud& m) {
     odom_sub_.poll();
-    const CloudReport r = mapper_.insert_cloud(m.header.stamp_ns, m.header.frame_id != nullptr ? m.header.frame_id : "",
-                                               m.xyz._buffer, m.xyz._length, m.width, m.height);
+    QueuedCloud c;
+    c.stamp_ns = m.header.stamp_ns;
+    c.frame = m.header.frame_id != nullptr ? m.header.frame_id : "";
+    c.xyz.assign(m.xyz._buffer, m.xyz._buffer + m.xyz._length);
+    c.width = m.width;
+    c.height = m.height;
+    queue_.push_back(std::move(c));
+    drain(false);
+    if (queue_.size() > kMaxQueued) drain(true);  // no pose is coming: insert with what there is
+  }
+
+  void drain(bool force) {
+    while (!queue_.empty() && (force || newest_pose_ns_ >= queue_.front().stamp_ns)) {
+      const QueuedCloud& c = queue_.front();
+      process_cloud(c);
+      if (c.stamp_ns >= next_publish_ns_) {
+        publish_map();
+        next_publish_ns_ = c.stamp_ns + static_cast<int64_t>(1e9 / params_.publish_rate_hz);
+      }
+      tabv_msgs_Clock ack{c.stamp_ns};
+      ack_pub_.publish(ack);
+      queue_.pop_front();
+      force = false;
+    }
+  }
+
+  struct QueuedCloud {
+    int64_t stamp_ns = 0;
+    std::string frame;
+    std::vector<float> xyz;
+    uint32_t width = 0;
+    uint32_t height = 0;
+  };
+  static constexpr std::size_t kMaxQueued = 3;
+
+  void process_cloud(const QueuedCloud& m) {
+    const CloudReport r = mapper_.insert_cloud(m.stamp_ns, m.frame, m.xyz.data(),
+                                               static_cast<uint32_t>(m.xyz.size()), m.width, m.height);
     last_ = r;
     if (r.inserted()) {
       last_inserted_ns_ = r.stamp_ns;
@@ -129,6 +169,9 @@ class MappingComponent final : public Component {
   Mapper mapper_;
   Publisher<tabv_msgs_OccupancyMap> map_pub_;
   Publisher<tabv_msgs_Clock> ack_pub_;
+  std::deque<QueuedCloud> queue_;
+  int64_t newest_pose_ns_ = -1;
+  bool in_drain_ = false;
   int64_t next_publish_ns_ = 0;
   StatusPublisher status_;
   Subscription odom_sub_;

@@ -128,6 +128,7 @@ class PlannerComponent final : public Component {
       map_ = std::make_shared<mapping::OccupancyMap>(
           mapping::OccupancyMap::from_binary(m.octomap_binary._buffer, m.octomap_binary._length, o));
       map_changed_ = true;
+      map_stamp_ns_ = m.header.stamp_ns;
     } catch (const std::exception& e) {
       status_.publish(StatusLevel::kError, std::string("occupancy map rejected: ") + e.what());
     }
@@ -233,9 +234,10 @@ class PlannerComponent final : public Component {
       return;
     }
     replanner_.set_trajectory(r.trajectory, start_time_s, t_s);
-    ctx_.log().info("trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms; %zu occupied voxels",
+    ctx_.log().info("trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms; %zu occupied voxels (map of %.3f s)",
                     static_cast<unsigned long long>(trajectory_id_), last_reason_.c_str(), r.trajectory->num_pieces(),
-                    r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_, last_occupied_voxels_);
+                    r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_, last_occupied_voxels_,
+                    static_cast<double>(map_stamp_ns_) * 1e-9);
     if (last_late_s_ > 0.0) {
       publish_status(StatusLevel::kWarn,
                      "planned (" + last_reason_ + "), published " + std::to_string(last_late_s_) +
@@ -288,6 +290,7 @@ class PlannerComponent final : public Component {
   double last_backend_ms_ = 0.0;
   double last_esdf_ms_ = 0.0;
   std::size_t last_occupied_voxels_ = 0;
+  int64_t map_stamp_ns_ = -1;
   int late_plans_ = 0;
   double last_late_s_ = 0.0;
 };

@@ -279,6 +279,10 @@ class SimComponent final : public Component {
       odom_->mode = s.on_ground ? tabv_msgs_MODE_TERRESTRIAL : tabv_msgs_MODE_AERIAL;
       odom_pub_.publish(*odom_);
       expect_control_ns_ = s.stamp_ns;
+      if (pending_mapping_ns_ >= 0 && pending_mapping_ns_ < s.stamp_ns) {
+        expect_mapping_ns_ = pending_mapping_ns_;
+        pending_mapping_ns_ = -1;
+      }
       if ((p_.wait_planner || p_.wait_mission) && planner_period_ns_ > 0 && s.stamp_ns % planner_period_ns_ == 0) {
         expect_planner_ns_ = s.stamp_ns;
       }
@@ -298,7 +302,9 @@ class SimComponent final : public Component {
       cloud_->height = static_cast<uint32_t>(f.height);
       borrow_sequence(cloud_->xyz, f.xyz.data(), f.xyz.size());
       cloud_pub_.publish(*cloud_);
-      if (p_.wait_mapping) expect_mapping_ns_ = f.stamp_ns;
+      // The mapping inserts a cloud once the pose after it has arrived: wait for its ack at the
+      // next odometry sample (below), not now.
+      if (p_.wait_mapping) pending_mapping_ns_ = f.stamp_ns;
     }
     // IMU last: it triggers the INDI step, which must find this step's rotor speeds already there.
     if (out.imu) {
@@ -361,6 +367,7 @@ class SimComponent final : public Component {
   int64_t last_mapping_ack_ns_ = -1;
   int64_t last_planner_ack_ns_ = -1;
   int64_t expect_mapping_ns_ = -1;
+  int64_t pending_mapping_ns_ = -1;
   int64_t expect_planner_ns_ = -1;
   int64_t planner_period_ns_ = 0;
   bool started_ = false;

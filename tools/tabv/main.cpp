@@ -6,6 +6,9 @@
 
 #include "bench.hpp"
 #include "params.hpp"
+#ifdef TABV_HAVE_SYSTEM_BENCH
+#include "world.hpp"
+#endif
 #include "run.hpp"
 #include "tabv/runtime/error.hpp"
 #ifdef TABV_HAVE_INTROSPECT
@@ -19,6 +22,9 @@ int main(int argc, char** argv) {
   tabv::cli::register_run_command(app, &exit_code);
   tabv::cli::register_bench_command(app, &exit_code);
   tabv::cli::register_params_command(app, &exit_code);
+#ifdef TABV_HAVE_SYSTEM_BENCH
+  tabv::cli::register_world_command(app, &exit_code);
+#endif
 #ifdef TABV_HAVE_INTROSPECT
   tabv::introspect::register_commands(app, &exit_code);
 #endif

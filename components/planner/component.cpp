@@ -214,7 +214,11 @@ class PlannerComponent final : public Component {
     // Planning takes wall time while the simulator goes on: the start may have passed by now. From
     // rest, any later start is the same state, so the trajectory starts now; a replan from the
     // reference in force is continuous only at its start, so lateness is counted and reported.
-    const double now_s = static_cast<double>(ctx_.clock().now_ns()) * 1e-9;
+    // On sim time the check's stamp is "now" (the simulator waits for the planner with
+    // wait_planner; the clock a component reads lags /clock by a thread hop and would make runs
+    // differ). On the wall clock it is the clock.
+    const double now_s =
+        ctx_.clock().type() == ClockType::kSim ? t_s : static_cast<double>(ctx_.clock().now_ns()) * 1e-9;
     const bool from_rest = replanner_.trajectory() == nullptr || start.v_W.norm() + std::abs(start.speed_mps) < 1e-6;
     last_late_s_ = 0.0;
     if (from_rest) {

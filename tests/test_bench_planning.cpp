@@ -56,11 +56,13 @@ TEST(BenchPlanning, JsonFieldsExistAndAreConsistent) {
   const bench::PlanningResult r = bench::run_planning(o);
   EXPECT_EQ(progress_calls, 4);
   const nlohmann::json j = bench::to_json(r);
-  std::printf("bench planning (small forest): %s\n", [&] {
-    nlohmann::json k = j;
-    k.erase("per_trial");
-    return k.dump();
-  }().c_str());
+  std::printf("bench planning (small forest): %s\n",
+              [&] {
+                nlohmann::json k = j;
+                k.erase("per_trial");
+                return k.dump();
+              }()
+                  .c_str());
   for (const char* key : {"trials", "success_rate", "mean_length_m", "mean_flight_fraction", "frontend_ms",
                           "backend_ms", "total_ms", "infeasible", "collisions", "left_map", "failures", "per_trial"}) {
     EXPECT_TRUE(j.contains(key)) << key;
@@ -95,7 +97,7 @@ TEST(BenchPlanning, JsonFieldsExistAndAreConsistent) {
   EXPECT_EQ(per_trial_ok, successes);
   if (successes > 0) {
     EXPECT_GT(j["mean_length_m"].get<double>(), 17.0 - 0.5);  // at least the straight line (17 m)
-    EXPECT_GT(j["mean_flight_fraction"].get<double>(), 0.0);   // the fence must be flown over
+    EXPECT_GT(j["mean_flight_fraction"].get<double>(), 0.0);  // the fence must be flown over
     EXPECT_LE(j["mean_flight_fraction"].get<double>(), 1.0);
   }
 

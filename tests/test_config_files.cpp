@@ -30,7 +30,9 @@ enum class Kind { kGraph, kVehicle, kSimParams, kWorld, kTrajectory, kGoals };
 Kind kind_of(const fs::path& rel) {
   const std::string dir = rel.parent_path().string();
   const std::string name = rel.filename().string();
-  if (rel == "navigation.yaml" || dir == "graphs" || dir == "examples" || (dir == "bench" && name.rfind("control_", 0) == 0)) return Kind::kGraph;
+  if (rel == "navigation.yaml" || dir == "graphs" || dir == "examples" ||
+      (dir == "bench" && name.rfind("control_", 0) == 0))
+    return Kind::kGraph;
   if (rel == "vehicle.yaml") return Kind::kVehicle;
   if (rel == "bench/sim_bench.yaml") return Kind::kSimParams;
   if (dir == "worlds") return Kind::kWorld;
@@ -119,8 +121,8 @@ std::pair<std::string, int> with_typo(const std::string& text, const std::string
 void expect_typo_rejected(Kind kind, const std::string& file, const std::string& key) {
   const auto [text, line] = with_typo(read(kConfig / file), key);
   ASSERT_GT(line, 0) << file << " has no key " << key;
-  const fs::path tmp = fs::temp_directory_path() / ("tabv_typo_" + std::to_string(getpid()) + "_" +
-                                                    fs::path(file).filename().string());
+  const fs::path tmp =
+      fs::temp_directory_path() / ("tabv_typo_" + std::to_string(getpid()) + "_" + fs::path(file).filename().string());
   std::ofstream(tmp) << text;
   // Graph files name other files relative to the repository root (see Context::resolve_path).
   std::string what;
@@ -135,15 +137,15 @@ void expect_typo_rejected(Kind kind, const std::string& file, const std::string&
 }
 
 TEST(ConfigFiles, ATypoInEachKindOfFileNamesTheFileAndLine) {
-  expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "clock");              // a graph key
-  expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "start_z_m");          // a component's param
+  expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "clock");      // a graph key
+  expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "start_z_m");  // a component's param
   expect_typo_rejected(Kind::kGraph, "graphs/hover.yaml", "lockstep_control_period_s");
   expect_typo_rejected(Kind::kVehicle, "vehicle.yaml", "arm_length_m");
   expect_typo_rejected(Kind::kSimParams, "bench/sim_bench.yaml", "position_noise_sigma_m");  // nested
   expect_typo_rejected(Kind::kWorld, "worlds/forest50.yaml", "ceiling_m");
-  expect_typo_rejected(Kind::kWorld, "worlds/forest50.yaml", "pillar_density_per_m2");       // in forest:
-  expect_typo_rejected(Kind::kTrajectory, "trajectories/hover_1m.yaml", "duration_s");        // in a piece
-  expect_typo_rejected(Kind::kGoals, "goals/forest20.yaml", "heading_tolerance_rad");          // in a goal
+  expect_typo_rejected(Kind::kWorld, "worlds/forest50.yaml", "pillar_density_per_m2");  // in forest:
+  expect_typo_rejected(Kind::kTrajectory, "trajectories/hover_1m.yaml", "duration_s");  // in a piece
+  expect_typo_rejected(Kind::kGoals, "goals/forest20.yaml", "heading_tolerance_rad");   // in a goal
 }
 
 }  // namespace

@@ -39,7 +39,8 @@ TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
   std::ofstream(std::string(TABV_BINARY_DIR) + "/navigation_report_test.html") << html;
   std::ofstream csv(std::string(TABV_BINARY_DIR) + "/navigation_path_test.csv");
   csv.precision(17);
-  for (const bench::PathSample& p : r.path) csv << p.t_s << "," << p.p_W.x() << "," << p.p_W.y() << "," << p.p_W.z() << "\n";
+  for (const bench::PathSample& p : r.path)
+    csv << p.t_s << "," << p.p_W.x() << "," << p.p_W.y() << "," << p.p_W.z() << "\n";
   std::printf("navigation: %s\n", bench::to_json(r).dump().c_str());
 }
 

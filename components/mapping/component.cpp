@@ -15,8 +15,8 @@
 // the two topics in; then the map may be published and the cloud is acknowledged on mapping_ack.
 // Times are message stamps.
 #include <algorithm>
-#include <deque>
 #include <cstdio>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -125,8 +125,8 @@ class MappingComponent final : public Component {
   static constexpr std::size_t kMaxQueued = 3;
 
   void process_cloud(const QueuedCloud& m) {
-    const CloudReport r = mapper_.insert_cloud(m.stamp_ns, m.frame, m.xyz.data(),
-                                               static_cast<uint32_t>(m.xyz.size()), m.width, m.height);
+    const CloudReport r =
+        mapper_.insert_cloud(m.stamp_ns, m.frame, m.xyz.data(), static_cast<uint32_t>(m.xyz.size()), m.width, m.height);
     last_ = r;
     if (r.inserted()) {
       last_inserted_ns_ = r.stamp_ns;

@@ -93,8 +93,8 @@ class MissionComponent final : public Component {
     }
     if (event != GoalEvent::kNone || t_s >= next_status_s_) {
       next_status_s_ = t_s + p_.status_period_s;
-      const StatusLevel level = event == GoalEvent::kUnreachable || event == GoalEvent::kStopped ? StatusLevel::kWarn
-                                                                                                 : StatusLevel::kInfo;
+      const StatusLevel level =
+          event == GoalEvent::kUnreachable || event == GoalEvent::kStopped ? StatusLevel::kWarn : StatusLevel::kInfo;
       status_.publish(level, std::string("mission ") + to_string(sequencer_.state()) + ", " + to_string(event),
                       {{"goal_index", static_cast<double>(sequencer_.current())},
                        {"goals_total", static_cast<double>(sequencer_.goals().size())},

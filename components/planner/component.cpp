@@ -48,7 +48,8 @@ struct PlannerComponentParams {
   void visit(V& v) {
     v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
     v("check_rate_hz", check_rate_hz,
-      {"Hz", 0.1, 1000.0, "replanning checks on odometry stamps that are multiples of 1 / rate (sim: planner_period_s)"});
+      {"Hz", 0.1, 1000.0,
+       "replanning checks on odometry stamps that are multiples of 1 / rate (sim: planner_period_s)"});
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
     v("esdf_max_distance_m", esdf_max_distance_m, {"m", 0.2, 20.0, "ESDF truncation"});
     v("unknown_is_occupied", unknown_is_occupied, {"", {}, {}, "plan around unseen space (else through it)"});
@@ -78,8 +79,8 @@ class PlannerComponent final : public Component {
     eo.max_distance_m = p_.esdf_max_distance_m;
     eo.unknown_policy = p_.unknown_is_occupied ? mapping::UnknownPolicy::kOccupied : mapping::UnknownPolicy::kFree;
     esdf_options_ = eo;
-    goal_sub_ = ctx.subscribe<tabv_msgs_Goal>("goal", QosProfile::latched(),
-                                              [this](const tabv_msgs_Goal& m) { on_goal(m); });
+    goal_sub_ =
+        ctx.subscribe<tabv_msgs_Goal>("goal", QosProfile::latched(), [this](const tabv_msgs_Goal& m) { on_goal(m); });
     SubscribeOptions optional;
     optional.required = false;  // without a map the planner plans in free space (bounded by the window)
     map_sub_ = ctx.subscribe<tabv_msgs_OccupancyMap>(
@@ -137,9 +138,9 @@ class PlannerComponent final : public Component {
   // The ESDF over the planning window from the latest map (free space without one).
   std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, double* build_ms) {
     const auto t0 = std::chrono::steady_clock::now();
-    mapping::OccupancyGrid grid = mapping::OccupancyGrid::aligned(
-        window.min(), window.max(), p_.replan.esdf_resolution_m,
-        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
+    mapping::OccupancyGrid grid =
+        mapping::OccupancyGrid::aligned(window.min(), window.max(), p_.replan.esdf_resolution_m,
+                                        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
     if (map_) map_->rasterise(&grid);
     last_occupied_voxels_ = grid.count(mapping::CellState::kOccupied);
     auto esdf = std::make_shared<mapping::Esdf>(esdf_options_);
@@ -227,8 +228,7 @@ class PlannerComponent final : public Component {
       last_late_s_ = now_s - start_time_s;
       ++late_plans_;
     }
-    model::trajectory_to_msg(r.trajectory->pieces(), r.trajectory->yaw_policy(), r.trajectory->yaw_rad(),
-                             &*traj_msg_);
+    model::trajectory_to_msg(r.trajectory->pieces(), r.trajectory->yaw_policy(), r.trajectory->yaw_rad(), &*traj_msg_);
     traj_msg_->header.stamp_ns = static_cast<int64_t>(t_s * 1e9);
     traj_msg_->id = ++trajectory_id_;
     traj_msg_->start_time_ns = static_cast<int64_t>(std::llround(start_time_s * 1e9));
@@ -238,10 +238,12 @@ class PlannerComponent final : public Component {
       return;
     }
     replanner_.set_trajectory(r.trajectory, start_time_s, t_s);
-    ctx_.log().info("trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms; %zu occupied voxels (map of %.3f s)",
-                    static_cast<unsigned long long>(trajectory_id_), last_reason_.c_str(), r.trajectory->num_pieces(),
-                    r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_, last_occupied_voxels_,
-                    static_cast<double>(map_stamp_ns_) * 1e-9);
+    ctx_.log().info(
+        "trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms; %zu occupied voxels (map of "
+        "%.3f s)",
+        static_cast<unsigned long long>(trajectory_id_), last_reason_.c_str(), r.trajectory->num_pieces(),
+        r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_, last_occupied_voxels_,
+        static_cast<double>(map_stamp_ns_) * 1e-9);
     if (last_late_s_ > 0.0) {
       publish_status(StatusLevel::kWarn,
                      "planned (" + last_reason_ + "), published " + std::to_string(last_late_s_) +

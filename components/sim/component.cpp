@@ -76,7 +76,8 @@ struct SimComponentParams {
     v("lockstep", lockstep, {"", {}, {}, "wait for the controllers' answer to every tick"});
     v("lockstep_timeout_s", lockstep_timeout_s, {"s", 1e-4, 10.0, "longest wait for an answer (wall time)"});
     v("wait_control_command", wait_control_command, {"", {}, {}, "lockstep also on control_cmd (NMPC)"});
-    v("wait_mapping", wait_mapping, {"", {}, {}, "lockstep also on mapping_ack: each cloud is mapped before the next step"});
+    v("wait_mapping", wait_mapping,
+      {"", {}, {}, "lockstep also on mapping_ack: each cloud is mapped before the next step"});
     v("wait_planner", wait_planner,
       {"", {}, {}, "lockstep also on planner_ack every planner_period_s: planning takes no sim time"});
     v("wait_mission", wait_mission,
@@ -240,10 +241,10 @@ class SimComponent final : public Component {
     const auto wait_ns = static_cast<int64_t>(p_.startup_wait_s * 1e9);
     if (waited < wait_ns) return false;
     const bool connected =
-        !p_.lockstep || (command_sub_.matched() > 0 && (!p_.wait_control_command || control_sub_.matched() > 0) &&
-                         (!p_.wait_mapping || mapping_ack_sub_.matched() > 0) &&
-                         (!p_.wait_planner || planner_ack_sub_.matched() > 0) &&
-                         (!p_.wait_mission || mission_ack_sub_.matched() > 0));
+        !p_.lockstep ||
+        (command_sub_.matched() > 0 && (!p_.wait_control_command || control_sub_.matched() > 0) &&
+         (!p_.wait_mapping || mapping_ack_sub_.matched() > 0) && (!p_.wait_planner || planner_ack_sub_.matched() > 0) &&
+         (!p_.wait_mission || mission_ack_sub_.matched() > 0));
     if (!connected && waited < 10 * wait_ns + 1'000'000'000) return false;
     if (!connected) ctx_.log().warn("lockstep: no controller connected; stepping on timeouts");
     started_ = true;

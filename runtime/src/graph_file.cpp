@@ -13,8 +13,7 @@
 namespace tabv::config {
 template <>
 struct EnumNames<ClockType> {
-  static constexpr std::pair<ClockType, const char*> kValues[] = {{ClockType::kWall, "wall"},
-                                                                  {ClockType::kSim, "sim"}};
+  static constexpr std::pair<ClockType, const char*> kValues[] = {{ClockType::kWall, "wall"}, {ClockType::kSim, "sim"}};
 };
 template <>
 struct EnumNames<Reliability> {
@@ -173,8 +172,7 @@ class GraphFileReader {
   YAML::Node at(const std::string& path) const { return config::detail::node_at(root_, path); }
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
     const YAML::Node node = at(path);
-    throw Error(src_.file() + (node.Mark().line >= 0 ? ":" + std::to_string(node.Mark().line + 1) : "") + ": " +
-                what);
+    throw Error(src_.file() + (node.Mark().line >= 0 ? ":" + std::to_string(node.Mark().line + 1) : "") + ": " + what);
   }
 
   static bool valid_component_name(const std::string& name) {

@@ -116,7 +116,8 @@ TEST(GraphLoad, BadNamesAndValues) {
   EXPECT_EQ(graph_error("components:\n  - {name: a, namespace: ns, library: x}\n"),
             "g.yaml:2: namespace 'ns': a namespace starts with '/'");
   EXPECT_EQ(graph_error("clock: fast\ncomponents: []\n"), "g.yaml:1: key 'clock' expects wall or sim, got 'fast'");
-  EXPECT_EQ(graph_error("domain_id: 300\ncomponents: []\n"), "g.yaml:1: key 'domain_id' = 300 is above its maximum 232");
+  EXPECT_EQ(graph_error("domain_id: 300\ncomponents: []\n"),
+            "g.yaml:1: key 'domain_id' = 300 is above its maximum 232");
   EXPECT_EQ(graph_error("domain_id: 4294967296\ncomponents: []\n"),
             "g.yaml:1: key 'domain_id' integer out of range: '4294967296'");
   EXPECT_EQ(graph_error("components:\n  - {name: a, library: x, qos: {ping: quick}}\n"),

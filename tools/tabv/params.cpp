@@ -27,8 +27,8 @@ std::unique_ptr<ComponentLibrary> open(const std::string& name) {
     if (candidate->plugin() == name) return candidate;
     known += (known.empty() ? "" : ", ") + candidate->plugin();
   }
-  throw Error("no component library registers the class '" + name + "' (known: " +
-              (known.empty() ? "none" : known) + ")");
+  throw Error("no component library registers the class '" + name + "' (known: " + (known.empty() ? "none" : known) +
+              ")");
 }
 
 }  // namespace

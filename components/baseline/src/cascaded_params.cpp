@@ -10,8 +10,7 @@ std::string CascadedParams::ToYaml() const {
   // "key: value  # unit: doc" lines, from the same field list the loader uses.
   std::ostringstream out;
   for (const config::Field& f : config::describe(*this)) {
-    out << f.path << ": " << f.value << "  # " << (f.spec.unit.empty() ? "" : f.spec.unit + ": ") << f.spec.doc
-        << "\n";
+    out << f.path << ": " << f.value << "  # " << (f.spec.unit.empty() ? "" : f.spec.unit + ": ") << f.spec.doc << "\n";
   }
   return out.str();
 }

@@ -133,22 +133,26 @@ TEST(VehicleParams, LoadsOverridesAndKeepsDefaultsForMissingKeys) {
 
 TEST(VehicleParams, UnknownKeyNamesFileLineAndKey) {
   const std::string path = WriteTemp("unknown", "mass_kg: 0.91\n# comment\nmass_g: 910\n");
-  EXPECT_EQ(LoadError(path).rfind(path + ":3: key 'mass_g' is unknown (known keys: mass_kg, inertia_diag_kgm2,", 0), 0u) << LoadError(path);
+  EXPECT_EQ(LoadError(path).rfind(path + ":3: key 'mass_g' is unknown (known keys: mass_kg, inertia_diag_kgm2,", 0), 0u)
+      << LoadError(path);
 }
 
 TEST(VehicleParams, WrongTypeNamesFileLineAndKey) {
   const std::string path = WriteTemp("wrong_type", "mass_kg: 0.91\narm_length_m: long\n");
-  EXPECT_EQ(LoadError(path).rfind(path + ":2: key 'arm_length_m' expects a number, got 'long'", 0), 0u) << LoadError(path);
+  EXPECT_EQ(LoadError(path).rfind(path + ":2: key 'arm_length_m' expects a number, got 'long'", 0), 0u)
+      << LoadError(path);
   const std::string path2 = WriteTemp("wrong_type2", "inertia_diag_kgm2: 0.01\n");
   EXPECT_EQ(LoadError(path2).rfind(path2 + ":1: key 'inertia_diag_kgm2' expects a list of 3 numbers", 0), 0u)
       << LoadError(path2);
   const std::string path3 = WriteTemp("wrong_type3", "gravity_mps2: [9.81]\n");
-  EXPECT_EQ(LoadError(path3).rfind(path3 + ":1: key 'gravity_mps2' expects a number, got a list", 0), 0u) << LoadError(path3);
+  EXPECT_EQ(LoadError(path3).rfind(path3 + ":1: key 'gravity_mps2' expects a number, got a list", 0), 0u)
+      << LoadError(path3);
 }
 
 TEST(VehicleParams, ImpossibleValueNamesFileLineAndKey) {
   const std::string path = WriteTemp("impossible", "mass_kg: 0.91\n\nwheel_radius_m: -0.1\n");
-  EXPECT_EQ(LoadError(path).rfind(path + ":3: key 'wheel_radius_m' = -0.1 is below its minimum 0.005 m", 0), 0u) << LoadError(path);
+  EXPECT_EQ(LoadError(path).rfind(path + ":3: key 'wheel_radius_m' = -0.1 is below its minimum 0.005 m", 0), 0u)
+      << LoadError(path);
   const std::string path2 = WriteTemp("duplicate", "mass_kg: 0.91\nmass_kg: 0.95\n");
   EXPECT_EQ(LoadError(path2).rfind(path2 + ":2: key 'mass_kg' is given twice", 0), 0u) << LoadError(path2);
 }

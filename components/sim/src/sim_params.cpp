@@ -14,7 +14,6 @@ bool fail(std::string* error, const std::string& field, const std::string& reaso
   return false;
 }
 
-
 }  // namespace
 
 const char* to_string(Integrator integrator) { return config::detail::enum_name(integrator); }

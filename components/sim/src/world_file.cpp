@@ -4,8 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tabv/sim/random.hpp"
 #include "tabv/config/config.hpp"
+#include "tabv/sim/random.hpp"
 
 namespace tabv::sim {
 namespace {
@@ -31,7 +31,8 @@ double fence_x(const ForestParams& p, const WorldInfo& info, int k) {
 
 std::string validate(const ForestParams& p, const WorldInfo& info) {
   std::ostringstream e;
-  if (!info.start_xy_m || !info.goal_xy_m) return info.start_xy_m ? "goal_xy_m: is required with forest" : "start_xy_m: is required with forest";
+  if (!info.start_xy_m || !info.goal_xy_m)
+    return info.start_xy_m ? "goal_xy_m: is required with forest" : "start_xy_m: is required with forest";
   if (!(p.pillar_density_per_m2 >= 0.0) || !std::isfinite(p.pillar_density_per_m2)) {
     return "pillar_density_per_m2: must be >= 0";
   }
@@ -290,9 +291,7 @@ WorldFile parse_world_yaml(const std::string& yaml_text, const std::string& name
   return parse_root(config::parse_text(yaml_text, name_for_errors), name_for_errors);
 }
 
-WorldFile parse_world_file(const std::string& path) {
-  return parse_root(config::parse_file(path, "world file"), path);
-}
+WorldFile parse_world_file(const std::string& path) { return parse_root(config::parse_file(path, "world file"), path); }
 
 World build_world(const WorldFile& file, std::optional<std::uint64_t> seed_override) {
   try {

@@ -59,8 +59,10 @@ std::string number_text(double v) {
 std::string range_problem(double v, const Spec& spec) {
   if (!std::isfinite(v)) return "must be finite, got " + number_text(v);
   const std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
-  if (spec.min && v < *spec.min) return "= " + number_text(v) + " is below its minimum " + number_text(*spec.min) + unit;
-  if (spec.max && v > *spec.max) return "= " + number_text(v) + " is above its maximum " + number_text(*spec.max) + unit;
+  if (spec.min && v < *spec.min)
+    return "= " + number_text(v) + " is below its minimum " + number_text(*spec.min) + unit;
+  if (spec.max && v > *spec.max)
+    return "= " + number_text(v) + " is above its maximum " + number_text(*spec.max) + unit;
   return "";
 }
 
@@ -162,8 +164,7 @@ void read_scalar(const Source& src, const YAML::Node& node, const std::string& p
   *out = v;
 }
 
-void read_scalar(const Source& src, const YAML::Node& node, const std::string& path, const Spec&,
-                 std::string* out) {
+void read_scalar(const Source& src, const YAML::Node& node, const std::string& path, const Spec&, std::string* out) {
   if (!node.IsScalar()) src.fail(node, path, "expects a string, got " + describe_node(node));
   *out = node.Scalar();
 }
@@ -265,8 +266,8 @@ namespace {
 std::vector<std::vector<std::string>> rows_of(const std::vector<Field>& fields) {
   std::vector<std::vector<std::string>> rows;
   for (const Field& f : fields) {
-    rows.push_back({f.path, f.type, f.spec.required ? "(required)" : f.value, f.spec.unit, range_text(f.spec),
-                    f.spec.doc});
+    rows.push_back(
+        {f.path, f.type, f.spec.required ? "(required)" : f.value, f.spec.unit, range_text(f.spec), f.spec.doc});
   }
   return rows;
 }

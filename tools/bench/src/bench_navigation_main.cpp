@@ -94,8 +94,10 @@ int main(int argc, char** argv) {
   out["mean_speed_mps"] = mean(speed);
   out["flight_fraction"] = distance > 0 ? flight / distance : 0.0;
   out["energy_J"] = {{"mean", mean(energy)}, {"median", median(energy)}};
-  out["replans"] = {{"mean", mean(replans)}, {"max", replans.empty() ? 0.0 : *std::max_element(replans.begin(), replans.end())}};
-  out["real_time_factor"] = {{"median", median(rtf)}, {"min", rtf.empty() ? 0.0 : *std::min_element(rtf.begin(), rtf.end())}};
+  out["replans"] = {{"mean", mean(replans)},
+                    {"max", replans.empty() ? 0.0 : *std::max_element(replans.begin(), replans.end())}};
+  out["real_time_factor"] = {{"median", median(rtf)},
+                             {"min", rtf.empty() ? 0.0 : *std::min_element(rtf.begin(), rtf.end())}};
   out["failures"] = failures;
   out["per_trial"] = per_trial;
   std::printf("| metric | value |\n|---|---|\n");

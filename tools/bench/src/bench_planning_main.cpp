@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("--trials", o.trials, "number of seeded worlds (default 500)")->check(CLI::Range(1, 1000000));
   app.add_option("--seed", o.seed, "seed of the first trial (trial i uses seed + i)");
-  app.add_option("--planner", o.planner, "planner: proposed (previous, the RA-L 2022 baseline, is not implemented yet)");
+  app.add_option("--planner", o.planner,
+                 "planner: proposed (previous, the RA-L 2022 baseline, is not implemented yet)");
   app.add_option("--json", json_file, "write the results as JSON");
   app.add_option("--dump", o.dump_dir, "write each trial's world (seed, obstacles) and trajectory pieces as JSON here");
   app.add_option("--svg", svg_file, "write an SVG of one trial from above (see --svg-trial)");

@@ -60,8 +60,7 @@ std::string param_string(const ComponentSpec& c, const char* key, const std::str
 class Reader {
  public:
   Reader(dds_entity_t participant, const dds_topic_descriptor_t* desc, const std::string& topic, bool latched) {
-    const dds_entity_t t =
-        dds_create_topic(participant, desc, dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+    const dds_entity_t t = dds_create_topic(participant, desc, dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
     if (t < 0) throw Error("navigation harness: cannot create topic " + topic + ": " + dds_strretcode(t));
     dds_qos_t* q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
@@ -133,8 +132,8 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     result.bounds_max_xy_m = world.info().bounds.max_xy_m;
   }
   const ComponentSpec* nmpc_c = find_component(&spec, "tabv_nmpc_component");
-  const model::VehicleParams vehicle = model::load_vehicle_params(
-      resolve(nmpc_c ? param_string(*nmpc_c, "vehicle_file", "config/vehicle.yaml") : "config/vehicle.yaml", graph_file));
+  const model::VehicleParams vehicle = model::load_vehicle_params(resolve(
+      nmpc_c ? param_string(*nmpc_c, "vehicle_file", "config/vehicle.yaml") : "config/vehicle.yaml", graph_file));
   const double rotor_area_m2 = M_PI * std::pow(sim::SimParams{}.rotor_radius_m, 2);
 
   RunOptions run;
@@ -182,7 +181,8 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     Graph graph(std::move(spec), run);
     // The recorder must match before the simulator starts stepping.
     const auto match_deadline = SteadyClock::now() + std::chrono::seconds(10);
-    while (!truth.matched() && SteadyClock::now() < match_deadline) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    while (!truth.matched() && SteadyClock::now() < match_deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     graph.start();
     const auto wall_start = SteadyClock::now();
     auto next_progress = wall_start;
@@ -261,7 +261,8 @@ NavigationResult run_navigation(const NavigationOptions& options) {
       n += thrust.take<tabv_msgs_RotorThrustCommand>([&](const tabv_msgs_RotorThrustCommand& m) {
         const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
         double power = 0.0;
-        for (double f : m.thrust_N) power += std::pow(std::max(0.0, f), 1.5) / std::sqrt(2.0 * kAirDensity_kgpm3 * rotor_area_m2);
+        for (double f : m.thrust_N)
+          power += std::pow(std::max(0.0, f), 1.5) / std::sqrt(2.0 * kAirDensity_kgpm3 * rotor_area_m2);
         power /= kFigureOfMerit;
         if (std::isfinite(last_thrust_t) && t > last_thrust_t) result.energy_J += last_power_W * (t - last_thrust_t);
         last_thrust_t = t;

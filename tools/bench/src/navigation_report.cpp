@@ -80,12 +80,10 @@ std::string top_view(const NavigationResult& r) {
     << "\" fill=\"#fafafa\" stroke=\"#888\"/>\n";
   // True obstacles: tall ones dark, low ones (flyable) light, fences orange.
   for (const sim::Obstacle& o : r.obstacles) {
-    const char* fill = o.kind == sim::Obstacle::Kind::kFence ? "#f4a259"
-                       : o.top_z_m() < 2.0                  ? "#bbbbbb"
-                                                            : "#555555";
+    const char* fill = o.kind == sim::Obstacle::Kind::kFence ? "#f4a259" : o.top_z_m() < 2.0 ? "#bbbbbb" : "#555555";
     if (o.shape == sim::Obstacle::Shape::kCylinder) {
-      s << "<circle class=\"obstacle\" cx=\"" << num(v.x(o.center_xy_m.x())) << "\" cy=\"" << num(v.y(o.center_xy_m.y()))
-        << "\" r=\"" << num(o.radius_m * v.scale) << "\" fill=\"" << fill << "\"/>\n";
+      s << "<circle class=\"obstacle\" cx=\"" << num(v.x(o.center_xy_m.x())) << "\" cy=\""
+        << num(v.y(o.center_xy_m.y())) << "\" r=\"" << num(o.radius_m * v.scale) << "\" fill=\"" << fill << "\"/>\n";
     } else {
       const double c = std::cos(o.yaw_rad), sn = std::sin(o.yaw_rad);
       s << "<polygon class=\"obstacle\" fill=\"" << fill << "\" points=\"";
@@ -130,7 +128,8 @@ std::string time_plot(const std::string& id, const std::string& title, const std
   std::ostringstream s;
   s << "<h3>" << title << "</h3>\n<svg id=\"" << id << "\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w
     << "\" height=\"" << h << "\">\n";
-  s << "<line x1=\"" << m << "\" y1=\"" << h - m << "\" x2=\"" << w - m << "\" y2=\"" << h - m << "\" stroke=\"#888\"/>\n";
+  s << "<line x1=\"" << m << "\" y1=\"" << h - m << "\" x2=\"" << w - m << "\" y2=\"" << h - m
+    << "\" stroke=\"#888\"/>\n";
   s << "<line x1=\"" << m << "\" y1=\"" << m << "\" x2=\"" << m << "\" y2=\"" << h - m << "\" stroke=\"#888\"/>\n";
   s << "<text x=\"2\" y=\"" << m << "\" font-size=\"11\">" << num(hi) << " " << unit << "</text>\n";
   s << "<text x=\"2\" y=\"" << h - m << "\" font-size=\"11\">" << num(lo) << "</text>\n";
@@ -157,7 +156,8 @@ std::string html_report(const NavigationResult& r) {
   if (!r.success) s << "<p id=\"failure\">" << r.failure << "</p>\n";
   s << "<table id=\"summary\">\n";
   const nlohmann::json j = to_json(r);
-  for (auto it = j.begin(); it != j.end(); ++it) s << "<tr><th>" << it.key() << "</th><td>" << it.value().dump() << "</td></tr>\n";
+  for (auto it = j.begin(); it != j.end(); ++it)
+    s << "<tr><th>" << it.key() << "</th><td>" << it.value().dump() << "</td></tr>\n";
   s << "</table>\n";
   s << "<h2>Map from above</h2>\n<p>dark: tall obstacles, grey: low (flyable), orange: fence, green: what the "
        "map saw, blue thin: planned trajectories, path: <span style=\"color:#1d3557\">driving</span> / "

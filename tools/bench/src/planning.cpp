@@ -11,11 +11,11 @@
 #include <numeric>
 #include <sstream>
 
+#include "tabv/config/error.hpp"
 #include "tabv/mapping/esdf.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/planner/esdf_field.hpp"
 #include "tabv/planner/planner.hpp"
-#include "tabv/config/error.hpp"
 
 namespace tabv::bench {
 namespace {
@@ -74,8 +74,7 @@ Stats stats(std::vector<double> v) {
   return s;
 }
 
-TrajectoryCheck check_trajectory(const model::Trajectory& trajectory, const sim::World& world,
-                                 const CheckParams& p) {
+TrajectoryCheck check_trajectory(const model::Trajectory& trajectory, const sim::World& world, const CheckParams& p) {
   TrajectoryCheck c;
   c.min_clearance_m = std::numeric_limits<double>::infinity();
   c.duration_s = trajectory.duration_s();
@@ -84,8 +83,10 @@ TrajectoryCheck check_trajectory(const model::Trajectory& trajectory, const sim:
   std::string first_kind;
   std::ostringstream first;
   auto violate = [&](const char* kind, double t, double value, double bound, bool collision) {
-    if (collision) c.collision = true;
-    else c.infeasible = true;
+    if (collision)
+      c.collision = true;
+    else
+      c.infeasible = true;
     if (!first_kind.empty()) return;
     first_kind = kind;
     first << kind << ": " << value << " beyond " << bound << " at t = " << t << " s";
@@ -120,11 +121,11 @@ TrajectoryCheck check_trajectory(const model::Trajectory& trajectory, const sim:
     // Map: xy bounds and the flight ceiling (a flag; a failure only with strict_map).
     const Eigen::Vector2d below = info.bounds.min_xy_m - pos.head<2>();
     const Eigen::Vector2d above = pos.head<2>() - info.bounds.max_xy_m;
-    const double excursion =
-        std::max({below.maxCoeff(), above.maxCoeff(), pos.z() - info.ceiling_m, 0.0});
+    const double excursion = std::max({below.maxCoeff(), above.maxCoeff(), pos.z() - info.ceiling_m, 0.0});
     if (excursion > 0.0) {
-      if (!c.left_map) c.left_map_detail = "at t = " + std::to_string(t) + " s, p = (" + std::to_string(pos.x()) +
-                                           ", " + std::to_string(pos.y()) + ", " + std::to_string(pos.z()) + ")";
+      if (!c.left_map)
+        c.left_map_detail = "at t = " + std::to_string(t) + " s, p = (" + std::to_string(pos.x()) + ", " +
+                            std::to_string(pos.y()) + ", " + std::to_string(pos.z()) + ")";
       c.left_map = true;
       c.max_map_excursion_m = std::max(c.max_map_excursion_m, excursion);
       if (p.strict_map) violate("out_of_map", t, excursion, 0.0, false);
@@ -268,7 +269,8 @@ PlanningResult run_planning(const PlanningOptions& options) {
         "benchmark; use --planner proposed");
   }
   if (options.planner != "proposed") {
-    throw Error("bench planning: unknown planner '" + options.planner + "' (proposed; previous is not implemented yet)");
+    throw Error("bench planning: unknown planner '" + options.planner +
+                "' (proposed; previous is not implemented yet)");
   }
   if (options.trials < 1) throw Error("bench planning: trials must be at least 1");
   if (!(options.esdf_resolution_m >= 0.02 && options.esdf_resolution_m <= 1.0)) {
@@ -277,8 +279,9 @@ PlanningResult run_planning(const PlanningOptions& options) {
   const auto t_run = Clock::now();
   PlanningResult result;
   result.options = options;
-  result.world_file = options.world ? options.world->path : options.world_file.empty() ? default_world_file()
-                                                                                        : options.world_file;
+  result.world_file = options.world                ? options.world->path
+                      : options.world_file.empty() ? default_world_file()
+                                                   : options.world_file;
   result.world = options.world ? *options.world : sim::parse_world_file(result.world_file);
   const sim::WorldInfo& info = result.world.info;
   if (!info.start_xy_m || !info.goal_xy_m) {
@@ -365,8 +368,10 @@ PlanningResult run_planning(const PlanningOptions& options) {
       t.failure = "exception";
       t.detail = e.what();
     }
-    if (t.success) ++result.successes;
-    else ++result.failures[t.failure];
+    if (t.success)
+      ++result.successes;
+    else
+      ++result.failures[t.failure];
 
     if (!options.dump_dir.empty()) {
       nlohmann::json dump;
@@ -457,7 +462,8 @@ nlohmann::json to_json(const PlanningResult& result) {
       "Lengths and flight fractions (of length) are over successes. collisions and infeasible count returned "
       "trajectories that the independent check on the true world rejected (obstacle/ground; limits at "
       "limit_tolerance x, ground height; the map too with strict_map); left_map counts returned trajectories that "
-      "leave the world's xy bounds or rise above its ceiling (not a failure unless strict_map); failures counts every failed trial by its first reason.";
+      "leave the world's xy bounds or rise above its ceiling (not a failure unless strict_map); failures counts every "
+      "failed trial by its first reason.";
   nlohmann::json per = nlohmann::json::array();
   for (const PlanningTrial& t : result.trials) per.push_back(trial_json(t));
   j["per_trial"] = per;
@@ -490,10 +496,10 @@ std::string trial_svg(const sim::World& world, const PlanningTrial& trial) {
         << o.radius_m * scale << "\" fill=\"" << fill << "\"/>\n";
     } else {
       const double deg = -o.yaw_rad * 180.0 / 3.14159265358979323846;
-      s << "<rect x=\"" << -o.half_size_xy_m.x() * scale << "\" y=\"" << -o.half_size_xy_m.y() * scale
-        << "\" width=\"" << 2 * o.half_size_xy_m.x() * scale << "\" height=\"" << 2 * o.half_size_xy_m.y() * scale
-        << "\" fill=\"" << fill << "\" transform=\"translate(" << X(o.center_xy_m.x()) << " "
-        << Y(o.center_xy_m.y()) << ") rotate(" << deg << ")\"/>\n";
+      s << "<rect x=\"" << -o.half_size_xy_m.x() * scale << "\" y=\"" << -o.half_size_xy_m.y() * scale << "\" width=\""
+        << 2 * o.half_size_xy_m.x() * scale << "\" height=\"" << 2 * o.half_size_xy_m.y() * scale << "\" fill=\""
+        << fill << "\" transform=\"translate(" << X(o.center_xy_m.x()) << " " << Y(o.center_xy_m.y()) << ") rotate("
+        << deg << ")\"/>\n";
     }
   }
   if (trial.path.size() > 1) {
@@ -524,8 +530,7 @@ std::string trial_svg(const sim::World& world, const PlanningTrial& trial) {
   }
   s << "<circle cx=\"" << X(trial.start_W.x()) << "\" cy=\"" << Y(trial.start_W.y())
     << "\" r=\"5\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n";
-  s << "<circle cx=\"" << X(trial.goal_W.x()) << "\" cy=\"" << Y(trial.goal_W.y())
-    << "\" r=\"5\" fill=\"black\"/>\n";
+  s << "<circle cx=\"" << X(trial.goal_W.x()) << "\" cy=\"" << Y(trial.goal_W.y()) << "\" r=\"5\" fill=\"black\"/>\n";
   const double ly = h - 24;
   std::ostringstream title;
   title << "seed " << trial.seed << ": " << (trial.success ? "success" : "failure (" + trial.failure + ")");

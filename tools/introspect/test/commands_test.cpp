@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "tabv/testing/dds_isolation.hpp"
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tabv/testing/dds_isolation.hpp"
 
 #include <atomic>
 #include <chrono>

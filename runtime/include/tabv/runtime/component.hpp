@@ -258,9 +258,11 @@ struct tabv_component_info {
 #define TABV_REGISTER_COMPONENT(Class, PluginName)                                                   \
   extern "C" __attribute__((visibility("default"))) const tabv_component_info* tabv_component_v1() { \
     static const tabv_component_info info{                                                           \
-        TABV_COMPONENT_ABI_VERSION, PluginName,                                                      \
+        TABV_COMPONENT_ABI_VERSION,                                                                  \
+        PluginName,                                                                                  \
         [](::tabv::Context* context) -> ::tabv::Component* { return new Class(*context); },          \
         [](::tabv::Component* component) { delete component; },                                      \
-        ::tabv::detail::ComponentParams<Class>::fields, ::tabv::detail::ComponentParams<Class>::check}; \
+        ::tabv::detail::ComponentParams<Class>::fields,                                              \
+        ::tabv::detail::ComponentParams<Class>::check};                                              \
     return &info;                                                                                    \
   }

@@ -132,7 +132,7 @@ struct EnumNames<mission::GoalModes> {
 };
 template <>
 struct EnumNames<mission::OnUnreachable> {
-  static constexpr std::pair<mission::OnUnreachable, const char*> kValues[] = {
-      {mission::OnUnreachable::kSkip, "skip"}, {mission::OnUnreachable::kStop, "stop"}};
+  static constexpr std::pair<mission::OnUnreachable, const char*> kValues[] = {{mission::OnUnreachable::kSkip, "skip"},
+                                                                               {mission::OnUnreachable::kStop, "stop"}};
 };
 }  // namespace tabv::config

@@ -130,8 +130,9 @@ struct has_visit<T, std::void_t<decltype(std::declval<T&>().visit(std::declval<N
 template <class T, class = void>
 struct has_consistency : std::false_type {};
 template <class T>
-struct has_consistency<T, std::void_t<decltype(std::declval<const T&>().check_consistency(
-                              std::declval<std::string*>()))>> : std::true_type {};
+struct has_consistency<T,
+                       std::void_t<decltype(std::declval<const T&>().check_consistency(std::declval<std::string*>()))>>
+    : std::true_type {};
 
 template <class T, class = void>
 struct has_enum_names : std::false_type {};
@@ -356,8 +357,7 @@ struct MapReader {
 };
 
 template <class T>
-void fail_consistency(const Source& src, const YAML::Node& map, const std::string& prefix,
-                      const std::string& error) {
+void fail_consistency(const Source& src, const YAML::Node& map, const std::string& prefix, const std::string& error) {
   const std::size_t colon = error.find(": ");
   const std::string key = colon == std::string::npos ? std::string() : error.substr(0, colon);
   const std::string why = colon == std::string::npos ? error : error.substr(colon + 2);

@@ -42,7 +42,7 @@ struct TrajectoryCheck {
   /// First violation's kind: "collision", "below_ground", "out_of_map", "speed", "acceleration",
   /// "heading_rate", "heading_acceleration", "ground_height" (empty when ok).
   std::string reason;
-  std::string detail;  ///< the first violation with its time and value
+  std::string detail;       ///< the first violation with its time and value
   bool collision = false;   ///< any obstacle or ground violation
   bool infeasible = false;  ///< any limit or ground-height violation (map too with strict_map)
   bool left_map = false;    ///< outside the xy bounds or above the ceiling somewhere
@@ -85,14 +85,14 @@ struct PlanningOptions {
   std::string world_file;
   std::optional<sim::WorldFile> world;  ///< a parsed world file (tests)
   int trials = 500;
-  std::uint64_t seed = 1;  ///< trial i uses seed + i
+  std::uint64_t seed = 1;            ///< trial i uses seed + i
   std::string planner = "proposed";  ///< only "proposed"; "previous" throws (not implemented yet)
   double esdf_resolution_m = 0.1;
   double esdf_max_distance_m = 2.0;  ///< as the planner component's default
   /// Wall-time budget of one search (SearchParams::max_time_s); unset = the planner's default (1 s).
   std::optional<double> search_time_budget_s;
-  CheckParams check;                 ///< limits are taken from the planner's; the rest from here
-  std::string dump_dir;              ///< if set: one JSON per trial (world + trajectory)
+  CheckParams check;     ///< limits are taken from the planner's; the rest from here
+  std::string dump_dir;  ///< if set: one JSON per trial (world + trajectory)
   /// Called after every trial (index, result so far).
   std::function<void(int trial, int trials, const PlanningTrial&)> progress;
 };
@@ -117,9 +117,9 @@ struct PlanningTrial {
   int search_expansions = 0;
   Eigen::Vector3d start_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
-  std::vector<planner::PathPoint> path;  ///< the front end's path (last search)
+  std::vector<planner::PathPoint> path;                 ///< the front end's path (last search)
   std::shared_ptr<const model::Trajectory> trajectory;  ///< null unless the planner returned one
-  TrajectoryCheck check;  ///< valid when trajectory is set
+  TrajectoryCheck check;                                ///< valid when trajectory is set
 };
 
 struct Stats {

@@ -54,8 +54,8 @@ case "$ACTION" in
       --report "$BUILD/navigation_report.html"
     ;;
   test)
-    # The navigation integration test (label navigation) is not yet repeatable (about 5 runs in 6
-    # pass; README "Tests"): it runs on its own with `ctest --test-dir build -L navigation`.
+    # The navigation integration test (label navigation) is not yet repeatable (same-seed runs
+    # still differ; README "Tests"): it runs on its own with `ctest --test-dir build -L navigation`.
     exec ctest --test-dir "$BUILD" -j"$JOBS" --output-on-failure -LE navigation
     ;;
 esac

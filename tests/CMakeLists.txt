@@ -54,3 +54,10 @@ if(TARGET tabv::system_bench AND TARGET tabv::planning_bench)
     SOURCES test_bench_planning.cpp
     LIBS tabv::planning_bench)
 endif()
+
+# The run report in a real browser (headless chromium).
+if(TARGET tabv::system_bench)
+  tabv_add_gtest(test_report LABEL tools TIMEOUT 120
+    SOURCES test_report.cpp
+    LIBS tabv::system_bench tabv::test_support)
+endif()

@@ -21,6 +21,7 @@ PACKAGES=(
   libeigen3-dev libpcl-dev liboctomap-dev libdynamicedt3d-dev
   libceres-dev libmujoco-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+  chromium  # test side: renders the navigation report headless (tests/test_report.cpp)
 )
 
 case "$ACTION" in

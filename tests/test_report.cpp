@@ -29,8 +29,8 @@ bench::NavigationResult synthetic_run() {
   r.goals_reached = r.goals_total = 1;
   r.bounds_min_xy_m = Eigen::Vector2d(-10, -6);
   r.bounds_max_xy_m = Eigen::Vector2d(10, 6);
-  r.obstacles.push_back(sim::Obstacle::box(Eigen::Vector2d(0, 0), Eigen::Vector2d(0.2, 12), 1.0, 0.0, 0.0,
-                                           sim::Obstacle::Kind::kFence));
+  r.obstacles.push_back(
+      sim::Obstacle::box(Eigen::Vector2d(0, 0), Eigen::Vector2d(0.2, 12), 1.0, 0.0, 0.0, sim::Obstacle::Kind::kFence));
   r.obstacles.push_back(sim::Obstacle::cylinder(Eigen::Vector2d(-3, -2.5), 0.5, 3.0));
   for (int i = 0; i <= 160; ++i) {  // drive, fly over the fence, drive
     const double x = -8.0 + 0.1 * i;

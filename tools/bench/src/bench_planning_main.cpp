@@ -43,17 +43,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (search_budget > 0.0) o.search_time_budget_s = search_budget;
-  if (o.planner == "previous") {
-    std::fprintf(stderr,
-                 "bench_planning: error: --planner previous (the RA-L 2022-style baseline) is not implemented yet; "
-                 "only --planner proposed is available\n");
-    return 2;
-  }
-  if (o.planner != "proposed") {
-    std::fprintf(stderr, "bench_planning: error: unknown --planner '%s' (proposed; previous is not implemented yet)\n",
-                 o.planner.c_str());
-    return 2;
-  }
+  // run_planning() rejects a planner other than "proposed" (previous is not implemented yet).
   int successes = 0;
   if (!quiet) {
     o.progress = [&successes](int i, int n, const tabv::bench::PlanningTrial& t) {
@@ -103,7 +93,7 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "\nbench_planning: error: %s\n", e.what());
+    std::fprintf(stderr, "\nerror: %s\n", e.what());  // the message names bench planning
     return 2;
   }
   return 0;

@@ -8,6 +8,6 @@ tabv_add_gtest(test_mission LABEL mission
   SOURCES test/trajectory_file_test.cpp test/goal_sequencer_test.cpp
   LIBS tabv::mission)
 # Two components: the goal sequencer (component.cpp) and the trajectory player.
-tabv_add_component(tabv_mission_component SOURCES component.cpp LIBS tabv::mission tabv::model)
+tabv_add_component(tabv_mission_component SOURCES component.cpp LIBS tabv::mission tabv::model tabv::model_msgs)
 tabv_add_component(tabv_trajectory_player SOURCES trajectory_player_component.cpp
   LIBS tabv::mission tabv::model tabv::model_msgs)

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "tabv/mission/goal_sequencer.hpp"
+#include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
 #include "tabv/runtime/error.hpp"
@@ -80,8 +81,7 @@ class MissionComponent final : public Component {
       event = sequencer_.start(t_s);
     } else {
       const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
-      const double yaw = std::atan2(2.0 * (m.q_WB.w * m.q_WB.z + m.q_WB.x * m.q_WB.y),
-                                    1.0 - 2.0 * (m.q_WB.y * m.q_WB.y + m.q_WB.z * m.q_WB.z));
+      const double yaw = model::yaw_rad_from_msg(m.q_WB);
       event = sequencer_.update(t_s, p, yaw, m.mode == tabv_msgs_MODE_TERRESTRIAL);
     }
     if (event == GoalEvent::kStarted || event == GoalEvent::kReached || event == GoalEvent::kUnreachable) {

@@ -180,8 +180,7 @@ class PlannerComponent final : public Component {
       if (t_s >= next_status_s_) publish_status(StatusLevel::kInfo, "idle", t_s);
       return;
     }
-    const double yaw = std::atan2(2.0 * (m.q_WB.w * m.q_WB.z + m.q_WB.x * m.q_WB.y),
-                                  1.0 - 2.0 * (m.q_WB.y * m.q_WB.y + m.q_WB.z * m.q_WB.z));
+    const double yaw = model::yaw_rad_from_msg(m.q_WB);
     plan(t_s, p, yaw, model::mode_from_msg(m.mode), reason);
   }
 

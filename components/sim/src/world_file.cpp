@@ -263,23 +263,10 @@ WorldFile parse_root(const YAML::Node& root, const std::string& where) {
   if (f.info.name.empty()) f.info.name = file_stem(where);
   f.grid_cell_m = spec.grid_cell_m;
   for (const BoxSpec& b : spec.boxes) {
-    Obstacle o;
-    o.shape = Obstacle::Shape::kBox;
-    o.center_xy_m = b.center_xy_m;
-    o.half_size_xy_m = 0.5 * b.size_xy_m;
-    o.height_m = b.height_m;
-    o.yaw_rad = b.yaw_rad;
-    o.base_z_m = b.base_z_m;
-    f.obstacles.push_back(o);
+    f.obstacles.push_back(Obstacle::box(b.center_xy_m, b.size_xy_m, b.height_m, b.yaw_rad, b.base_z_m));
   }
   for (const CylinderSpec& c : spec.cylinders) {
-    Obstacle o;
-    o.shape = Obstacle::Shape::kCylinder;
-    o.center_xy_m = c.center_xy_m;
-    o.radius_m = c.radius_m;
-    o.height_m = c.height_m;
-    o.base_z_m = c.base_z_m;
-    f.obstacles.push_back(o);
+    f.obstacles.push_back(Obstacle::cylinder(c.center_xy_m, c.radius_m, c.height_m, c.base_z_m));
   }
   f.forest = spec.forest;
   return f;

@@ -7,6 +7,10 @@
 
 namespace tabv::model {
 
+double yaw_rad_from_msg(const tabv_msgs_Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
 Mode mode_from_msg(tabv_msgs_Mode mode) {
   switch (mode) {
     case tabv_msgs_MODE_TERRESTRIAL:

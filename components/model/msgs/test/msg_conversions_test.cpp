@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/runtime/message.hpp"
 
@@ -85,6 +87,26 @@ TEST(MsgConversions, OdometryToState) {
   odom.v_W.y = 0;
   odom.q_WB = {0.0, 0.0, 0.0, 0.0};
   EXPECT_FALSE(state_from_odometry(odom, &x, &mode, &why));
+}
+
+}  // namespace
+}  // namespace tabv::model
+
+namespace tabv::model {
+namespace {
+
+// The heading of an attitude built as Rz(psi) Ry(theta) Rx(phi) is psi (independent reference:
+// Eigen's angle-axis composition), for headings all around and pitch and roll off zero.
+TEST(MsgConversions, YawFromAQuaternionIsTheEulerHeading) {
+  for (double psi = -3.1; psi <= 3.1; psi += 0.37) {
+    for (double theta : {-0.6, 0.0, 0.4}) {
+      const Eigen::Quaterniond q = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX());
+      const tabv_msgs_Quaternion m{q.w(), q.x(), q.y(), q.z()};
+      EXPECT_NEAR(yaw_rad_from_msg(m), psi, 1e-12) << "psi " << psi << " theta " << theta;
+    }
+  }
 }
 
 }  // namespace

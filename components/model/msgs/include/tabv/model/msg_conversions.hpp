@@ -26,6 +26,8 @@ void trajectory_to_msg(const std::vector<TrajectoryPiece>& pieces, YawPolicy yaw
 bool state_from_odometry(const tabv_msgs_Odometry& msg, State* x, Mode* mode, std::string* why = nullptr);
 
 Mode mode_from_msg(tabv_msgs_Mode mode);
+/// Heading psi of an attitude message (the yaw of a z-y-x Euler decomposition), rad, in (-pi, pi].
+double yaw_rad_from_msg(const tabv_msgs_Quaternion& q_WB);
 tabv_msgs_Mode mode_to_msg(Mode mode);
 
 }  // namespace tabv::model

@@ -24,6 +24,7 @@ if(TABV_BUILD_TESTS)
   tabv_add_gtest(test_mapping LABEL mapping
     SOURCES
       test/esdf_test.cpp
+      test/esdf_lipschitz_test.cpp
       test/pose_buffer_test.cpp
       test/mapping_params_test.cpp
       test/mapper_test.cpp

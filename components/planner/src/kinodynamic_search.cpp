@@ -190,73 +190,114 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     }
     return k;
   };
-  // Obstacle-aware 2-D cost-to-go (Dijkstra from the goal on an 8-connected grid): driving cells cost
-  // distance / v_max, cells blocked on the ground but free at the top of the flight band cost that
-  // times (1 + aerial_cost_per_s), cells blocked at both heights are walls. Nodes use the larger of
-  // it and the straight-line bound.
+  // Obstacle-aware 2-D cost-to-go (Dijkstra from the goal on an 8-connected grid, Dolgov et al.
+  // 2008's "holonomic with obstacles" heuristic extended to flight): driving cells cost
+  // distance / v_max; cells blocked on the ground cost (1 + aerial_cost_per_s) / v_max per metre,
+  // plus their climb (the lowest clear height) up and down at that rate, plus takeoff_cost_s where
+  // the flight begins; cells blocked up to the top of the band are walls. A cell's rate is computed
+  // when Dijkstra first reaches it, and Dijkstra stops once it has settled every cell up to
+  // heuristic_extent times the start's cost-to-go: a cell left unsettled costs at least that, which
+  // is then its bound. Nodes use the larger of the grid value and the straight-line bound.
   const double hr = params_.heuristic_resolution_m;
   const Eigen::Vector3d lo = box.min(), hi = box.max();
   const int nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / hr)));
   const int ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / hr)));
-  std::vector<double> h2d(static_cast<std::size_t>(nx * ny), std::numeric_limits<double>::infinity());
-  std::function<double(const Vec3&)> h2d_at;
+  const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> h2d(cells, kInf);
+  std::vector<char> settled(cells, 0);
+  std::vector<double> cell_rate(cells, std::numeric_limits<double>::quiet_NaN());  // NaN: not computed
+  std::vector<double> cell_climb(cells, 0.0);  // height above the ground body height a flight needs
+  double unsettled_bound = kInf;               // cost-to-go of every cell Dijkstra did not settle
+  auto cell_of = [&](const Vec3& p) {
+    const int ix = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / hr)), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / hr)), 0, ny - 1);
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+  };
+  const double heuristic_t0 = now_s_();
   {
-    std::vector<double> cell_rate(static_cast<std::size_t>(nx * ny));
     const double z_fly = std::min(z_max, hi.z()) - limits_.vehicle_radius_m;
-    for (int iy = 0; iy < ny; ++iy) {
-      for (int ix = 0; ix < nx; ++ix) {
-        const double x = lo.x() + (ix + 0.5) * hr, y = lo.y() + (iy + 0.5) * hr;
-        double rate = 1.0 / vmax;
-        if (field->distance(Vec3(x, y, ground_z_)) < limits_.safety_distance_m) {
-          rate = field->distance(Vec3(x, y, z_fly)) >= limits_.vehicle_radius_m
-                     ? (1.0 + params_.aerial_cost_per_s) / vmax
-                     : std::numeric_limits<double>::infinity();
-        }
-        cell_rate[static_cast<std::size_t>(iy * nx + ix)] = rate;
+    const double climb_step = std::max(hr, 0.2);
+    const double drive_rate = 1.0 / vmax, fly_rate = (1.0 + params_.aerial_cost_per_s) / vmax;
+    auto rate_of = [&](std::size_t c) {
+      if (!std::isnan(cell_rate[c])) return cell_rate[c];
+      const double x = lo.x() + (static_cast<double>(c % static_cast<std::size_t>(nx)) + 0.5) * hr;
+      const double y = lo.y() + (static_cast<double>(c / static_cast<std::size_t>(nx)) + 0.5) * hr;
+      cell_rate[c] = drive_rate;
+      if (field->distance(Vec3(x, y, ground_z_)) >= limits_.safety_distance_m) return cell_rate[c];
+      // Blocked at the top of the band too: a wall.
+      if (field->distance(Vec3(x, y, z_fly)) < limits_.vehicle_radius_m) {
+        cell_rate[c] = kInf;
+        return cell_rate[c];
       }
-    }
-    auto cell = [&](const Vec3& p, int* ix, int* iy) {
-      *ix = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / hr)), 0, nx - 1);
-      *iy = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / hr)), 0, ny - 1);
+      // The lowest height clear by d_s, else the top of the band. d changes by at most the height
+      // step, so from d(z) < d_s the next candidate is at least d_s - d(z) higher.
+      double z = ground_z_ + climb_step;
+      while (z < z_fly) {
+        const double d = field->distance(Vec3(x, y, z));
+        if (d >= limits_.safety_distance_m) break;
+        z += std::max(climb_step, limits_.safety_distance_m - d);
+      }
+      cell_rate[c] = fly_rate;
+      cell_climb[c] = std::min(z, z_fly) - ground_z_;
+      return cell_rate[c];
     };
-    int gx = 0, gy = 0;
-    cell(goal_p, &gx, &gy);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    h2d[static_cast<std::size_t>(gy * nx + gx)] = 0.0;
-    queue.push({0.0, gy * nx + gx});
-    while (!queue.empty()) {
-      const auto [cost, index] = queue.top();
-      queue.pop();
-      if (cost > h2d[static_cast<std::size_t>(index)]) continue;
-      const int ix = index % nx, iy = index / nx;
-      const double rate_here = cell_rate[static_cast<std::size_t>(index)];
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int jx = ix + dx, jy = iy + dy;
-          if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= nx || jy >= ny) continue;
-          const int j = jy * nx + jx;
-          const double rate_next = cell_rate[static_cast<std::size_t>(j)];
-          const double rate = 0.5 * (rate_here + rate_next);
-          // Leaving a flown stretch towards the start means a takeoff there (searching backwards).
-          const bool takeoff = rate_here > 1.0 / vmax && rate_next <= 1.0 / vmax;
-          const double next = cost + rate * hr * std::hypot(dx, dy) + (takeoff ? params_.takeoff_cost_s : 0.0);
-          if (next < h2d[static_cast<std::size_t>(j)]) {
-            h2d[static_cast<std::size_t>(j)] = next;
-            queue.push({next, j});
+    const std::size_t goal_cell = cell_of(goal_p), start_cell = cell_of(start.p_W);
+    // Dial's bucket queue: every edge costs at least hr / v_max = the bucket width, so a cell's
+    // successors always land in a later bucket and the cells of one bucket can be settled in any
+    // order (exact Dijkstra, O(1) per push and pop).
+    const double bucket_width = hr * drive_rate;
+    std::vector<std::vector<std::size_t>> buckets(1, std::vector<std::size_t>{goal_cell});
+    h2d[goal_cell] = 0.0;
+    const double diagonal = std::sqrt(2.0) * hr;
+    for (std::size_t b = 0; b < buckets.size(); ++b) {
+      if (settled[start_cell] && static_cast<double>(b) * bucket_width > params_.heuristic_extent * h2d[start_cell]) {
+        unsettled_bound = static_cast<double>(b) * bucket_width;
+        break;
+      }
+      for (std::size_t n = 0; n < buckets[b].size(); ++n) {
+        const std::size_t index = buckets[b][n];
+        if (settled[index]) continue;
+        settled[index] = 1;
+        const double cost = h2d[index];
+        const int ix = static_cast<int>(index % static_cast<std::size_t>(nx));
+        const int iy = static_cast<int>(index / static_cast<std::size_t>(nx));
+        const double rate_here = rate_of(index);
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int jx = ix + dx, jy = iy + dy;
+            if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= nx || jy >= ny) continue;
+            const std::size_t j =
+                static_cast<std::size_t>(jy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(jx);
+            if (settled[j]) continue;
+            const double rate_next = rate_of(j);
+            if (!std::isfinite(rate_next)) continue;
+            // Leaving a flown stretch towards the start means a takeoff there (searching backwards).
+            const bool takeoff = rate_here > drive_rate && rate_next <= drive_rate;
+            const double climb = std::abs(cell_climb[j] - cell_climb[index]);
+            const double next = cost + 0.5 * (rate_here + rate_next) * (dx != 0 && dy != 0 ? diagonal : hr) +
+                                climb * fly_rate + (takeoff ? params_.takeoff_cost_s : 0.0);
+            if (next < h2d[j]) {
+              h2d[j] = next;
+              const std::size_t nb = static_cast<std::size_t>(next / bucket_width);
+              if (nb >= buckets.size()) buckets.resize(nb + 1);
+              buckets[nb].push_back(j);
+            }
           }
         }
       }
+      std::vector<std::size_t>().swap(buckets[b]);
     }
-    h2d_at = [&h2d, nx, cell](const Vec3& p) {
-      int ix = 0, iy = 0;
-      cell(p, &ix, &iy);
-      return h2d[static_cast<std::size_t>(iy * nx + ix)];
-    };
   }
+  summary.heuristic_time_s = now_s_() - heuristic_t0;
   auto heuristic = [&](const Node& n) {
     const double straight = (goal_p - n.p).norm() / vmax;
-    const double grid = h2d_at(n.p);
+    const std::size_t c = cell_of(n.p);
+    double grid = h2d[c];
+    if (!settled[c]) {
+      // Beyond the extent: at least the bound; a wall cell (or one cut off) stays prohibitive.
+      grid = std::isfinite(unsettled_bound) && cell_rate[c] != kInf ? unsettled_bound : kInf;
+    }
     return params_.heuristic_weight * (std::isfinite(grid) ? std::max(straight, grid - hr / vmax) : 1e6 + straight);
   };
   auto is_goal = [&](const Node& n) {
@@ -271,10 +312,22 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     return terrestrial_ok || aerial_ok;
   };
   // Samples of a primitive must stay in the map, the flight band and at least `clearance` from obstacles.
-  auto free = [&](const Vec3& p, double clearance) {
-    return box.contains(p) && p.z() >= ground_z_ - 1e-6 && p.z() <= z_max && field->distance(p) >= clearance;
+  auto in_band = [&](const Vec3& p) { return box.contains(p) && p.z() >= ground_z_ - 1e-6 && p.z() <= z_max; };
+  // Collision check of the samples along one primitive. The field changes by at most |p - q|_1
+  // (DistanceField's contract), so a sample within L1 distance d(anchor) - clearance of the last
+  // queried point (the anchor; first the node itself) is clear without a query.
+  struct Walk {
+    Vec3 anchor;
+    double margin;  // d(anchor) - clearance
   };
-
+  auto clear = [&](Walk* walk, const Vec3& p, double clearance) {
+    if (!in_band(p)) return false;
+    if ((p - walk->anchor).lpNorm<1>() <= walk->margin) return true;
+    const double d = field->distance(p);
+    walk->anchor = p;
+    walk->margin = d - clearance;
+    return d >= clearance;
+  };
   Node root;
   root.mode = start.mode;
   root.piece_mode = start.mode;
@@ -310,10 +363,13 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
   };
 
   // Aerial double-integrator primitive (eq. 16) from (p, v) with acceleration a.
-  auto aerial_primitive = [&](const Node& from, const Vec3& v0, const Vec3& a, double clearance, Node* out) {
+  // from_node: the walk's state at the node (its own distance).
+  auto aerial_primitive = [&](const Node& from, const Vec3& v0, const Vec3& a, double clearance, const Walk& from_node,
+                              Node* out) {
+    Walk walk = from_node;
     for (int k = 1; k <= checks; ++k) {
       const double t = tau * k / checks;
-      if (!free(from.p + v0 * t + 0.5 * a * t * t, clearance)) return false;
+      if (!clear(&walk, from.p + v0 * t + 0.5 * a * t * t, clearance)) return false;
     }
     out->p = from.p + v0 * tau + 0.5 * a * tau * tau;
     out->v = v0 + a * tau;
@@ -375,11 +431,17 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     // Primitives leaving the start may pass closer than d_s (down to the radius) so that a start
     // near an obstacle can get away from it.
     const double clearance = parent == 0 ? limits_.vehicle_radius_m : limits_.safety_distance_m;
-
+    const Walk at_current{current.p, field->distance(current.p) - clearance};
     if (current.mode == Mode::kTerrestrial) {
       // ---- terrestrial unicycle primitives (eq. 15) ----
-      for (double a : accels) {
-        for (double w : yaw_rates) {
+      const double c0 = std::cos(current.heading), s0 = std::sin(current.heading);
+      for (double w : yaw_rates) {
+        // Heading rotations by half and by one integration step, so that the midpoint headings
+        // phi_0 + (k - 1/2) Omega dt need no trigonometry per step.
+        const double dt = tau / checks;
+        const double ch = std::cos(0.5 * w * dt), sh = std::sin(0.5 * w * dt);
+        const double cs = ch * ch - sh * sh, ss = 2.0 * sh * ch;
+        for (double a : accels) {
           const double v0 = current.speed;
           // The speed keeps its sign inside a primitive; from rest, a picks the direction.
           double v_lo = 0.0, v_hi = vmax;
@@ -398,28 +460,32 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
           const double vpeak = std::max(std::abs(v0), std::abs(v1));
           if (std::hypot(a, vpeak * w) > amax * (1.0 + 1e-9)) continue;
           // Integrate with midpoint steps (heading change per step <= Omega tau / checks); check the
-          // field at the end of each.
-          const int sub = checks;
-          const double dt = tau / sub;
+          // field at the end of each. (cm, sm) = (cos, sin) of the step's midpoint heading.
           Vec3 p = current.p;
-          double phi = current.heading, v = v0;
+          double v = v0;
+          double cm = c0 * ch - s0 * sh, sm = s0 * ch + c0 * sh;
+          Walk walk = at_current;
           bool ok = true;
-          for (int k = 1; k <= sub && ok; ++k) {
+          for (int k = 1; k <= checks && ok; ++k) {
             const double v_next = std::clamp(v + a * dt, v_lo, v_hi);
-            const double phi_mid = phi + 0.5 * w * dt;
             const double v_mid = 0.5 * (v + v_next);
-            p.x() += v_mid * std::cos(phi_mid) * dt;
-            p.y() += v_mid * std::sin(phi_mid) * dt;
-            phi += w * dt;
+            p.x() += v_mid * cm * dt;
+            p.y() += v_mid * sm * dt;
             v = v_next;
-            ok = free(p, clearance);
+            ok = clear(&walk, p, clearance);
+            const double c_next = cm * cs - sm * ss;
+            sm = sm * cs + cm * ss;
+            cm = c_next;
           }
           if (!ok) continue;
+          // (cm, sm) is now half a step past the end: rotate back to the final heading.
+          const double c_end = cm * ch + sm * sh, s_end = sm * ch - cm * sh;
+          const double phi = current.heading + w * tau;
           Node n;
           n.p = p;
           n.heading = phi;
           n.speed = v1;
-          n.v = v1 * Vec3(std::cos(phi), std::sin(phi), 0.0);
+          n.v = v1 * Vec3(c_end, s_end, 0.0);
           n.mode = Mode::kTerrestrial;
           n.piece_mode = Mode::kTerrestrial;
           n.direction = eta;
@@ -436,7 +502,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
             for (double az : aerial) {
               if (az <= 0.0) continue;
               Node n;
-              if (!aerial_primitive(current, current.v, Vec3(ax, ay, az), clearance, &n)) continue;
+              if (!aerial_primitive(current, current.v, Vec3(ax, ay, az), clearance, at_current, &n)) continue;
               n.flight_time = current.flight_time + tau;
               n.g = current.g + tau * (1.0 + params_.aerial_cost_per_s) + params_.takeoff_cost_s;
               push(std::move(n), parent, current_key);
@@ -450,7 +516,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
         for (double ay : aerial) {
           for (double az : aerial) {
             Node n;
-            if (!aerial_primitive(current, current.v, Vec3(ax, ay, az), clearance, &n)) continue;
+            if (!aerial_primitive(current, current.v, Vec3(ax, ay, az), clearance, at_current, &n)) continue;
             n.flight_time = current.flight_time + tau;
             n.g = current.g + tau * (1.0 + params_.aerial_cost_per_s);
             push(std::move(n), parent, current_key);
@@ -467,12 +533,13 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
           const double c3 = (-current.v.z() * T - 2.0 * D) / (T * T * T);
           const double c2 = (3.0 * D + current.v.z() * T) / (T * T);
           if (std::max(std::abs(2.0 * c2), std::abs(2.0 * c2 + 6.0 * c3 * T)) > amax) continue;
+          Walk walk = at_current;
           bool ok = true;
           for (int k = 1; k <= checks && ok; ++k) {
             const double t = T * k / checks;
             Vec3 p = current.p + v_xy * t;
             p.z() = current.p.z() + current.v.z() * t + c2 * t * t + c3 * t * t * t;
-            ok = p.z() >= ground_z_ - 1e-6 && free(Vec3(p.x(), p.y(), std::max(p.z(), ground_z_)), clearance);
+            ok = p.z() >= ground_z_ - 1e-6 && clear(&walk, Vec3(p.x(), p.y(), std::max(p.z(), ground_z_)), clearance);
           }
           if (!ok) continue;
           Node n;

@@ -1,6 +1,8 @@
 // Analytic distance field: known distances and the gradient against finite differences.
 #include "tabv/planner/distance_field.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -66,6 +68,30 @@ TEST(SampledFieldTest, MatchesTheSourceAndItsOwnGradient) {
     }
   }
   EXPECT_TRUE(SampledField(PrimitiveField(Eigen::AlignedBox3d()), 0.1).bounds().isEmpty());
+}
+
+// The search skips the samples of a primitive that cannot reach an obstacle (DistanceField's
+// contract |d(p) - d(q)| <= |p - q|_1): every field it plans on must keep it, including near and
+// inside the obstacles and outside the bounds.
+template <class F>
+void ExpectL1Lipschitz(const F& field, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(-6, 6), uz(-0.5, 3.5), step(-0.8, 0.8);
+  double worst = 0.0;
+  for (int n = 0; n < 20000; ++n) {
+    const Eigen::Vector3d p(ux(rng), ux(rng), uz(rng));
+    const Eigen::Vector3d q = p + Eigen::Vector3d(step(rng), step(rng), step(rng));
+    const double ratio = std::abs(field.distance(p) - field.distance(q)) / (p - q).lpNorm<1>();
+    worst = std::max(worst, ratio);
+  }
+  EXPECT_LE(worst, 1.0 + 1e-6);
+  EXPECT_GT(worst, 0.5);  // the sample does probe steep places
+}
+
+TEST(DistanceFieldTest, ChangesAtMostByTheL1Distance) {
+  ExpectL1Lipschitz(MakeField(), 3);
+  ExpectL1Lipschitz(SampledField(MakeField(), 0.1), 4);
+  ExpectL1Lipschitz(SampledField(MakeField(), 0.25), 5);
 }
 
 }  // namespace

@@ -234,6 +234,7 @@ nlohmann::json trial_json(const PlanningTrial& t) {
   j["total_ms"] = t.total_ms;
   j["esdf_ms"] = t.esdf_ms;
   j["search_expansions"] = t.search_expansions;
+  j["heuristic_ms"] = t.heuristic_ms;
   if (t.trajectory) {
     const TrajectoryCheck& c = t.check;
     j["length_m"] = c.length_m;
@@ -348,6 +349,7 @@ PlanningResult run_planning(const PlanningOptions& options) {
       t.planner_verify_ok = r.verify.ok;
       t.attempts = r.attempts;
       t.search_expansions = r.search.expanded_nodes;
+      t.heuristic_ms = 1e3 * r.search.heuristic_time_s;
       t.path = r.search.path;
       t.trajectory = r.trajectory;
       if (r.trajectory) {

@@ -16,6 +16,11 @@
 namespace tabv::planner {
 
 /// Signed distance field, metres, world frame.
+///
+/// Contract: the distance changes by at most the L1 distance between two points,
+/// |d(p) - d(q)| <= |p - q|_1 (an exact Euclidean distance does, and so does the trilinear
+/// interpolant of exact distances at voxel centres, whose partial derivatives are at most 1). The
+/// search relies on it to skip the samples of a primitive that cannot reach an obstacle.
 class DistanceField {
  public:
   virtual ~DistanceField() = default;

@@ -17,9 +17,14 @@
 ///
 /// Cost: time (1 per second) + aerial_cost_per_s per second of flight (the energy of flying grows
 /// with flight time, so the vehicle drives where it can and flies where it must) + takeoff_cost_s per
-/// takeoff + reverse_cost_per_s per second of reversing. Heuristic: heuristic_weight x distance / v_max.
-/// Collisions: the distance field at collision_checks_per_primitive samples must be at least
-/// the planner's safety distance d_s (the back end keeps d_s; the acceptance check needs the radius).
+/// takeoff + reverse_cost_per_s per second of reversing. Heuristic: heuristic_weight x the larger of
+/// the straight-line time and a 2-D obstacle-aware cost-to-go (Dijkstra from the goal over a grid of
+/// heuristic_resolution_m: driving cells at 1 / v_max per metre, cells blocked on the ground priced
+/// as flight over their lowest clear height, with its climb and descent and a takeoff cost; see
+/// kinodynamic_search.cpp). Collisions: the distance field at collision_checks_per_primitive samples
+/// must be at least the planner's safety distance d_s (the back end keeps d_s; the acceptance check
+/// needs the radius); a sample closer to the last queried one than that one's distance margin (in
+/// L1, DistanceField's contract) is clear without a query.
 
 #include <functional>
 #include <string>
@@ -56,10 +61,11 @@ struct SearchSummary {
   int expanded_aerial_nodes = 0;  ///< of expanded_nodes, those in the air
   int generated_nodes = 0;
   double time_s = 0.0;
-  double cost = 0.0;            ///< g of the goal node
-  double length_m = 0.0;        ///< polyline length of the path
-  double flight_time_s = 0.0;   ///< time spent in aerial primitives
-  std::vector<PathPoint> path;  ///< start first; empty unless kSuccess
+  double heuristic_time_s = 0.0;  ///< of time_s, building the 2-D cost-to-go grid
+  double cost = 0.0;              ///< g of the goal node
+  double length_m = 0.0;          ///< polyline length of the path
+  double flight_time_s = 0.0;     ///< time spent in aerial primitives
+  std::vector<PathPoint> path;    ///< start first; empty unless kSuccess
   bool ok() const { return status == SearchStatus::kSuccess; }
 };
 

@@ -61,6 +61,8 @@ struct SearchParams {
   /// Cell size of the 2-D obstacle-aware heuristic (Dolgov et al. 2008's "holonomic with
   /// obstacles" cost-to-go, with cells blocked on the ground costed as flight).
   double heuristic_resolution_m = 0.25;
+  /// The 2-D cost-to-go is computed up to this multiple of the start's (cells beyond use that bound).
+  double heuristic_extent = 1.5;
   double position_resolution_m = 0.2;       ///< cell size of the closed set
   double yaw_resolution_rad = 0.3927;       ///< yaw bin of terrestrial states (pi / 8)
   double speed_resolution_mps = 0.5;        ///< speed bin of terrestrial states
@@ -84,6 +86,8 @@ struct SearchParams {
     v("reverse_cost_per_s", reverse_cost_per_s, {"1", 0.0, 1000.0, "extra cost per second of reversing"});
     v("heuristic_weight", heuristic_weight, {"", 1.0, 10.0, "weight of the time-to-go heuristic"});
     v("heuristic_resolution_m", heuristic_resolution_m, {"m", 0.05, 10.0, "cell size of the 2-D heuristic grid"});
+    v("heuristic_extent", heuristic_extent,
+      {"", 1.0, 100.0, "the 2-D heuristic is computed up to this multiple of the start's cost-to-go"});
     v("position_resolution_m", position_resolution_m, {"m", 0.02, 5.0, "closed-set cell size"});
     v("yaw_resolution_rad", yaw_resolution_rad, {"rad", 0.01, 3.2, "closed-set yaw bin"});
     v("speed_resolution_mps", speed_resolution_mps, {"m/s", 0.01, 10.0, "closed-set speed bin"});

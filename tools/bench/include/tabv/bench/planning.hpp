@@ -115,6 +115,7 @@ struct PlanningTrial {
   double total_ms = 0.0;     ///< wall time of Planner::Plan (search, refinement, verification, retries)
   double esdf_ms = 0.0;      ///< ground-truth ESDF build (not planning time)
   int search_expansions = 0;
+  double heuristic_ms = 0.0;  ///< of frontend_ms, the 2-D cost-to-go grid (last search attempt)
   Eigen::Vector3d start_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
   std::vector<planner::PathPoint> path;                 ///< the front end's path (last search)

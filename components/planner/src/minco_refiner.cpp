@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
@@ -84,13 +85,15 @@ bool heading_derivatives(const Vec3& v, const Vec3& a, const Vec3& j, double min
 // ---- TrajectoryCost -------------------------------------------------------------------------------
 
 TrajectoryCost::TrajectoryCost(const RefinerOptions& options, const PlannerLimits& limits, double ground_body_height_m,
-                               const DistanceField* field, const RefinerProblem& problem, CostMask mask)
+                               const DistanceField* field, const RefinerProblem& problem, CostMask mask,
+                               const SamplePenalty* extra)
     : options_(options),
       limits_(limits),
       ground_z_(ground_body_height_m),
       field_(field),
       modes_(problem.modes),
       mask_(mask),
+      extra_(extra),
       m_(static_cast<int>(problem.durations.size())) {
   minco_.set_conditions(problem.head, problem.tail, m_);
   grad_c_.resize(6 * m_, 3);
@@ -200,6 +203,8 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
           gj += options_.weight_nonholonomic * rho * gj_n;
         }
       }
+      if (extra_ != nullptr)
+        j.extra += extra_->evaluate(modes_[static_cast<std::size_t>(i)], p, v, a, jr, &gp, &gv, &ga, &gj);
       if (want_grad) {
         // d/dc_i of a sample: beta^(k) (dK/dp^(k))^T; d/dT_i through t = alpha T_i.
         grad_c_.block<6, 3>(6 * i, 0) +=
@@ -211,7 +216,7 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
 
   j.total = (mask_.time ? options_.weight_time * j.time : 0.0) + options_.weight_state * j.state +
             options_.weight_collision * j.collision + options_.weight_nonholonomic * j.nonholonomic +
-            (mask_.energy ? options_.weight_energy * j.energy : 0.0);
+            (mask_.energy ? options_.weight_energy * j.energy : 0.0) + j.extra;
   if (terms != nullptr) *terms = j;
   if (want_grad) minco_.propagate_gradient(&grad_c_, partial_T_, grad_q, grad_T);
   return j.total;
@@ -274,8 +279,11 @@ std::vector<model::TrajectoryPiece> to_pieces(const MincoS3& minco, const std::v
 }
 
 MincoRefiner::MincoRefiner(const RefinerOptions& options, const PlannerLimits& limits,
-                           const model::VehicleParams& vehicle)
-    : options_(options), limits_(limits), ground_z_(limits.ground_height_m + vehicle.contact_height_m()) {
+                           const model::VehicleParams& vehicle, CostVariant variant)
+    : options_(options),
+      limits_(limits),
+      ground_z_(limits.ground_height_m + vehicle.contact_height_m()),
+      variant_(std::move(variant)) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("MincoRefiner: RefinerOptions." + error);
   if (!limits_.IsValid(&error)) throw std::invalid_argument("MincoRefiner: PlannerLimits." + error);
@@ -300,7 +308,7 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
     return invalid("non-finite conditions or durations <= 0");
   }
 
-  TrajectoryCost cost(options_, limits_, ground_z_, &field, problem);
+  TrajectoryCost cost(options_, limits_, ground_z_, &field, problem, variant_.mask, variant_.extra.get());
   const int nq = 3 * (m - 1);
   std::vector<double> x(static_cast<std::size_t>(nq + m));
   for (int k = 0; k < nq; ++k) x[static_cast<std::size_t>(k)] = problem.waypoints.data()[k];
@@ -340,7 +348,7 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
     for (int k = 0; k < nq; ++k) q.data()[k] = x[static_cast<std::size_t>(k)];
     for (int i = 0; i < m; ++i) T[i] = time_from_tau(x[static_cast<std::size_t>(nq + i)]);
     cost.evaluate(q, T, nullptr, nullptr, &now);
-    const double penalties = now.state + now.collision + now.nonholonomic;
+    const double penalties = now.state + now.collision + now.nonholonomic + now.extra;
     if (penalties < 1e-3 || now.total > previous * (1.0 - 1e-3)) break;
     previous = now.total;
   }

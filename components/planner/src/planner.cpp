@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace tabv::planner {
 namespace {
@@ -124,7 +125,7 @@ std::vector<RefinerProblem> make_refiner_problems(const std::vector<PathPoint>& 
 
 Planner::Planner(const PlannerLimits& limits, const SearchParams& search, const RefinerOptions& refiner,
                  const VerifyParams& verify, const RetryParams& retry, const model::VehicleParams& vehicle,
-                 const model::FlatnessParams& flatness)
+                 const model::FlatnessParams& flatness, CostVariant cost)
     : limits_(limits),
       search_params_(search),
       refiner_options_(refiner),
@@ -132,6 +133,7 @@ Planner::Planner(const PlannerLimits& limits, const SearchParams& search, const 
       retry_(retry),
       vehicle_(vehicle),
       flatness_(flatness),
+      cost_(std::move(cost)),
       ground_z_(limits.ground_height_m + vehicle.contact_height_m()) {
   std::string error;
   if (!verify_params_.IsValid(&error)) throw std::invalid_argument("Planner: VerifyParams." + error);
@@ -191,7 +193,7 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
     } else {
       RefinerOptions options = refiner_options_;
       if (attempt == 2) options.max_iterations *= 2;
-      const MincoRefiner refiner(options, limits_, vehicle_);
+      const MincoRefiner refiner(options, limits_, vehicle_, cost_);
       const double scale = attempt == 2 ? retry_.relaxed_time_scale : 1.0;
       std::vector<RefinerProblem> problems =
           make_refiner_problems(result.search.path, start, goal, ground_z_, options.rest_accel_mps2, scale);

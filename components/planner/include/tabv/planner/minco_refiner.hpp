@@ -18,6 +18,7 @@
 /// terms of a sample are faded in by a smooth ramp of its horizontal speed (0 below
 /// min_heading_speed_mps, 1 above twice that): the equations are singular at v = 0.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,7 @@ struct CostTerms {
   double collision = 0.0;     ///< J_c, m
   double nonholonomic = 0.0;  ///< J_n
   double energy = 0.0;        ///< J_e
+  double extra = 0.0;         ///< a SamplePenalty's value (weighted by the penalty itself)
   double total = 0.0;         ///< weighted sum
 };
 
@@ -49,6 +51,26 @@ struct CostMask {
   bool collision = true;
   bool nonholonomic = true;
   bool energy = true;
+};
+
+/// A per-sample penalty added to the cost of eqs. 21-29 by another planner built on this refiner
+/// (the RA-L 2022 baseline's curvature term, components/baseline). It sees each sample of the
+/// paper's sums, p_ij = p_i(j T_i / kappa), with its piece's mode.
+class SamplePenalty {
+ public:
+  virtual ~SamplePenalty() = default;
+  /// Returns the sample's weighted penalty and adds its weighted gradient with respect to p, v, a
+  /// and j to the four g_* (never null).
+  virtual double evaluate(Mode mode, const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& j, Eigen::Vector3d* g_p, Eigen::Vector3d* g_v, Eigen::Vector3d* g_a,
+                          Eigen::Vector3d* g_j) const = 0;
+};
+
+/// The cost a refiner optimises when it is not exactly the paper's: terms switched off and one
+/// extra per-sample penalty (the default is the paper's cost).
+struct CostVariant {
+  CostMask mask;
+  std::shared_ptr<const SamplePenalty> extra;
 };
 
 /// Initial guess and fixed data of one refinement.
@@ -73,7 +95,8 @@ bool heading_derivatives(const Eigen::Vector3d& v, const Eigen::Vector3d& a, con
 class TrajectoryCost {
  public:
   TrajectoryCost(const RefinerOptions& options, const PlannerLimits& limits, double ground_body_height_m,
-                 const DistanceField* field, const RefinerProblem& problem, CostMask mask = CostMask());
+                 const DistanceField* field, const RefinerProblem& problem, CostMask mask = CostMask(),
+                 const SamplePenalty* extra = nullptr);
 
   int num_pieces() const { return m_; }
   /// Cost at (q, T) and, if grad_q / grad_T are not null, its gradient. terms (optional) gets the
@@ -89,6 +112,7 @@ class TrajectoryCost {
   const DistanceField* field_;
   std::vector<Mode> modes_;
   CostMask mask_;
+  const SamplePenalty* extra_;
   int m_;
   MincoS3 minco_;
   Eigen::MatrixXd grad_c_;
@@ -125,8 +149,9 @@ struct RefinerResult {
 
 class MincoRefiner {
  public:
-  /// Throws std::invalid_argument for invalid options or limits.
-  MincoRefiner(const RefinerOptions& options, const PlannerLimits& limits, const model::VehicleParams& vehicle);
+  /// Throws std::invalid_argument for invalid options or limits. variant: the paper's cost by default.
+  MincoRefiner(const RefinerOptions& options, const PlannerLimits& limits, const model::VehicleParams& vehicle,
+               CostVariant variant = CostVariant());
 
   /// Optimises the problem; *result is filled unless summary->status == kInvalidInput.
   void Refine(const RefinerProblem& problem, const DistanceField& field, RefinerResult* result,
@@ -139,6 +164,7 @@ class MincoRefiner {
   RefinerOptions options_;
   PlannerLimits limits_;
   double ground_z_;
+  CostVariant variant_;
 };
 
 /// Pieces of the model trajectory type from MINCO coefficients.

@@ -70,10 +70,11 @@ struct PlanResult {
 
 class Planner {
  public:
-  /// Throws std::invalid_argument for invalid params.
+  /// Throws std::invalid_argument for invalid params. cost: the refiner's cost (the paper's by
+  /// default; the RA-L 2022 baseline of components/baseline passes its own).
   Planner(const PlannerLimits& limits, const SearchParams& search, const RefinerOptions& refiner,
           const VerifyParams& verify, const RetryParams& retry, const model::VehicleParams& vehicle,
-          const model::FlatnessParams& flatness = model::FlatnessParams());
+          const model::FlatnessParams& flatness = model::FlatnessParams(), CostVariant cost = CostVariant());
 
   PlanResult Plan(const StartState& start, const Goal& goal, const DistanceField* field) const;
 
@@ -87,6 +88,7 @@ class Planner {
   RetryParams retry_;
   model::VehicleParams vehicle_;
   model::FlatnessParams flatness_;
+  CostVariant cost_;
   double ground_z_;
 };
 

@@ -55,6 +55,16 @@ if(TARGET tabv::system_bench AND TARGET tabv::planning_bench)
     LIBS tabv::planning_bench)
 endif()
 
+# Bad arguments to bench_control --case heading-goals and bench_planning --planner (label bench).
+if(TARGET bench_control AND TARGET bench_planning)
+  tabv_add_gtest(test_bench_cli LABEL bench TIMEOUT 120
+    SOURCES test_bench_cli.cpp
+    LIBS tabv::test_support)
+  target_compile_definitions(test_bench_cli PRIVATE BENCH_CONTROL_EXE="$<TARGET_FILE:bench_control>"
+                                                    BENCH_PLANNING_EXE="$<TARGET_FILE:bench_planning>")
+  add_dependencies(test_bench_cli bench_control bench_planning)
+endif()
+
 # The run report in a real browser (headless chromium).
 if(TARGET tabv::system_bench)
   tabv_add_gtest(test_report LABEL tools TIMEOUT 120

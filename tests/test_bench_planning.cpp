@@ -1,12 +1,13 @@
 // The planning benchmark harness (tabv bench planning) on a few trials of a small seeded forest with a
 // fence: the JSON has the fields of issue 12 and they are consistent (counts add up, rates in range),
 // the dump replays (world + trajectory), the independent check rejects a trajectory through an
-// obstacle, and the baseline planner is refused. No timing assertions.
+// obstacle, the previous planner runs beside the proposed one, and an unknown planner is refused. No timing assertions.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "tabv/bench/planning.hpp"
 #include "tabv/config/error.hpp"
@@ -181,17 +182,44 @@ TEST(BenchPlanning, IndependentCheckRejectsACollision) {
   EXPECT_EQ(f.reason, "speed");
 }
 
-TEST(BenchPlanning, PreviousPlannerIsNotImplementedYet) {
-  bench::PlanningOptions o = SmallRun(1);
+TEST(BenchPlanning, PreviousPlannerRunsBesideTheProposedOnTheSameTrials) {
+  bench::PlanningOptions o = SmallRun(2);
   o.planner = "previous";
+  const bench::PlanningResult r = bench::run_planning(o);
+  ASSERT_EQ(r.trials.size(), 2u);
+  ASSERT_TRUE(r.comparison);
+  ASSERT_EQ(r.comparison->trials.size(), 2u);
+  EXPECT_EQ(r.comparison->options.planner, "proposed");
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(r.trials[k].seed, r.comparison->trials[k].seed);  // the same worlds
+    // Failures and successes add up per planner.
+  }
+  for (const bench::PlanningResult* run : std::vector<const bench::PlanningResult*>{&r, r.comparison.get()}) {
+    int failed = 0;
+    for (const auto& [kind, count] : run->failures) failed += count;
+    EXPECT_EQ(run->successes + failed, 2);
+  }
+  const nlohmann::json j = bench::to_json(r);
+  EXPECT_EQ(j["planner"], "previous");
+  ASSERT_TRUE(j.contains("proposed"));
+  EXPECT_EQ(j["proposed"]["planner"], "proposed");
+  EXPECT_EQ(j["proposed"]["trials"], 2);
+  EXPECT_FALSE(j["proposed"].contains("per_trial"));
+  const std::string table = bench::summary_table(r);
+  EXPECT_NE(table.find("| previous (2 trials) | proposed (2 trials) | paper"), std::string::npos) << table;
+  o.compare_with_proposed = false;
+  EXPECT_FALSE(bench::run_planning(o).comparison);
+}
+
+TEST(BenchPlanning, UnknownPlannerIsRefusedByName) {
+  bench::PlanningOptions o = SmallRun(1);
+  o.planner = "bogus";
   try {
     bench::run_planning(o);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not implemented yet"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--planner 'bogus'"), std::string::npos) << e.what();
   }
-  o.planner = "bogus";
-  EXPECT_THROW(bench::run_planning(o), Error);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ enum class Kind { kGraph, kVehicle, kSimParams, kWorld, kTrajectory, kGoals };
 Kind kind_of(const fs::path& rel) {
   const std::string dir = rel.parent_path().string();
   const std::string name = rel.filename().string();
-  if (rel == "navigation.yaml" || dir == "graphs" || dir == "examples" ||
+  if (rel == "navigation.yaml" || rel == "heading_goals.yaml" || dir == "graphs" || dir == "examples" ||
       (dir == "bench" && name.rfind("control_", 0) == 0))
     return Kind::kGraph;
   if (rel == "vehicle.yaml") return Kind::kVehicle;

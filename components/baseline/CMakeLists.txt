@@ -8,6 +8,19 @@ add_library(tabv::baseline ALIAS tabv_baseline)
 target_include_directories(tabv_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tabv_baseline PUBLIC tabv::model tabv::indi Eigen3::Eigen PRIVATE tabv::warnings)
 
+# tabv::baseline_planner — the paper's planning baseline (the previous planner, RA-L 2022 style,
+# Sec. VI-B.1): the planner's front end, facade and verification with a MINCO back end that has a
+# curvature limit and no nonholonomic heading terms. A plain library without DDS.
+add_library(tabv_baseline_planner STATIC src/previous_planner.cpp)
+add_library(tabv::baseline_planner ALIAS tabv_baseline_planner)
+target_include_directories(tabv_baseline_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tabv_baseline_planner PUBLIC tabv::planner tabv::model Eigen3::Eigen
+  PRIVATE tabv::config tabv::warnings)
+
+tabv_add_gtest(test_baseline_planner LABEL planner
+  SOURCES test/previous_planner_test.cpp
+  LIBS tabv::baseline_planner)
+
 # The control benchmarks of the paper (issue 7): lemniscate references, the closed-loop runner
 # (direct back-end in-process; graph back-end through the DDS graph), metrics and SVG plots.
 add_library(tabv_baseline_bench STATIC
@@ -30,7 +43,8 @@ tabv_add_component(tabv_cascaded_component SOURCES component.cpp LIBS tabv::base
 
 # bench_control: `tabv bench control` runs it.
 add_executable(bench_control bench/bench_control_main.cpp)
-target_link_libraries(bench_control PRIVATE tabv::baseline_bench CLI11::CLI11 tabv::warnings)
+# tabv::system_bench (tools/bench, defined after the components) runs the heading-goals case.
+target_link_libraries(bench_control PRIVATE tabv::baseline_bench tabv::system_bench CLI11::CLI11 tabv::warnings)
 
 tabv_add_gtest(test_baseline LABEL baseline
   SOURCES
@@ -50,7 +64,8 @@ add_executable(tune_cascaded bench/tune_cascaded_main.cpp)
 target_link_libraries(tune_cascaded PRIVATE tabv::baseline_bench CLI11::CLI11 tabv::warnings)
 
 # The graph back-end of bench_control (and its test) loads these components.
-add_dependencies(bench_control tabv_sim_component tabv_nmpc_component tabv_indi_component tabv_cascaded_component)
+add_dependencies(bench_control tabv_sim_component tabv_nmpc_component tabv_indi_component tabv_cascaded_component
+                 tabv_planner_component tabv_mission_component)
 if(TABV_BUILD_TESTS)
   add_dependencies(test_bench_control tabv_sim_component tabv_nmpc_component tabv_indi_component
                    tabv_cascaded_component)

@@ -33,8 +33,10 @@ tabv_add_gtest(test_planner LABEL planner
 tabv_add_benchmark(bench_planner_core SOURCES bench/bench_planner_core.cpp LIBS tabv::planner)
 
 # The DDS component (the only file with runtime/DDS code): build/lib/libtabv_planner_component.so.
-# It plans on the mapping component's occupancy through a mapping ESDF (esdf_field.hpp).
-if(TARGET tabv::mapping)
+# It plans on the mapping component's occupancy through a mapping ESDF (esdf_field.hpp). With
+# planner: previous it runs the baseline of components/baseline (tabv::baseline_planner, defined
+# there, after this folder), so it needs that part too.
+if(TARGET tabv::mapping AND "baseline" IN_LIST TABV_PARTS)
   tabv_add_component(tabv_planner_component SOURCES component.cpp
-    LIBS tabv::planner tabv::mapping tabv::model tabv::model_msgs)
+    LIBS tabv::planner tabv::baseline_planner tabv::mapping tabv::model tabv::model_msgs)
 endif()

@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 
+#include "tabv/baseline/previous_planner.hpp"
 #include "tabv/mapping/esdf.hpp"
 #include "tabv/mapping/occupancy_map.hpp"
 #include "tabv/model/msg_conversions.hpp"
@@ -38,12 +39,16 @@ struct PlannerComponentParams {
   double status_period_s = 1.0;
   double esdf_max_distance_m = 2.0;
   bool unknown_is_occupied = false;
+  /// "proposed" (the paper's planner) or "previous" (the RA-L 2022-style baseline of
+  /// components/baseline: no heading terms, a curvature limit), for the paper's Fig. 5 comparison.
+  std::string planner = "proposed";
   PlannerLimits limits;
   SearchParams search;
   RefinerOptions refiner;
   VerifyParams verify;
   RetryParams retry;
   ReplanParams replan;
+  baseline::PreviousPlannerParams previous;
   template <class V>
   void visit(V& v) {
     v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
@@ -53,14 +58,24 @@ struct PlannerComponentParams {
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
     v("esdf_max_distance_m", esdf_max_distance_m, {"m", 0.2, 20.0, "ESDF truncation"});
     v("unknown_is_occupied", unknown_is_occupied, {"", {}, {}, "plan around unseen space (else through it)"});
+    v("planner", planner, {"", {}, {}, "proposed | previous (the RA-L 2022-style baseline)"});
     v("limits", limits, {"", {}, {}, "motion limits and geometry (PlannerLimits)"});
     v("search", search, {"", {}, {}, "front end (SearchParams)"});
     v("refiner", refiner, {"", {}, {}, "MINCO back end (RefinerOptions)"});
     v("verify", verify, {"", {}, {}, "checks before publishing (VerifyParams)"});
     v("retry", retry, {"", {}, {}, "retries on failure (RetryParams)"});
     v("replan", replan, {"", {}, {}, "when and from where to replan (ReplanParams)"});
+    v("previous", previous, {"", {}, {}, "the previous planner's back end (PreviousPlannerParams)"});
   }
 };
+
+Planner make_planner(const PlannerComponentParams& p, const model::VehicleParams& vehicle) {
+  if (p.planner == "proposed") return Planner(p.limits, p.search, p.refiner, p.verify, p.retry, vehicle);
+  if (p.planner == "previous") {
+    return baseline::make_previous_planner(p.limits, p.search, p.refiner, p.verify, p.retry, vehicle, p.previous);
+  }
+  throw Error("planner: param 'planner' = '" + p.planner + "': must be 'proposed' or 'previous'");
+}
 
 class PlannerComponent final : public Component {
  public:
@@ -70,7 +85,7 @@ class PlannerComponent final : public Component {
       : ctx_(ctx),
         p_(ctx.params().load<PlannerComponentParams>()),
         vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
-        planner_(p_.limits, p_.search, p_.refiner, p_.verify, p_.retry, vehicle_),
+        planner_(make_planner(p_, vehicle_)),
         replanner_(p_.replan, p_.limits.vehicle_radius_m),
         traj_pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())),
         status_(ctx) {

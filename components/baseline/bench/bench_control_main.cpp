@@ -2,6 +2,11 @@
 //
 //   bench_control --case lemniscate2d|lemniscate3d [--controller nmpc|cascaded] [--seed S]
 //                 [--mismatch mass=1.1,com_m=0.01,motor_tau=1.5] [--json FILE] [--backend graph|direct]
+//   bench_control --case heading-goals --planner proposed|previous [--seed S] [--json FILE]
+//
+// heading-goals is the paper's Fig. 5 planning comparison: terrestrial goals with headings, each
+// planned by the given planner and tracked by NMPC + INDI through the graph config/heading_goals.yaml
+// (tabv/bench/heading_goals.hpp); --json FILE also writes FILE.svg (the path from above with headings).
 //
 // Without --controller both controllers run. Prints the table metric | paper | nmpc | cascaded; with
 // --json writes the run(s) to FILE and a plot of each run next to it (FILE without .json, plus
@@ -18,6 +23,7 @@
 
 #include "tabv/baseline/bench/control_bench.hpp"
 #include "tabv/baseline/bench/report.hpp"
+#include "tabv/bench/heading_goals.hpp"
 
 namespace {
 
@@ -47,7 +53,11 @@ int main(int argc, char** argv) {
   std::string mismatch_text;
   std::string json_path;
   std::string backend_name = b::GraphBackendAvailable() ? "graph" : "direct";
-  app.add_option("--case", case_name, "lemniscate2d (Fig. 6) or lemniscate3d (Fig. 7)")->required();
+  std::string planner_name;
+  app.add_option("--case", case_name,
+                 "lemniscate2d (Fig. 6), lemniscate3d (Fig. 7) or heading-goals (Fig. 5, needs --planner)")
+      ->required();
+  app.add_option("--planner", planner_name, "heading-goals only: proposed or previous (the RA-L 2022-style planner)");
   app.add_option("--controller", controller_name, "nmpc or cascaded (default: both)");
   app.add_option("--seed", seed, "noise seed (default 1)");
   app.add_option("--mismatch", mismatch_text,
@@ -55,7 +65,69 @@ int main(int argc, char** argv) {
                  "com_x_m, com_y_m, com_z_m, motor_tau)");
   app.add_option("--json", json_path, "write the results to FILE (and an SVG plot of each run next to it)");
   app.add_option("--backend", backend_name, "graph (the DDS graph, default when built) or direct (in-process)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  if (case_name == "heading-goals") {
+    // The planning comparison: the controller is the proposed one (NMPC + INDI) for both planners.
+    auto refuse = [](const char* option) {
+      std::fprintf(stderr, "bench_control: error: %s does not apply to --case heading-goals\n", option);
+      return 2;
+    };
+    if (app.count("--controller") > 0) return refuse("--controller");
+    if (app.count("--mismatch") > 0) return refuse("--mismatch");
+    if (app.count("--backend") > 0) return refuse("--backend (heading-goals runs the graph)");
+    if (planner_name.empty()) {
+      std::fprintf(stderr, "bench_control: error: --case heading-goals needs --planner proposed or previous\n");
+      return 2;
+    }
+    if (planner_name != "proposed" && planner_name != "previous") {
+      std::fprintf(stderr, "bench_control: error: --planner '%s': must be proposed or previous\n",
+                   planner_name.c_str());
+      return 2;
+    }
+    try {
+      if (!json_path.empty()) {
+        std::ofstream probe(json_path, std::ios::app);
+        if (!probe) throw std::runtime_error("--json: cannot write '" + json_path + "'");
+      }
+      tabv::bench::HeadingGoalsOptions o;
+      o.planner = planner_name;
+      o.seed = seed;
+      std::fprintf(stderr, "running heading-goals / %s planner, NMPC + INDI (seed %llu, graph)...\n",
+                   planner_name.c_str(), static_cast<unsigned long long>(seed));
+      const tabv::bench::HeadingGoalsResult r = tabv::bench::run_heading_goals(o);
+      std::printf("heading-goals (Fig. 5), %s planner, seed %llu\n", planner_name.c_str(),
+                  static_cast<unsigned long long>(seed));
+      std::printf("| metric | %s | paper |\n|---|---|---|\n", planner_name.c_str());
+      std::printf("| goals reached | %d / %d | %s |\n", r.goals_reached, r.goals_total,
+                  planner_name == "proposed" ? "all" : "not even the first");
+      std::printf("| max lateral slip | %.3f m/s | - |\n", r.max_lateral_slip_mps);
+      std::printf("| max heading rate | %.3f rad/s | - |\n", r.max_heading_rate_radps);
+      std::printf("| crashed | %s | - |\n", r.crashed ? "yes" : "no");
+      std::printf("| lockstep timeouts | %d | - |\n", r.lockstep_timeouts);
+      std::printf("| plans / failures | %d / %d | - |\n", r.run.replans, r.run.plan_failures);
+      std::printf("| sim / wall time | %.1f s / %.1f s | - |\n", r.run.sim_time_s, r.run.wall_time_s);
+      if (!json_path.empty()) {
+        nlohmann::json out = tabv::bench::to_json(r);
+        const std::string svg = Stem(json_path) + ".svg";
+        WriteFile(svg, tabv::bench::heading_goals_svg(r));
+        out["plot"] = svg;
+        WriteFile(json_path, out.dump(2) + "\n");
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_control: %s\n", e.what());
+      return 1;
+    }
+    return 0;
+  }
+  if (!planner_name.empty()) {
+    std::fprintf(stderr, "bench_control: error: --planner applies to --case heading-goals only\n");
+    return 2;
+  }
 
   try {
     const b::CaseId case_id = b::ParseCase(case_name);

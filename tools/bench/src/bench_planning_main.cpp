@@ -20,8 +20,12 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("--trials", o.trials, "number of seeded worlds (default 500)")->check(CLI::Range(1, 1000000));
   app.add_option("--seed", o.seed, "seed of the first trial (trial i uses seed + i)");
+  bool no_compare = false;
   app.add_option("--planner", o.planner,
-                 "planner: proposed (previous, the RA-L 2022 baseline, is not implemented yet)");
+                 "planner: proposed (default) or previous (the RA-L 2022-style baseline; the proposed planner runs "
+                 "on the same trials beside it unless --no-compare)")
+      ->check(CLI::IsMember({"proposed", "previous"}));
+  app.add_flag("--no-compare", no_compare, "with --planner previous: do not also run the proposed planner");
   app.add_option("--json", json_file, "write the results as JSON");
   app.add_option("--dump", o.dump_dir, "write each trial's world (seed, obstacles) and trajectory pieces as JSON here");
   app.add_option("--svg", svg_file, "write an SVG of one trial from above (see --svg-trial)");
@@ -43,7 +47,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (search_budget > 0.0) o.search_time_budget_s = search_budget;
-  // run_planning() rejects a planner other than "proposed" (previous is not implemented yet).
+  o.compare_with_proposed = !no_compare;
   int successes = 0;
   if (!quiet) {
     o.progress = [&successes](int i, int n, const tabv::bench::PlanningTrial& t) {

@@ -8,6 +8,8 @@
 #include <memory>
 #include <thread>
 
+#include <Eigen/Geometry>
+
 #include "tabv/mapping/occupancy_map.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
@@ -120,6 +122,11 @@ NavigationResult run_navigation(const NavigationOptions& options) {
   }
   if (options.world_file) sim_c->params["world_file"] = *options.world_file;
   if (options.goals_file) mission_c->params["goals_file"] = *options.goals_file;
+  if (options.planner) {
+    ComponentSpec* planner_spec = find_component(&spec, "tabv_planner_component");
+    if (planner_spec == nullptr) throw Error(graph_file + ": --planner needs a tabv_planner_component in the graph");
+    planner_spec->params["planner"] = *options.planner;
+  }
 
   NavigationResult result;
   result.seed = options.seed;
@@ -255,7 +262,15 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         prev_aerial = aerial;
         if (t - last_path_t >= 0.05 - 1e-9) {
           last_path_t = t;
-          result.path.push_back({t, p, Eigen::Vector3d(m.v_W.x, m.v_W.y, m.v_W.z).norm(), aerial, err});
+          const Eigen::Vector3d v_W(m.v_W.x, m.v_W.y, m.v_W.z);
+          const Eigen::Matrix3d R_WB = Eigen::Quaterniond(m.q_WB.w, m.q_WB.x, m.q_WB.y, m.q_WB.z).toRotationMatrix();
+          const Eigen::Vector3d x_B = R_WB.col(0);
+          const double yaw = std::atan2(x_B.y(), x_B.x());
+          const Eigen::Vector2d side(-std::sin(yaw), std::cos(yaw));  // horizontal y_B
+          const double slip = side.dot(v_W.head<2>());
+          const double yaw_rate = (R_WB * Eigen::Vector3d(m.w_B.x, m.w_B.y, m.w_B.z)).z();
+          const double tilt = std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
+          result.path.push_back({t, p, v_W.norm(), aerial, err, yaw, slip, yaw_rate, tilt});
         }
       });
       n += thrust.take<tabv_msgs_RotorThrustCommand>([&](const tabv_msgs_RotorThrustCommand& m) {

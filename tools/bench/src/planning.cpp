@@ -7,10 +7,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
+#include "tabv/baseline/previous_planner.hpp"
 #include "tabv/config/error.hpp"
 #include "tabv/mapping/esdf.hpp"
 #include "tabv/model/vehicle_params.hpp"
@@ -256,6 +259,52 @@ nlohmann::json trial_json(const PlanningTrial& t) {
   return j;
 }
 
+// One plan of a trial and the independent check of its trajectory; fills the planner's fields of *t.
+void plan_trial(const planner::Planner& planner, const planner::StartState& start, const planner::Goal& goal,
+                const planner::DistanceField& field, const sim::World& world, const CheckParams& check,
+                PlanningTrial* t) {
+  try {
+    const auto t1 = Clock::now();
+    const planner::PlanResult r = planner.Plan(start, goal, &field);
+    t->total_ms = ms_since(t1);
+    t->frontend_ms = 1e3 * r.frontend_s;
+    t->backend_ms = 1e3 * r.backend_s;
+    t->planner_status = planner::ToString(r.status);
+    t->planner_message = r.message;
+    t->planner_verify_ok = r.verify.ok;
+    t->attempts = r.attempts;
+    t->search_expansions = r.search.expanded_nodes;
+    t->path = r.search.path;
+    t->trajectory = r.trajectory;
+    if (r.trajectory) {
+      t->check = check_trajectory(*r.trajectory, world, check);
+      t->success = t->check.ok;
+      t->failure = t->check.reason;
+      t->detail = t->check.detail;
+    } else {
+      t->failure = planner_failure(r);
+      t->detail = r.message;
+      if (t->failure.empty()) t->failure = "no_trajectory";
+    }
+  } catch (const std::exception& e) {
+    t->success = false;
+    t->failure = "exception";
+    t->detail = e.what();
+  }
+}
+
+void count_trial(const PlanningTrial& t, PlanningResult* result) {
+  if (t.trajectory) {
+    if (t.check.collision) ++result->collisions;
+    if (t.check.infeasible) ++result->infeasible;
+    if (t.check.left_map) ++result->left_map;
+  }
+  if (t.success)
+    ++result->successes;
+  else
+    ++result->failures[t.failure];
+}
+
 }  // namespace
 
 sim::World trial_world(const PlanningResult& result, int trial) {
@@ -263,14 +312,8 @@ sim::World trial_world(const PlanningResult& result, int trial) {
 }
 
 PlanningResult run_planning(const PlanningOptions& options) {
-  if (options.planner == "previous") {
-    throw Error(
-        "bench planning: --planner previous (the RA-L 2022-style baseline) is not implemented yet in this "
-        "benchmark; use --planner proposed");
-  }
-  if (options.planner != "proposed") {
-    throw Error("bench planning: unknown planner '" + options.planner +
-                "' (proposed; previous is not implemented yet)");
+  if (options.planner != "proposed" && options.planner != "previous") {
+    throw Error("bench planning: --planner '" + options.planner + "': must be 'proposed' or 'previous'");
   }
   if (options.trials < 1) throw Error("bench planning: trials must be at least 1");
   if (!(options.esdf_resolution_m >= 0.02 && options.esdf_resolution_m <= 1.0)) {
@@ -294,8 +337,29 @@ PlanningResult run_planning(const PlanningOptions& options) {
   limits.max_flight_height_m = info.ceiling_m - limits.ground_height_m;
   planner::SearchParams search;  // the planner component's defaults
   if (options.search_time_budget_s) search.max_time_s = *options.search_time_budget_s;
-  const planner::Planner planner(limits, search, planner::RefinerOptions(), planner::VerifyParams(),
-                                 planner::RetryParams(), vehicle);
+  // The planner under test and, with compare_with_proposed, the proposed planner on the same
+  // trials and ESDFs (the table's comparison column). The same limits, front end, verification,
+  // retries and check for both: only the back end differs (tabv/baseline/previous_planner.hpp).
+  auto make = [&](const std::string& name) {
+    return name == "previous"
+               ? baseline::make_previous_planner(limits, search, planner::RefinerOptions(), planner::VerifyParams(),
+                                                 planner::RetryParams(), vehicle, baseline::PreviousPlannerParams())
+               : planner::Planner(limits, search, planner::RefinerOptions(), planner::VerifyParams(),
+                                  planner::RetryParams(), vehicle);
+  };
+  const planner::Planner planner = make(options.planner);
+  std::optional<planner::Planner> other;
+  if (options.compare_with_proposed && options.planner != "proposed") {
+    other.emplace(make("proposed"));
+    result.comparison = std::make_shared<PlanningResult>();
+    result.comparison->options = options;
+    result.comparison->options.planner = "proposed";
+    result.comparison->options.compare_with_proposed = false;
+    result.comparison->options.dump_dir.clear();
+    result.comparison->world_file = result.world_file;
+    result.comparison->world = result.world;
+    result.comparison->ceiling_m = result.ceiling_m;
+  }
   result.search_time_budget_s = search.max_time_s;
   CheckParams check = options.check;
   check.max_speed_mps = limits.max_speed_mps;
@@ -337,41 +401,19 @@ PlanningResult run_planning(const PlanningOptions& options) {
       goal.p_W = t.goal_W;
       goal.heading_rad = heading;
       goal.mode = planner::GoalMode::kTerrestrial;
-
-      const auto t1 = Clock::now();
-      const planner::PlanResult r = planner.Plan(start, goal, &field);
-      t.total_ms = ms_since(t1);
-      t.frontend_ms = 1e3 * r.frontend_s;
-      t.backend_ms = 1e3 * r.backend_s;
-      t.planner_status = planner::ToString(r.status);
-      t.planner_message = r.message;
-      t.planner_verify_ok = r.verify.ok;
-      t.attempts = r.attempts;
-      t.search_expansions = r.search.expanded_nodes;
-      t.path = r.search.path;
-      t.trajectory = r.trajectory;
-      if (r.trajectory) {
-        t.check = check_trajectory(*r.trajectory, world, check);
-        t.success = t.check.ok;
-        t.failure = t.check.reason;
-        t.detail = t.check.detail;
-        if (t.check.collision) ++result.collisions;
-        if (t.check.infeasible) ++result.infeasible;
-        if (t.check.left_map) ++result.left_map;
-      } else {
-        t.failure = planner_failure(r);
-        t.detail = r.message;
-        if (t.failure.empty()) t.failure = "no_trajectory";
+      PlanningTrial o = t;
+      plan_trial(planner, start, goal, field, world, check, &t);
+      if (other) {
+        plan_trial(*other, start, goal, field, world, check, &o);
+        count_trial(o, result.comparison.get());
+        result.comparison->trials.push_back(std::move(o));
       }
     } catch (const std::exception& e) {
       t.success = false;
       t.failure = "exception";
       t.detail = e.what();
     }
-    if (t.success)
-      ++result.successes;
-    else
-      ++result.failures[t.failure];
+    count_trial(t, &result);
 
     if (!options.dump_dir.empty()) {
       nlohmann::json dump;
@@ -398,6 +440,7 @@ PlanningResult run_planning(const PlanningOptions& options) {
     if (options.progress) options.progress(i, options.trials, result.trials.back());
   }
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - t_run).count();
+  if (result.comparison) result.comparison->wall_time_s = result.wall_time_s;
   return result;
 }
 
@@ -467,6 +510,13 @@ nlohmann::json to_json(const PlanningResult& result) {
   nlohmann::json per = nlohmann::json::array();
   for (const PlanningTrial& t : result.trials) per.push_back(trial_json(t));
   j["per_trial"] = per;
+  if (result.comparison) {
+    nlohmann::json other = to_json(*result.comparison);
+    other.erase("per_trial");
+    other.erase("settings");
+    other.erase("notes");
+    j["proposed"] = other;
+  }
   return j;
 }
 
@@ -552,26 +602,77 @@ std::string trial_svg(const sim::World& world, const PlanningTrial& trial) {
 }
 
 std::string summary_table(const PlanningResult& result) {
-  const nlohmann::json j = to_json(result);
-  auto st = [&](const char* key) {
-    const auto& s = j[key];
-    return fmt("mean %.1f, median %.1f, p95 %.1f", s["mean"].get<double>(), s["median"].get<double>(),
-               s["p95"].get<double>());
+  // Columns: this run, the comparison (the proposed planner on the same trials) if any, the paper.
+  std::vector<const PlanningResult*> runs{&result};
+  if (result.comparison) runs.push_back(result.comparison.get());
+  std::vector<nlohmann::json> js;
+  for (const PlanningResult* r : runs) js.push_back(to_json(*r));
+  auto row = [&](const std::string& metric,
+                 const std::function<std::string(const nlohmann::json&, const PlanningResult&)>& cell,
+                 const std::string& paper) {
+    std::string line = "| " + metric + " |";
+    for (std::size_t k = 0; k < runs.size(); ++k) line += " " + cell(js[k], *runs[k]) + " |";
+    return line + " " + paper + " |\n";
+  };
+  auto st = [](const char* key) {
+    return [key](const nlohmann::json& j, const PlanningResult&) {
+      const auto& s = j[key];
+      return fmt("mean %.1f, median %.1f, p95 %.1f ms", s["mean"].get<double>(), s["median"].get<double>(),
+                 s["p95"].get<double>());
+    };
   };
   std::ostringstream o;
-  o << "| metric | this run (" << result.options.planner << ", " << result.trials.size()
-    << " trials, 2-core machine) | paper (Sec. VI-C, Fig. 8, i7-10700) |\n|---|---|---|\n";
-  o << fmt("| success rate | %.1f %% | 94 %% |\n", 100.0 * j["success_rate"].get<double>(), 0, 0);
-  o << fmt("| mean length | %.1f m | 76.8 m |\n", j["mean_length_m"].get<double>(), 0, 0);
-  o << fmt("| mean flight fraction (of length) | %.2f | - |\n", j["mean_flight_fraction"].get<double>(), 0, 0);
-  o << "| front end | " << st("frontend_ms") << " ms | 14.6 ms |\n";
-  o << "| back end | " << st("backend_ms") << " ms | 70.8 ms |\n";
-  o << "| total (Plan) | " << st("total_ms") << " ms | - |\n";
-  o << "| collisions / infeasible | " << result.collisions << " / " << result.infeasible << " | - |\n";
-  o << "| left the map (" << (result.options.check.strict_map ? "a failure" : "flag only") << ") | " << result.left_map
-    << " | - |\n";
-  for (const auto& [kind, count] : result.failures) o << "| failure: " << kind << " | " << count << " | |\n";
-  o << fmt("| wall time | %.1f s | |\n", result.wall_time_s, 0, 0);
+  o << "| metric |";
+  for (const PlanningResult* r : runs) o << " " << r->options.planner << " (" << r->trials.size() << " trials) |";
+  o << " paper (Sec. VI-C, Fig. 8, i7-10700) |\n|---|";
+  for (std::size_t k = 0; k < runs.size(); ++k) o << "---|";
+  o << "---|\n";
+  o << row(
+      "success rate",
+      [](const nlohmann::json& j, const PlanningResult&) {
+        return fmt("%.1f %%", 100.0 * j["success_rate"].get<double>(), 0, 0);
+      },
+      "94 %");
+  o << row(
+      "mean length",
+      [](const nlohmann::json& j, const PlanningResult&) {
+        return fmt("%.1f m", j["mean_length_m"].get<double>(), 0, 0);
+      },
+      "76.8 m");
+  o << row(
+      "mean flight fraction (of length)",
+      [](const nlohmann::json& j, const PlanningResult&) {
+        return fmt("%.2f", j["mean_flight_fraction"].get<double>(), 0, 0);
+      },
+      "-");
+  o << row("front end", st("frontend_ms"), "14.6 ms");
+  o << row("back end", st("backend_ms"), "70.8 ms");
+  o << row("total (Plan)", st("total_ms"), "-");
+  o << row(
+      "collisions / infeasible",
+      [](const nlohmann::json&, const PlanningResult& r) {
+        return std::to_string(r.collisions) + " / " + std::to_string(r.infeasible);
+      },
+      "-");
+  o << row(
+      std::string("left the map (") + (result.options.check.strict_map ? "a failure" : "flag only") + ")",
+      [](const nlohmann::json&, const PlanningResult& r) { return std::to_string(r.left_map); }, "-");
+  std::map<std::string, int> kinds;
+  for (const PlanningResult* r : runs)
+    for (const auto& [kind, count] : r->failures) kinds[kind] += count;
+  for (const auto& [kind, unused] : kinds) {
+    (void)unused;
+    o << row(
+        "failure: " + kind,
+        [kind = kind](const nlohmann::json&, const PlanningResult& r) {
+          const auto it = r.failures.find(kind);
+          return std::to_string(it == r.failures.end() ? 0 : it->second);
+        },
+        "");
+  }
+  o << fmt("| wall time | %.1f s |", result.wall_time_s, 0, 0);
+  for (std::size_t k = 1; k < runs.size(); ++k) o << " (one run for both) |";
+  o << " |\n";
   return o.str();
 }
 

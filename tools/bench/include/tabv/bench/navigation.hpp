@@ -38,6 +38,7 @@ struct NavigationOptions {
   std::string graph_file;                 ///< default: config/navigation.yaml of the source tree
   std::optional<std::string> world_file;  ///< replaces the sim component's world_file
   std::optional<std::string> goals_file;  ///< replaces the mission component's goals_file
+  std::optional<std::string> planner;     ///< replaces the planner component's planner (proposed|previous)
   std::uint64_t seed = 1;                 ///< the run's seed (the forest of a seeded world too)
   double max_sim_time_s = 150.0;          ///< the run fails when the mission has not ended by then
   double max_wall_time_s = 900.0;
@@ -53,7 +54,11 @@ struct PathSample {
   Eigen::Vector3d p_W;
   double speed_mps;
   bool aerial;
-  double tracking_error_m;  ///< NaN while no trajectory is in force
+  double tracking_error_m;          ///< NaN while no trajectory is in force
+  double yaw_rad = 0.0;             ///< heading of x_B projected on the ground plane
+  double lateral_slip_mps = 0.0;    ///< horizontal velocity along the horizontal y_B (sideways), signed
+  double heading_rate_radps = 0.0;  ///< z of the angular velocity in W
+  double tilt_rad = 0.0;            ///< angle between z_B and z_W
 };
 
 struct PlannedTrajectory {

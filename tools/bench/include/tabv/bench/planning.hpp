@@ -85,8 +85,13 @@ struct PlanningOptions {
   std::string world_file;
   std::optional<sim::WorldFile> world;  ///< a parsed world file (tests)
   int trials = 500;
-  std::uint64_t seed = 1;            ///< trial i uses seed + i
-  std::string planner = "proposed";  ///< only "proposed"; "previous" throws (not implemented yet)
+  std::uint64_t seed = 1;  ///< trial i uses seed + i
+  /// "proposed" (the paper's planner) or "previous" (the RA-L 2022-style baseline,
+  /// tabv/baseline/previous_planner.hpp); anything else throws.
+  std::string planner = "proposed";
+  /// With planner "previous": also plan each trial with the proposed planner on the same world and
+  /// ESDF (PlanningResult::comparison, the table's comparison column).
+  bool compare_with_proposed = true;
   double esdf_resolution_m = 0.1;
   double esdf_max_distance_m = 2.0;  ///< as the planner component's default
   /// Wall-time budget of one search (SearchParams::max_time_s); unset = the planner's default (1 s).
@@ -139,17 +144,20 @@ struct PlanningResult {
   int infeasible = 0;  ///< returned trajectories that broke a limit or the ground height (the map with strict_map)
   int left_map = 0;    ///< returned trajectories that left the map (see TrajectoryCheck::left_map)
   std::map<std::string, int> failures;
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;  ///< of the whole run (both planners with a comparison)
+  /// The proposed planner on the same trials (planner "previous" with compare_with_proposed).
+  std::shared_ptr<PlanningResult> comparison;
 };
 
 /// The world of trial `trial` of a run (rebuilt from the world file and the trial's seed).
 sim::World trial_world(const PlanningResult& result, int trial);
 
-/// Runs the benchmark. Throws tabv::Error for bad options (unknown planner, "previous", a bad world file).
+/// Runs the benchmark. Throws tabv::Error for bad options (unknown planner, a bad world file).
 PlanningResult run_planning(const PlanningOptions& options);
 
 /// The benchmark's JSON (trials, success_rate, mean_length_m, mean_flight_fraction, frontend_ms,
-/// backend_ms, total_ms as {mean, median, p95}, infeasible, collisions, failures, per_trial).
+/// backend_ms, total_ms as {mean, median, p95}, infeasible, collisions, failures, per_trial), and
+/// with a comparison the proposed planner's the same way under "proposed" (without per_trial).
 nlohmann::json to_json(const PlanningResult& result);
 
 /// A world's instantiated obstacles (shape, kind, centre, sizes, yaw, base and height) with its
@@ -162,7 +170,7 @@ nlohmann::json trajectory_to_json(const model::Trajectory& trajectory);
 /// mode, start and goal.
 std::string trial_svg(const sim::World& world, const PlanningTrial& trial);
 
-/// Markdown table of the run beside the paper's figures.
+/// Markdown table of the run beside the comparison's (if any) and the paper's figures.
 std::string summary_table(const PlanningResult& result);
 
 }  // namespace tabv::bench

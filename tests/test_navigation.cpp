@@ -3,6 +3,7 @@
 // segment (the fence cannot be driven around), and the run report renders.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "process.hpp"
@@ -42,6 +43,35 @@ TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
   for (const bench::PathSample& p : r.path)
     csv << p.t_s << "," << p.p_W.x() << "," << p.p_W.y() << "," << p.p_W.z() << "\n";
   std::printf("navigation: %s\n", bench::to_json(r).dump().c_str());
+}
+
+// Same seed, same run: the lockstep makes the whole graph (camera, mapping, planner, mission, NMPC,
+// INDI) repeatable to the bit, whatever the machine's load. The first 12 s cover the first plans,
+// replans on new maps and the drive towards the fence; a simulator that stepped once without the
+// controllers' answer (as it did when an ack callback re-entered its loop) differs by 1e-7 m
+// within 2 s and fails here.
+TEST(Navigation, SameSeedSameRun) {
+  isolate_dds();
+  bench::NavigationOptions o;
+  o.world_file = std::string(TABV_SOURCE_DIR) + "/config/worlds/fence20.yaml";
+  o.goals_file = std::string(TABV_SOURCE_DIR) + "/config/goals/fence20.yaml";
+  o.seed = 3;
+  o.max_sim_time_s = 12.0;
+  o.max_wall_time_s = 200.0;
+  const bench::NavigationResult a = bench::run_navigation(o);
+  const bench::NavigationResult b = bench::run_navigation(o);
+  ASSERT_GT(a.path.size(), 200u);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  std::size_t first_difference = a.path.size();
+  for (std::size_t i = 0; i < a.path.size() && first_difference == a.path.size(); ++i) {
+    if (a.path[i].t_s != b.path[i].t_s || a.path[i].p_W != b.path[i].p_W) first_difference = i;
+  }
+  EXPECT_EQ(first_difference, a.path.size())
+      << "runs differ from t = " << a.path[std::min(first_difference, a.path.size() - 1)].t_s << " s";
+  EXPECT_EQ(a.replans, b.replans);
+  EXPECT_EQ(a.trajectories.size(), b.trajectories.size());
+  EXPECT_EQ(a.lockstep_timeouts, 0);
+  EXPECT_EQ(b.lockstep_timeouts, 0);
 }
 
 }  // namespace

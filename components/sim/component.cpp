@@ -214,7 +214,16 @@ class SimComponent final : public Component {
   }
 
   // Steps while nothing is awaited, up to a bound per call so that callbacks keep flowing.
+  // answered() polls the ack readers, whose callbacks call run() again: that inner call returns at
+  // once (the loop here re-checks), else it would step and this loop would then step once more
+  // without the controllers' answer to the inner step (runs with the same seed would differ).
   void run() {
+    if (in_run_) return;
+    in_run_ = true;
+    struct Reset {
+      bool* flag;
+      ~Reset() { *flag = false; }
+    } reset{&in_run_};
     for (int i = 0; i < 500; ++i) {
       if (!answered()) {
         if (steady_ns() - waiting_since_ns_ < static_cast<int64_t>(p_.lockstep_timeout_s * 1e9)) return;
@@ -383,6 +392,7 @@ class SimComponent final : public Component {
   int64_t expect_rotor_ns_ = -1;
   int64_t expect_control_ns_ = -1;
   int64_t waiting_since_ns_ = 0;
+  bool in_run_ = false;  ///< inside run() (see there)
   int64_t wall_start_ns_ = -1;
   int64_t next_status_ns_ = 0;
   int64_t timeouts_ = 0;

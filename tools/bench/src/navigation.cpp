@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <Eigen/Geometry>
@@ -132,11 +133,12 @@ NavigationResult run_navigation(const NavigationOptions& options) {
   result.seed = options.seed;
   result.world_file = resolve(param_string(*sim_c, "world_file", ""), graph_file);
   // The world as the simulator builds it: its file with the sim component's seed.
+  std::optional<sim::World> world;
   if (!param_string(*sim_c, "world_file", "").empty()) {
-    const sim::World world = sim::load_world(result.world_file, component_seed(options.seed, sim_c->full_name()));
-    result.obstacles = world.obstacles();
-    result.bounds_min_xy_m = world.info().bounds.min_xy_m;
-    result.bounds_max_xy_m = world.info().bounds.max_xy_m;
+    world = sim::load_world(result.world_file, component_seed(options.seed, sim_c->full_name()));
+    result.obstacles = world->obstacles();
+    result.bounds_min_xy_m = world->info().bounds.min_xy_m;
+    result.bounds_max_xy_m = world->info().bounds.max_xy_m;
   }
   const ComponentSpec* nmpc_c = find_component(&spec, "tabv_nmpc_component");
   const model::VehicleParams vehicle = model::load_vehicle_params(resolve(
@@ -237,6 +239,20 @@ NavigationResult run_navigation(const NavigationOptions& options) {
           err = (ref - p).norm();
           sq_error_sum += err * err;
           ++error_count;
+          if (world) {
+            const double c = world->signed_distance(ref, nullptr);
+            if (c < result.min_reference_clearance_m) {
+              result.min_reference_clearance_m = c;
+              result.min_reference_clearance_time_s = t;
+            }
+          }
+        }
+        if (world) {
+          const double c = world->signed_distance(p, nullptr);
+          if (c < result.min_clearance_m) {
+            result.min_clearance_m = c;
+            result.min_clearance_time_s = t;
+          }
         }
         if (have_prev) {
           const double step = (p - prev_p).norm();
@@ -371,6 +387,10 @@ nlohmann::json to_json(const NavigationResult& r) {
   j["success"] = r.success;
   j["failure"] = r.failure;
   j["collisions"] = r.collisions;
+  j["min_clearance_m"] = r.min_clearance_m;
+  j["min_clearance_time_s"] = r.min_clearance_time_s;
+  j["min_reference_clearance_m"] = r.min_reference_clearance_m;
+  j["min_reference_clearance_time_s"] = r.min_reference_clearance_time_s;
   j["lockstep_timeouts"] = r.lockstep_timeouts;
   j["distance_m"] = r.distance_m;
   j["flight_distance_m"] = r.flight_distance_m;

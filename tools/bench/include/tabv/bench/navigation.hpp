@@ -12,6 +12,7 @@
 /// commanded rotor thrusts and integrated over sim time. It counts thrust, not wheel losses.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,6 +76,13 @@ struct NavigationResult {
   int goals_total = 0;
   int goals_unreachable = 0;
   int collisions = 0;
+  /// Least true distance (sim::World, ground excluded) of the body centre to an obstacle surface,
+  /// and when; the vehicle's parts reach about 0.3 m from the centre (rotor tips).
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  double min_clearance_time_s = 0.0;
+  /// The same for the reference in force (what the planner asked for, on the true world).
+  double min_reference_clearance_m = std::numeric_limits<double>::infinity();
+  double min_reference_clearance_time_s = 0.0;
   int lockstep_timeouts = 0;
   double distance_m = 0.0;
   double flight_distance_m = 0.0;

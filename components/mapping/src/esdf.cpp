@@ -1,16 +1,29 @@
-// Signed Euclidean distance transform: Felzenszwalb & Huttenlocher, "Distance Transforms of
-// Sampled Functions", Theory of Computing 8 (2012) - the separable exact squared EDT, one 1-D
-// lower envelope of parabolas per axis. See esdf.hpp for the conventions.
+// Signed Euclidean distance transform, separable as in Felzenszwalb & Huttenlocher, "Distance
+// Transforms of Sampled Functions", Theory of Computing 8 (2012): exact squared EDT by 1-D passes,
+// z by two sweeps, x by the lower envelope of parabolas, y by a bounded SIMD search. See esdf.hpp
+// for the conventions.
 #include "tabv/mapping/esdf.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__SSE2__)
+#include <immintrin.h>
+// AVX2 versions of the hot loops, chosen at run time where the CPU has them (the default build
+// targets plain x86-64). Same IEEE operations, so the same field bit for bit.
+#define TABV_ESDF_AVX2 1
+#endif
 
 #include "tabv/sim/world.hpp"
 
@@ -28,54 +41,305 @@ const char* to_string(UnknownPolicy policy) {
 
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
+// Lanes of the y pass's bounded search (consecutive voxels of a row); rows of its workspace are
+// padded to a multiple of it.
+constexpr int kLanes = 8;
 
-// In place, f read and written with `stride`: f[q] <- min(cap, min_{j : f[j] < cap} f[j] + (q - j)^2).
-// Values >= cap are no parabola (they cannot give anything below cap). The values are whole squared
-// voxel distances, so the envelope is computed in exact integer arithmetic and without divisions:
-// the left end of parabola k is the fraction zn[k] / zd[k] (zd > 0), compared by cross-multiplying.
-// v, h, zn, zd: scratch of n + 1. The hull pass reads f before the output pass writes it, so in
-// place is safe.
-void edt_1d(float* f, std::ptrdiff_t stride, int n, float cap, int* v, std::int64_t* h, std::int64_t* zn,
-            std::int64_t* zd) {
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    const float fq = f[q * stride];
-    if (fq >= cap) continue;
-    const std::int64_t hq = static_cast<std::int64_t>(fq) + static_cast<std::int64_t>(q) * q;
-    // Intersection with parabola k at s = (hq - h[k]) / (2 (q - v[k])); pop while s <= z[k].
-    std::int64_t sn = 0, sd = 1;
-    while (k >= 0) {
-      sn = hq - h[k];
-      sd = 2 * static_cast<std::int64_t>(q - v[k]);
-      if (k > 0 && sn * zd[k] <= zn[k] * sd) {
-        --k;
-      } else {
-        break;
+// Workspace of the lower envelope of one line (n + 2 sites: the line and a zero at each end).
+struct Envelope {
+  int* v;            // sites (positions relative to the run's origin)
+  std::int64_t* h;   // g[v] + v^2
+  std::int64_t* zn;  // left end of the site's interval: zn / zd (zd > 0; site 0: -infinity)
+  std::int64_t* zd;
+};
+
+// One run [a, b] of voxels of one kind in a contiguous line g of whole squared voxel distances
+// (values >= cap are no site): out[q] <- min(cap, min_p g[p] + (q - p)^2) for q in [a, b], over
+// the sites p in [a, b] and a zero at a - 1 (if left) and at b + 1 (if right), the other kind's
+// voxels at the run's ends (a zero there bounds every value in the run better than any site
+// beyond it); zero[q] <- 0. With many sites, Felzenszwalb & Huttenlocher's lower envelope of
+// parabolas in exact integer arithmetic without divisions: interval ends are fractions compared
+// by cross-multiplying, positions relative to a - 1 to keep the products small.
+inline void envelope_run(const float* g, int a, int b, bool left, bool right, float cap, int reach, float* out,
+                         float* zero, const Envelope& w) {
+  std::fill(zero + a, zero + b + 1, 0.0f);
+  int q = a;
+#if defined(__SSE2__)
+  const __m128 cap4 = _mm_set1_ps(cap);
+  while (q + 4 <= b + 1 && _mm_movemask_ps(_mm_cmplt_ps(_mm_loadu_ps(g + q), cap4)) == 0) q += 4;
+#endif
+  while (q <= b && !(g[q] < cap)) ++q;
+  // The run's ends first (all there is without a site inside: the common case after z).
+  if (left && right) {
+    for (int i = a; i <= b; ++i) {
+      const auto dl = static_cast<float>(i - a + 1), dr = static_cast<float>(b + 1 - i);
+      out[i] = std::min(cap, std::min(dl * dl, dr * dr));
+    }
+  } else if (left) {
+    for (int i = a; i <= b; ++i) {
+      const auto dl = static_cast<float>(i - a + 1);
+      out[i] = std::min(cap, dl * dl);
+    }
+  } else if (right) {
+    for (int i = a; i <= b; ++i) {
+      const auto dr = static_cast<float>(b + 1 - i);
+      out[i] = std::min(cap, dr * dr);
+    }
+  } else {
+    std::fill(out + a, out + b + 1, cap);
+  }
+  if (q > b) return;
+  // Few sites (an obstacle run's depths, the columns above a low obstacle): each site lowers the
+  // voxels within the truncation of it (reach: a site farther than sqrt(cap) gives cap or more),
+  // vectorised. Many sites: the lower envelope, whose cost does not grow with the reach.
+  const int len = b - a + 1;
+  int sites = 0;
+  for (int i = q; i <= b; ++i) sites += g[i] < cap ? 1 : 0;
+  if (static_cast<long>(sites) * std::min(len, 2 * reach + 1) <= 16L * (len + sites)) {
+    for (int p = q; p <= b; ++p) {
+      const float gp = g[p];
+      if (!(gp < cap)) continue;
+      const int lo = std::max(a, p - reach), hi = std::min(b, p + reach);
+      for (int i = lo; i <= hi; ++i) {
+        const auto d = static_cast<float>(i - p);
+        const float c = gp + d * d;
+        out[i] = c < out[i] ? c : out[i];
       }
     }
-    ++k;
-    v[k] = q;
-    h[k] = hq;
-    if (k == 0) {
-      zn[k] = -1;  // -infinity: parabola 0 covers the start (only z[j + 1] is ever compared)
-      zd[k] = 0;
-    } else {
-      zn[k] = sn;
-      zd[k] = sd;
-    }
-  }
-  if (k < 0) {
-    for (int q = 0; q < n; ++q) f[q * stride] = cap;
     return;
   }
-  int j = 0;
-  for (int q = 0; q < n; ++q) {
-    while (j < k && zn[j + 1] < static_cast<std::int64_t>(q) * zd[j + 1]) ++j;
-    const std::int64_t vj = v[j];
-    const std::int64_t dq = q - vj;
-    f[q * stride] = std::min(cap, static_cast<float>(h[j] - vj * vj + dq * dq));
+  int* v = w.v;
+  std::int64_t* hh = w.h;
+  std::int64_t* zn = w.zn;
+  std::int64_t* zd = w.zd;
+  const int o = a - 1;
+  int k = -1;
+  if (left) {
+    k = 0;
+    v[0] = 0;
+    hh[0] = 0;
   }
+  const int last = right ? b + 1 : b;
+  for (; q <= last; ++q) {
+    const std::int64_t lq = q - o;
+    std::int64_t hq = lq * lq;
+    if (q <= b) {
+      const float gq = g[q];
+      if (!(gq < cap)) continue;
+      hq += static_cast<std::int64_t>(gq);
+    }
+    if (k < 0) {  // the first site covers the start (only the interval ends of later sites are compared)
+      k = 0;
+      v[0] = static_cast<int>(lq);
+      hh[0] = hq;
+      continue;
+    }
+    // Intersection with site k at s = sn / sd; pop k while s <= its interval's left end.
+    std::int64_t sn = hq - hh[k], sd = 2 * (lq - v[k]);
+    while (k > 0 && sn * zd[k] <= zn[k] * sd) {
+      --k;
+      sn = hq - hh[k];
+      sd = 2 * (lq - v[k]);
+    }
+    ++k;
+    v[k] = static_cast<int>(lq);
+    hh[k] = hq;
+    zn[k] = sn;
+    zd[k] = sd;
+  }
+  int j = 0;
+  for (int i = a; i <= b; ++i) {
+    const std::int64_t lq = i - o;
+    while (j < k && zn[j + 1] < lq * zd[j + 1]) ++j;
+    const std::int64_t vj = v[j];
+    const std::int64_t dq = lq - vj;
+    out[i] = std::min(cap, static_cast<float>(hh[j] - vj * vj + dq * dq));
+  }
+}
+
+// One contiguous line (values g, obstacle flags ob, length n) cut into runs of one kind, each
+// through envelope_run: the result at the non-obstacle voxels into same (0 at the others), at
+// the obstacle voxels into other (0 at the others).
+void envelope_line(const float* g, const std::uint8_t* ob, int n, float cap, int reach, float* same, float* other,
+                   const Envelope& w) {
+  int a = 0;
+  while (a < n) {
+    const std::uint8_t kind = ob[a];
+    int b = a;
+#if defined(__SSE2__)
+    // 16 flags at a time to the end of the run.
+    const __m128i kinds = _mm_set1_epi8(static_cast<char>(kind));
+    while (b + 17 <= n) {
+      const auto same_kind = static_cast<unsigned>(
+          _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ob + b + 1)), kinds)));
+      if (same_kind != 0xFFFFu) {
+        b += __builtin_ctz(~same_kind);
+        break;
+      }
+      b += 16;
+    }
+#endif
+    while (b + 1 < n && ob[b + 1] == kind) ++b;
+    if (kind != 0) {
+      envelope_run(g, a, b, a > 0, b + 1 < n, cap, reach, other, same, w);
+    } else {
+      envelope_run(g, a, b, a > 0, b + 1 < n, cap, reach, same, other, w);
+    }
+    a = b + 1;
+  }
+}
+
+// Second pass, kLanes consecutive voxels of a row at once: b[l] <- min_d G[l + d s], G[l - d s]
+// + d^2 (G[l] for d = 0), d = 1, 2, ... while d^2 < the largest b of the lanes. Exact: a voxel
+// at d^2 >= b cannot lower b (G >= 0). G holds whole squared distances (and cap), so the float
+// arithmetic is exact. The rows above and below the plane hold cap (at least sqrt(cap) + 1 of them).
+#if defined(__SSE2__)
+inline void min_plus_lanes(const float* G, std::ptrdiff_t s, __m128* b0_out, __m128* b1_out) {
+  __m128 b0 = _mm_loadu_ps(G), b1 = _mm_loadu_ps(G + 4);
+  const float* up = G;
+  const float* down = G;
+  for (int d = 1;; ++d) {
+    const __m128 dd = _mm_set1_ps(static_cast<float>(d * d));
+    if (_mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(b0, dd), _mm_cmpgt_ps(b1, dd))) == 0) break;
+    up -= s;
+    down += s;
+    b0 = _mm_min_ps(b0, _mm_add_ps(_mm_min_ps(_mm_loadu_ps(up), _mm_loadu_ps(down)), dd));
+    b1 = _mm_min_ps(b1, _mm_add_ps(_mm_min_ps(_mm_loadu_ps(up + 4), _mm_loadu_ps(down + 4)), dd));
+  }
+  *b0_out = b0;
+  *b1_out = b1;
+}
+#endif
+
+// The signed metres of kLanes consecutive voxels of a row (flags ob, 0 or 1 each): at a
+// non-obstacle voxel sqrt(min_plus over same) h - h/2, at an obstacle voxel -(sqrt(min_plus over
+// other) h - h/2). A run of lanes of one kind searches one array only.
+inline void signed_lanes(const float* same, const float* other, std::ptrdiff_t s, const std::uint8_t* ob, float hf,
+                         float half, float* out) {
+  std::uint64_t kinds = 0;
+  static_assert(kLanes == sizeof(kinds), "one flag byte per lane");
+  std::memcpy(&kinds, ob, sizeof(kinds));
+  constexpr std::uint64_t kAllObstacle = 0x0101010101010101ull;
+#if defined(__SSE2__)
+  const __m128 h4 = _mm_set1_ps(hf), half4 = _mm_set1_ps(half), sign = _mm_set1_ps(-0.0f);
+  const auto metres = [&](__m128 sq) { return _mm_sub_ps(_mm_mul_ps(_mm_sqrt_ps(sq), h4), half4); };
+  __m128 f0, f1, o0, o1;
+  if (kinds == 0) {
+    min_plus_lanes(same, s, &f0, &f1);
+    _mm_storeu_ps(out, metres(f0));
+    _mm_storeu_ps(out + 4, metres(f1));
+  } else if (kinds == kAllObstacle) {
+    min_plus_lanes(other, s, &o0, &o1);
+    _mm_storeu_ps(out, _mm_xor_ps(metres(o0), sign));
+    _mm_storeu_ps(out + 4, _mm_xor_ps(metres(o1), sign));
+  } else {
+    min_plus_lanes(same, s, &f0, &f1);
+    min_plus_lanes(other, s, &o0, &o1);
+    // Lane masks from the flag bytes: all ones where the voxel is an obstacle.
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i bytes = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(ob)), zero);
+    const __m128 m0 = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_unpacklo_epi16(bytes, zero), zero));
+    const __m128 m1 = _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_unpackhi_epi16(bytes, zero), zero));
+    const __m128 r0 = _mm_or_ps(_mm_and_ps(m0, _mm_xor_ps(metres(o0), sign)), _mm_andnot_ps(m0, metres(f0)));
+    const __m128 r1 = _mm_or_ps(_mm_and_ps(m1, _mm_xor_ps(metres(o1), sign)), _mm_andnot_ps(m1, metres(f1)));
+    _mm_storeu_ps(out, r0);
+    _mm_storeu_ps(out + 4, r1);
+  }
+#else
+  const auto search = [s](const float* G, float* b) {
+    float m = 0.0f;
+    for (int l = 0; l < kLanes; ++l) {
+      b[l] = G[l];
+      m = std::max(m, b[l]);
+    }
+    for (int d = 1; static_cast<float>(d * d) < m; ++d) {
+      const auto dd = static_cast<float>(d * d);
+      m = 0.0f;
+      for (int l = 0; l < kLanes; ++l) {
+        b[l] = std::min(b[l], std::min(G[l - d * s], G[l + d * s]) + dd);
+        m = std::max(m, b[l]);
+      }
+    }
+  };
+  float f[kLanes], o[kLanes];
+  if (kinds != kAllObstacle) search(same, f);
+  if (kinds != 0) search(other, o);
+  for (int l = 0; l < kLanes; ++l) out[l] = ob[l] != 0 ? -(std::sqrt(o[l]) * hf - half) : std::sqrt(f[l]) * hf - half;
+#endif
+}
+
+#if defined(TABV_ESDF_AVX2)
+// The same search and signed metres with AVX2 (kLanes in one register), for a whole row of
+// `width` voxels (a multiple of kLanes); chosen at run time where the CPU has it.
+__attribute__((target("avx2"))) inline __m256 min_plus_lanes_avx2(const float* G, std::ptrdiff_t s) {
+  __m256 b = _mm256_loadu_ps(G);
+  const float* up = G;
+  const float* down = G;
+  for (int d = 1;; ++d) {
+    const __m256 dd = _mm256_set1_ps(static_cast<float>(d * d));
+    if (_mm256_movemask_ps(_mm256_cmp_ps(b, dd, _CMP_GT_OQ)) == 0) break;
+    up -= s;
+    down += s;
+    b = _mm256_min_ps(b, _mm256_add_ps(_mm256_min_ps(_mm256_loadu_ps(up), _mm256_loadu_ps(down)), dd));
+  }
+  return b;
+}
+
+__attribute__((target("avx2"))) void signed_row_avx2(const float* same, const float* other, std::ptrdiff_t s,
+                                                     const std::uint8_t* ob, std::size_t width, float hf, float half,
+                                                     float* out) {
+  static_assert(kLanes == 8, "one AVX register per block");
+  constexpr std::uint64_t kAllObstacle = 0x0101010101010101ull;
+  const __m256 h8 = _mm256_set1_ps(hf), half8 = _mm256_set1_ps(half), sign = _mm256_set1_ps(-0.0f);
+  for (std::size_t i0 = 0; i0 < width; i0 += kLanes) {
+    std::uint64_t kinds = 0;
+    std::memcpy(&kinds, ob + i0, sizeof(kinds));
+    __m256 r;
+    if (kinds == 0) {
+      r = _mm256_sub_ps(_mm256_mul_ps(_mm256_sqrt_ps(min_plus_lanes_avx2(same + i0, s)), h8), half8);
+    } else if (kinds == kAllObstacle) {
+      r = _mm256_xor_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_sqrt_ps(min_plus_lanes_avx2(other + i0, s)), h8), half8),
+                        sign);
+    } else {
+      const __m256 f = _mm256_sub_ps(_mm256_mul_ps(_mm256_sqrt_ps(min_plus_lanes_avx2(same + i0, s)), h8), half8);
+      const __m256 o = _mm256_xor_ps(
+          _mm256_sub_ps(_mm256_mul_ps(_mm256_sqrt_ps(min_plus_lanes_avx2(other + i0, s)), h8), half8), sign);
+      const __m256i lanes =
+          _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(ob + i0)));  // 0 or 1 per lane
+      r = _mm256_blendv_ps(f, o, _mm256_castsi256_ps(_mm256_cmpgt_epi32(lanes, _mm256_setzero_si256())));
+    }
+    _mm256_storeu_ps(out + i0, r);
+  }
+}
+#endif
+
+// Runs f(t, first, last) on [0, count) split into `threads` contiguous parts, t = 0 on the caller.
+template <class F>
+void parallel_for(int threads, std::size_t count, const F& f) {
+  const auto T = static_cast<std::size_t>(std::max(1, threads));
+  if (T == 1 || count < 2) {
+    f(0, std::size_t{0}, count);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(T - 1);
+  for (std::size_t t = 1; t < T; ++t) pool.emplace_back(f, static_cast<int>(t), count * t / T, count * (t + 1) / T);
+  f(0, std::size_t{0}, count / T);
+  for (std::thread& th : pool) th.join();
+}
+
+// Runs f(t, item) for every item of [0, count) on `threads` threads, handing out items one at a
+// time (planes do not cost the same: dynamic is balanced where halves are not).
+template <class F>
+void parallel_items(int threads, std::size_t count, const F& f) {
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&](int t) {
+    for (std::size_t item = next++; item < count; item = next++) f(t, item);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (std::thread& th : pool) th.join();
 }
 
 }  // namespace
@@ -98,187 +362,215 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
     throw std::invalid_argument("Esdf::build: the grid needs at least 2 voxels per axis (got " + std::to_string(n.x()) +
                                 " x " + std::to_string(n.y()) + " x " + std::to_string(n.z()) + ")");
   }
+  const double h = grid.resolution_m();
+  // Truncation (voxels). Below it every value is a whole squared voxel distance (the envelope's
+  // integer arithmetic and the exact float sums of the second pass rely on that: floats hold
+  // such integers exactly below 2^24); at and above it the value is cap.
+  const double cap_voxels = options_.max_distance_m / h;
+  if (!(cap_voxels < 2048.0)) {
+    throw std::invalid_argument("Esdf::build: max_distance_m / resolution_m must be below 2048 (got " +
+                                std::to_string(cap_voxels) + ")");
+  }
   min_W_ = grid.min_W();
   size_ = n;
-  resolution_m_ = grid.resolution_m();
-  const std::size_t count = grid.cell_count();
-  const std::size_t plane = static_cast<std::size_t>(n.x()) * static_cast<std::size_t>(n.y());
-  dist_.resize(count);
-  const bool unknown_is_obstacle = options_.unknown_policy == UnknownPolicy::kOccupied;
-  // One byte per voxel: 1 where the policy makes it an obstacle.
-  obstacle_.resize(count);
-  std::size_t obstacles = 0;
-  {
-    const CellState* s = grid.cells().data();
-    for (std::size_t i = 0; i < count; ++i) {
-      const bool o = s[i] == CellState::kOccupied || (unknown_is_obstacle && s[i] == CellState::kUnknown);
-      obstacle_[i] = o ? 1 : 0;
-      obstacles += o ? 1 : 0;
-    }
-  }
-  states_ = grid.cells();
-  const std::uint8_t* ob = obstacle_.data();
-  const double h = resolution_m_;
-  // Truncation (voxels). Below it every value is a whole squared voxel distance (the envelope's
-  // integer arithmetic relies on that); at and above it the value is cap.
-  const float cap_lin = static_cast<float>(options_.max_distance_m / h);
+  resolution_m_ = h;
+  const auto cap_lin = static_cast<float>(cap_voxels);
   const float cap = cap_lin * cap_lin;
   constexpr float kFar = 1.0e7f;  // "no voxel of the other set in this column yet", > any cap_lin
+  const std::size_t count = grid.cell_count();
+  const auto nx = static_cast<std::size_t>(n.x());
+  const auto ny = static_cast<std::size_t>(n.y());
+  const auto nz = static_cast<std::size_t>(n.z());
+  const std::size_t plane = nx * ny;
+  const int threads = std::max(1, std::min(options_.threads, n.z()));
+  // Obstacle flag (1 where the policy makes the voxel an obstacle), computed where needed, not stored.
+  const std::uint8_t unknown_flag = options_.unknown_policy == UnknownPolicy::kOccupied ? 1 : 0;
+  // Per-plane workspace: rows of sx (nx rounded up to whole lanes, the extra columns 0 and free)
+  // and, for the second pass, `pad` rows of cap above and below the plane.
+  const std::size_t sx = (nx + kLanes - 1) / kLanes * kLanes;
+  const auto pad = static_cast<std::size_t>(std::ceil(cap_lin)) + 1;
+  const int reach = static_cast<int>(pad);  // first pass: farther than this a site gives cap or more
+  const std::size_t padded = (ny + 2 * pad) * sx;
+  dist_.resize(count);
+  states_ = grid.cells();
+  plane_buffer_.resize(plane);
+  scratch_.resize(static_cast<std::size_t>(threads));
+  for (Scratch& s : scratch_) {
+    s.v.resize(nx + 2);
+    s.h.resize(nx + 2);
+    s.zn.resize(nx + 2);
+    s.zd.resize(nx + 2);
+    s.line.resize(std::max(sx, 2 * nx));
+    s.flags.assign(ny * sx, 0);
+    s.same.assign(padded, 0.0f);
+    s.other.assign(padded, 0.0f);
+    std::fill(s.same.begin(), s.same.begin() + static_cast<std::ptrdiff_t>(pad * sx), cap);
+    std::fill(s.other.begin(), s.other.begin() + static_cast<std::ptrdiff_t>(pad * sx), cap);
+    std::fill(s.same.end() - static_cast<std::ptrdiff_t>(pad * sx), s.same.end(), cap);
+    std::fill(s.other.end() - static_cast<std::ptrdiff_t>(pad * sx), s.other.end(), cap);
+  }
+  std::vector<std::size_t> obstacles_of(static_cast<std::size_t>(threads), 0);
   // One field for both sets: for every voxel the squared distance to the nearest voxel of the
   // other set (obstacle voxels: their depth; the others: their distance to the obstacles).
   float* sq = dist_.data();
+  const CellState* st = states_.data();
 
-  // 1. z: exact 1-D distance by a forward and a backward sweep over whole xy planes (streaming).
-  plane_buffer_.resize(plane);
-  float* lin_above = plane_buffer_.data();
-  for (std::size_t c = 0; c < plane; ++c) sq[c] = kFar;
-  for (int k = 1; k < n.z(); ++k) {
-    const std::size_t base = static_cast<std::size_t>(k) * plane;
-    for (std::size_t c = 0; c < plane; ++c) {
-      const std::size_t i = base + c;
-      sq[i] = ob[i] != ob[i - plane] ? 1.0f : sq[i - plane] + 1.0f;
+  // 1. z: exact 1-D distance by a forward and a backward sweep along the columns, streaming over
+  // whole planes (columns split over threads).
+  // The flag as arithmetic on the state's byte (kUnknown 0, kFree 1, kOccupied 2), so that the
+  // sweeps vectorise.
+  static_assert(static_cast<int>(CellState::kUnknown) == 0 && static_cast<int>(CellState::kFree) == 1 &&
+                    static_cast<int>(CellState::kOccupied) == 2,
+                "the sweeps' flag arithmetic");
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(st);
+  const auto flag = [unknown_flag](std::uint8_t s) -> std::uint8_t {
+    return static_cast<std::uint8_t>((s >> 1) | (unknown_flag & static_cast<std::uint8_t>(s == 0)));
+  };
+  parallel_for(threads, plane, [&](int t, std::size_t c0, std::size_t c1) {
+    std::size_t obstacles = 0;
+    for (std::size_t c = c0; c < c1; ++c) {
+      sq[c] = kFar;
+      obstacles += flag(bytes[c]);
     }
-  }
-  // Backward sweep, squaring (and truncating) each plane once it is final.
-  for (int k = n.z() - 1; k >= 0; --k) {
-    const std::size_t base = static_cast<std::size_t>(k) * plane;
-    for (std::size_t c = 0; c < plane; ++c) {
-      const std::size_t i = base + c;
-      float x = sq[i];
-      if (k + 1 < n.z()) x = std::min(x, ob[i] != ob[i + plane] ? 1.0f : lin_above[c] + 1.0f);
-      lin_above[c] = x;
-      sq[i] = x >= cap_lin ? cap : x * x;
-    }
-  }
-
-  // 2. y (stride nx), 3. x (contiguous), plane by plane (planes are independent: split over
-  // threads, each with its own line scratch). Each line is cut into runs of one set; a run is
-  // transformed with the voxels of the other set at its two ends as zeros: a zero there bounds
-  // every value inside the run better than anything beyond it, so the runs are independent and
-  // both fields come out of one pass over every voxel.
-  const int threads = std::max(1, std::min(options_.threads, n.z()));
-  const std::size_t line = static_cast<std::size_t>(n.maxCoeff() + 2);
-  const auto T = static_cast<std::size_t>(threads);
-  line_v_.resize(line * T);
-  line_h_.resize(line * T);
-  line_zn_.resize(line * T);
-  line_zd_.resize(line * T);
-  line_o_.resize(line * T);
-  const auto planes = [&](int t, int k0, int k1) {
-    const std::size_t off = line * static_cast<std::size_t>(t);
-    int* v = line_v_.data() + off;
-    std::int64_t* hh = line_h_.data() + off;
-    std::int64_t* zn = line_zn_.data() + off;
-    std::int64_t* zd = line_zd_.data() + off;
-    std::uint8_t* o = line_o_.data() + off;
-    // One line of length len, element e at base + e * stride. In place: the two end voxels of
-    // the other kind are set to 0 for the run's transform and restored afterwards.
-    const auto transform = [&](std::size_t base, std::ptrdiff_t stride, int len) {
-      float* data = sq + base;
-      const std::uint8_t* obl = ob + base;
-      for (int e = 0; e < len; ++e) o[e] = obl[e * stride];
-      int a = 0;
-      while (a < len) {
-        int b = a;
-        while (b + 1 < len && o[b + 1] == o[a]) ++b;
-        const int s0 = a > 0 ? a - 1 : a;
-        const int s1 = b + 1 < len ? b + 1 : b;
-        const float keep0 = data[s0 * stride], keep1 = data[s1 * stride];
-        if (s0 < a) data[s0 * stride] = 0.0f;
-        if (s1 > b) data[s1 * stride] = 0.0f;
-        edt_1d(data + s0 * stride, stride, s1 - s0 + 1, cap, v, hh, zn, zd);
-        if (s0 < a) data[s0 * stride] = keep0;
-        if (s1 > b) data[s1 * stride] = keep1;
-        a = b + 1;
+    for (std::size_t k = 1; k < nz; ++k) {
+      const std::uint8_t* s1 = bytes + k * plane;
+      const std::uint8_t* s0 = s1 - plane;
+      float* cur = sq + k * plane;
+      const float* below = cur - plane;
+      unsigned plane_obstacles = 0;
+      for (std::size_t c = c0; c < c1; ++c) {
+        const std::uint8_t o = flag(s1[c]);
+        plane_obstacles += o;
+        // 1 at a change of kind, else one more than below (branch-free, exact on whole floats)
+        const auto change = static_cast<float>(o ^ flag(s0[c]));
+        cur[c] = (below[c] + 1.0f) * (1.0f - change) + change;
       }
-    };
-    const auto nx = static_cast<std::ptrdiff_t>(n.x());
-    for (int k = k0; k < k1; ++k) {
-      const std::size_t pbase = static_cast<std::size_t>(k) * plane;
-      for (int i = 0; i < n.x(); ++i) transform(pbase + static_cast<std::size_t>(i), nx, n.y());
-      for (int j = 0; j < n.y(); ++j) transform(pbase + static_cast<std::size_t>(j) * n.x(), 1, n.x());
+      obstacles += plane_obstacles;
     }
-  };
-  if (threads == 1) {
-    planes(0, 0, n.z());
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) {
-      pool.emplace_back(planes, t, n.z() * t / threads, n.z() * (t + 1) / threads);
+    obstacles_of[static_cast<std::size_t>(t)] = obstacles;
+    // Backward sweep, squaring (and truncating) each plane once it is final.
+    float* lin_above = plane_buffer_.data();
+    {
+      float* cur = sq + (nz - 1) * plane;
+      for (std::size_t c = c0; c < c1; ++c) {
+        const float x = cur[c];
+        const auto far = static_cast<float>(x >= cap_lin);
+        lin_above[c] = x;
+        cur[c] = far * cap + (1.0f - far) * (x * x);
+      }
     }
-    planes(0, 0, n.z() / threads);
-    for (std::thread& th : pool) th.join();
-  }
+    for (std::size_t k = nz - 1; k-- > 0;) {
+      const std::uint8_t* s0 = bytes + k * plane;
+      const std::uint8_t* s1 = s0 + plane;
+      float* cur = sq + k * plane;
+      for (std::size_t c = c0; c < c1; ++c) {
+        const auto change = static_cast<float>(flag(s0[c]) ^ flag(s1[c]));
+        const float x = std::min(cur[c], (lin_above[c] + 1.0f) * (1.0f - change) + change);
+        const auto far = static_cast<float>(x >= cap_lin);
+        lin_above[c] = x;
+        cur[c] = far * cap + (1.0f - far) * (x * x);
+      }
+    }
+  });
 
-  // 4. Signed metres in place, zero level on the faces between obstacle and non-obstacle voxels.
-  const float hf = static_cast<float>(h);
+  // 2. x and 3. y, plane by plane (planes are independent: handed out to the threads one at a
+  // time, each thread with its own workspace). Both fields come out of one pass over every voxel:
+  // what is wanted at a voxel is its nearest voxel of the other set, so the other kind's voxels
+  // are zeros.
+  //  x: few sites are left after z (mostly the other kind's voxels), so each contiguous row goes
+  //     through the lower envelope (envelope_line), which costs little per site. The result is
+  //     written as seen from each kind: `same` holds it at non-obstacle voxels and 0 at obstacle
+  //     voxels, `other` the reverse.
+  //  y: after x nearly every voxel is a site, where the envelope's branches cost most. Instead a
+  //     bounded search (min_plus_lanes) over kLanes consecutive voxels of a row at once, over the
+  //     rows above and below (contiguous loads), in the array of the lanes' kind. It stops at the
+  //     distance found, so it costs little near obstacles.
+  // The y pass ends each row with the signed metres (zero level on the faces between obstacle and
+  // non-obstacle voxels) and, if smoothing, the x and y passes of the [1 2 1] / 4 filter.
+  const auto hf = static_cast<float>(h);
   const float half = 0.5f * hf;
-  const auto to_signed = [ob, hf, half](const float* in, std::size_t first, std::size_t n_values, float* out) {
-    for (std::size_t i = 0; i < n_values; ++i) {
-      const float d = std::sqrt(in[i]) * hf - half;
-      out[i] = ob[first + i] != 0 ? -d : d;
+  const bool smooth = options_.smooth;
+#if defined(TABV_ESDF_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2") != 0;
+#endif
+  parallel_items(threads, nz, [&](int t, std::size_t k) {
+    Scratch& s = scratch_[static_cast<std::size_t>(t)];
+    const Envelope w{s.v.data(), s.h.data(), s.zn.data(), s.zd.data()};
+    float* line = s.line.data();
+    std::uint8_t* flags = s.flags.data();
+    float* same = s.same.data() + pad * sx;  // row j at same + j * sx
+    float* other = s.other.data() + pad * sx;
+    const auto s_row = static_cast<std::ptrdiff_t>(sx);
+    float* p = sq + k * plane;
+    const std::uint8_t* pst = bytes + k * plane;
+    for (std::size_t j = 0; j < ny; ++j) {
+      std::uint8_t* fl = flags + j * sx;
+      const std::uint8_t* row_states = pst + j * nx;
+      const std::uint8_t unknown = unknown_flag;  // a local, so that the loop vectorises
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::uint8_t b = row_states[i];
+        fl[i] = static_cast<std::uint8_t>((b >> 1) | (unknown & static_cast<std::uint8_t>(b == 0)));
+      }
+      envelope_line(p + j * nx, fl, n.x(), cap, reach, same + j * sx, other + j * sx, w);
     }
-  };
-  if (options_.smooth) {
-    smooth_field(to_signed);  // converts each line on its first (x) pass
-  } else {
-    to_signed(sq, 0, count, dist_.data());
+    for (std::size_t j = 0; j < ny; ++j) {
+#if defined(TABV_ESDF_AVX2)
+      if (avx2) {
+        signed_row_avx2(same + j * sx, other + j * sx, s_row, flags + j * sx, sx, hf, half, line);
+      } else
+#endif
+      {
+        for (std::size_t i0 = 0; i0 < nx; i0 += kLanes) {
+          signed_lanes(same + j * sx + i0, other + j * sx + i0, s_row, flags + j * sx + i0, hf, half, line + i0);
+        }
+      }
+      float* row = p + j * nx;
+      if (smooth) {
+        row[0] = 0.25f * (3.0f * line[0] + line[1]);
+        for (std::size_t i = 1; i + 1 < nx; ++i) row[i] = 0.25f * (line[i - 1] + 2.0f * line[i] + line[i + 1]);
+        row[nx - 1] = 0.25f * (line[nx - 2] + 3.0f * line[nx - 1]);
+      } else {
+        std::copy(line, line + nx, row);
+      }
+    }
+    if (smooth) {
+      // y: the previous row's unfiltered values in `prev`, the current one in `cur`.
+      float* prev = line;
+      float* cur = line + nx;
+      std::copy(p, p + nx, prev);  // row -1 replicates row 0
+      for (std::size_t j = 0; j < ny; ++j) {
+        float* row = p + j * nx;
+        std::copy(row, row + nx, cur);
+        const float* nxt = j + 1 < ny ? row + nx : cur;
+        for (std::size_t i = 0; i < nx; ++i) row[i] = 0.25f * (prev[i] + 2.0f * cur[i] + nxt[i]);
+        std::swap(prev, cur);
+      }
+    }
+  });
+
+  // 4. z pass of the filter: columns split over threads, the previous plane's unfiltered values
+  // kept aside.
+  if (smooth) {
+    parallel_for(threads, plane, [&](int, std::size_t c0, std::size_t c1) {
+      float* keep = plane_buffer_.data();
+      std::copy(sq + c0, sq + c1, keep + c0);
+      for (std::size_t k = 0; k < nz; ++k) {
+        float* p = sq + k * plane;
+        const float* next = k + 1 < nz ? p + plane : p;
+        for (std::size_t c = c0; c < c1; ++c) {
+          const float cur = p[c];
+          p[c] = 0.25f * (keep[c] + 2.0f * cur + next[c]);
+          keep[c] = cur;
+        }
+      }
+    });
   }
 
   EsdfBuildSummary summary;
   summary.voxels = count;
-  summary.obstacle_voxels = obstacles;
+  for (std::size_t o : obstacles_of) summary.obstacle_voxels += o;
   summary.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return summary;
-}
-
-// [1 2 1] / 4 along x, y and z (borders replicated), in place with a row / plane of the
-// unfiltered values kept aside. The x pass first turns each line into signed metres
-// (to_signed(in, first index, count, out)), which saves a pass over the volume.
-template <class ToSigned>
-void Esdf::smooth_field(const ToSigned& to_signed) {
-  const auto nx = static_cast<std::size_t>(size_.x());
-  const auto ny = static_cast<std::size_t>(size_.y());
-  const auto nz = static_cast<std::size_t>(size_.z());
-  const std::size_t plane = nx * ny;
-  float* a = dist_.data();
-  plane_buffer_.resize(std::max(plane, 2 * nx));
-  float* keep = plane_buffer_.data();
-  // x: one line at a time.
-  for (std::size_t l = 0; l < ny * nz; ++l) {
-    float* d = a + l * nx;
-    to_signed(d, l * nx, nx, keep);
-    d[0] = 0.25f * (3.0f * keep[0] + keep[1]);
-    for (std::size_t i = 1; i + 1 < nx; ++i) d[i] = 0.25f * (keep[i - 1] + 2.0f * keep[i] + keep[i + 1]);
-    d[nx - 1] = 0.25f * (keep[nx - 2] + 3.0f * keep[nx - 1]);
-  }
-  // y: per plane, the previous row's unfiltered values in `keep`, the current one in keep + nx.
-  for (std::size_t k = 0; k < nz; ++k) {
-    float* p = a + k * plane;
-    float* prev = keep;
-    float* cur = keep + nx;
-    std::copy(p, p + nx, prev);  // row -1 replicates row 0
-    for (std::size_t j = 0; j < ny; ++j) {
-      float* row = p + j * nx;
-      const float* next = j + 1 < ny ? row + nx : row;
-      std::copy(row, row + nx, cur);
-      const float* nxt = j + 1 < ny ? next : cur;
-      for (std::size_t i = 0; i < nx; ++i) row[i] = 0.25f * (prev[i] + 2.0f * cur[i] + nxt[i]);
-      std::swap(prev, cur);
-    }
-  }
-  // z: the previous plane's unfiltered values in `keep`.
-  std::copy(a, a + plane, keep);
-  for (std::size_t k = 0; k < nz; ++k) {
-    float* p = a + k * plane;
-    const float* next = k + 1 < nz ? p + plane : p;
-    for (std::size_t c = 0; c < plane; ++c) {
-      const float cur = p[c];
-      const float nxt = k + 1 < nz ? next[c] : cur;
-      p[c] = 0.25f * (keep[c] + 2.0f * cur + nxt);
-      keep[c] = cur;
-    }
-  }
 }
 
 Esdf Esdf::from_world(const sim::World& world, const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W,
@@ -367,10 +659,12 @@ bool Esdf::contains(const Eigen::Vector3d& p_W) const {
 }
 
 std::size_t Esdf::memory_bytes() const {
-  return dist_.capacity() * sizeof(float) + states_.capacity() + obstacle_.capacity() +
-         plane_buffer_.capacity() * sizeof(float) + line_o_.capacity() +
-         (line_h_.capacity() + line_zn_.capacity() + line_zd_.capacity()) * sizeof(std::int64_t) +
-         line_v_.capacity() * sizeof(int);
+  std::size_t bytes = dist_.capacity() * sizeof(float) + states_.capacity() + plane_buffer_.capacity() * sizeof(float);
+  for (const Scratch& s : scratch_) {
+    bytes += (s.line.capacity() + s.same.capacity() + s.other.capacity()) * sizeof(float) + s.flags.capacity() +
+             (s.h.capacity() + s.zn.capacity() + s.zd.capacity()) * sizeof(std::int64_t) + s.v.capacity() * sizeof(int);
+  }
+  return bytes;
 }
 
 }  // namespace tabv::mapping

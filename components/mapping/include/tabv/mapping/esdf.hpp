@@ -3,13 +3,15 @@
 /// Euclidean signed distance field over a bounded box of voxels, the map the planner's collision
 /// cost queries (paper eq. 24). Eigen only: neither PCL nor OctoMap are included here.
 ///
-/// Method: exact squared Euclidean distance transform of Felzenszwalb & Huttenlocher (2012,
-/// "Distance Transforms of Sampled Functions"): a linear 1-D transform along z, then the lower
-/// envelope of parabolas along y and along x. One field holds both the distance of every
-/// non-obstacle voxel to the obstacles and the depth of every obstacle voxel (distance to the
-/// nearest non-obstacle voxel): each line is cut into runs of one kind, transformed independently
-/// with the other kind's voxels at their ends as zeros. Exact between voxel centres, truncated at
-/// max_distance_m.
+/// Method: exact squared Euclidean distance transform, separable as in Felzenszwalb & Huttenlocher
+/// (2012, "Distance Transforms of Sampled Functions"): a linear 1-D transform along z, the lower
+/// envelope of parabolas along x (few sites are left after z), then along y, where nearly every
+/// voxel is a site, a bounded search of the rows above and below, several voxels of a row at once
+/// (SIMD), that stops at the distance found (exact: a farther voxel cannot give less). One field
+/// holds both the distance of every non-obstacle voxel to the obstacles and the depth of every
+/// obstacle voxel (distance to the nearest non-obstacle voxel): each voxel's nearest voxel of the
+/// other set is computed, with the other set's voxels as zeros. Exact between voxel centres,
+/// truncated at max_distance_m (which bounds the search).
 ///
 /// Values (before smoothing, see EsdfOptions::smooth): with h the resolution, a voxel outside the obstacles holds
 /// (distance of its centre to the nearest obstacle voxel centre) - h/2 and an obstacle voxel -(distance to the nearest
@@ -62,7 +64,7 @@ struct EsdfOptions {
   /// 0.2-0.5 m from the surface drops from about 20-40 deg to a few degrees (esdf_test.cpp). Off:
   /// the exact voxel-centre transform.
   bool smooth = true;
-  /// Threads for the y and x passes (planes are independent; the result does not depend on it).
+  /// Threads for every pass (columns or planes are independent; the result does not depend on it).
   int threads = 1;
 };
 
@@ -78,8 +80,8 @@ class Esdf {
   explicit Esdf(const EsdfOptions& options = {});
 
   /// Computes the field over the grid's box (at the grid's resolution). Every dimension must have
-  /// at least 2 voxels (throws std::invalid_argument otherwise). Buffers are reused when the
-  /// voxel count does not grow.
+  /// at least 2 voxels and max_distance_m / resolution must be below 2048 (throws
+  /// std::invalid_argument otherwise). Buffers are reused when the voxel count does not grow.
   EsdfBuildSummary build(const OccupancyGrid& grid);
 
   /// The ground-truth field of a known world over [min_W, max_W] (aligned outward to the
@@ -109,8 +111,8 @@ class Esdf {
   double resolution_m() const { return resolution_m_; }
   const Eigen::Vector3i& size() const { return size_; }
   const EsdfOptions& options() const { return options_; }
-  /// Bytes held (field, states, obstacle flags, a plane of workspace) - what a build of this size
-  /// costs in memory: about 6 bytes per voxel.
+  /// Bytes held (field, states, a plane aside, each thread's workspace of about three padded
+  /// planes) - what a build of this size costs in memory: about 5 bytes per voxel.
   std::size_t memory_bytes() const;
 
  private:
@@ -120,21 +122,23 @@ class Esdf {
            static_cast<std::size_t>(i);
   }
 
-  template <class ToSigned>
-  void smooth_field(const ToSigned& to_signed);
+  // Per-thread workspace of build(), kept between builds.
+  struct Scratch {
+    std::vector<int> v;                   // first pass (lower envelope): sites, ...
+    std::vector<std::int64_t> h, zn, zd;  // ... their offsets and interval ends
+    std::vector<float> line;              // one row's result; two rows for the y smoothing
+    std::vector<std::uint8_t> flags;      // the plane's obstacle flags (rows as in same / other)
+    std::vector<float> same, other;       // second pass: the plane as seen from each kind, padded
+  };
 
   EsdfOptions options_;
   Eigen::Vector3d min_W_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
   double resolution_m_ = 0.1;
-  std::vector<float> dist_;             // signed distance at voxel centres, m
-  std::vector<CellState> states_;       // copy of the input states
-  std::vector<std::uint8_t> obstacle_;  // 1 where the policy makes the voxel an obstacle
-  std::vector<float> plane_buffer_;     // z sweep and smoothing: one plane aside
-  // 1-D transform scratch (size = longest dimension + 1)
-  std::vector<std::int64_t> line_h_, line_zn_, line_zd_;
-  std::vector<int> line_v_;
-  std::vector<std::uint8_t> line_o_;  // the line's obstacle flags
+  std::vector<float> dist_;          // signed distance at voxel centres, m
+  std::vector<CellState> states_;    // copy of the input states
+  std::vector<float> plane_buffer_;  // z sweep and z smoothing: one plane aside
+  std::vector<Scratch> scratch_;     // one per thread
 };
 
 }  // namespace tabv::mapping

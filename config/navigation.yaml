@@ -30,10 +30,12 @@ components:
       # (the simulator waits for the planner; see wait_planner above).
       search: {max_time_s: 10.0}
       refiner: {max_solver_time_s: 10.0}
-      # Gentler than the planner's defaults: at 2 m/s^2 on the ground the pitch of eq. 9 brings the
-      # front rotors within a few cm of the floor, and the sensed map is only as good as the last
-      # frames; 1.5 m/s, 1.5 m/s^2 and 0.6 m from obstacles leave room for both.
-      limits: {max_speed_mps: 1.5, max_accel_mps2: 1.5, safety_distance_m: 0.6}
+      # Gentler than the planner's defaults. On the ground the thrust pitches by sin(theta) =
+      # m a_l / T (eq. 9; 0.91 kg, about 4.5 N): at 1.5 m/s^2 that is 18 deg, and braking with the
+      # tracking error on top tipped the rotor tips (0.23 m out, 0.12 m up) onto the floor
+      # (fence20, seed 1); 1.0 m/s^2 keeps about 12 deg. 0.6 m from obstacles leaves room for a
+      # map that is only as good as the last frames.
+      limits: {max_speed_mps: 1.5, max_accel_mps2: 1.0, safety_distance_m: 0.6}
   - name: mission
     library: tabv_mission_component
     params:

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 
 #include "process.hpp"
@@ -12,15 +13,20 @@
 namespace tabv::test {
 namespace {
 
-TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
-  isolate_dds();
+// config/navigation.yaml on the fence20 world and goals.
+bench::NavigationOptions Fence20(std::uint64_t seed, double max_sim_time_s, double max_wall_time_s) {
   bench::NavigationOptions o;
   o.world_file = std::string(TABV_SOURCE_DIR) + "/config/worlds/fence20.yaml";
   o.goals_file = std::string(TABV_SOURCE_DIR) + "/config/goals/fence20.yaml";
-  o.seed = 1;
-  o.max_sim_time_s = 70.0;
-  o.max_wall_time_s = 400.0;
-  const bench::NavigationResult r = bench::run_navigation(o);
+  o.seed = seed;
+  o.max_sim_time_s = max_sim_time_s;
+  o.max_wall_time_s = max_wall_time_s;
+  return o;
+}
+
+TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
+  isolate_dds();
+  const bench::NavigationResult r = bench::run_navigation(Fence20(1, 70.0, 400.0));
   EXPECT_TRUE(r.success) << r.failure;
   EXPECT_EQ(r.goals_total, 1);
   EXPECT_EQ(r.goals_reached, 1);
@@ -52,12 +58,7 @@ TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
 // within 2 s and fails here.
 TEST(Navigation, SameSeedSameRun) {
   isolate_dds();
-  bench::NavigationOptions o;
-  o.world_file = std::string(TABV_SOURCE_DIR) + "/config/worlds/fence20.yaml";
-  o.goals_file = std::string(TABV_SOURCE_DIR) + "/config/goals/fence20.yaml";
-  o.seed = 3;
-  o.max_sim_time_s = 12.0;
-  o.max_wall_time_s = 200.0;
+  const bench::NavigationOptions o = Fence20(3, 12.0, 200.0);
   const bench::NavigationResult a = bench::run_navigation(o);
   const bench::NavigationResult b = bench::run_navigation(o);
   ASSERT_GT(a.path.size(), 200u);

@@ -12,6 +12,7 @@ add_library(tabv_planner STATIC
   src/planner.cpp
   src/scenarios.cpp
   src/replanner.cpp
+  src/braking.cpp
 )
 add_library(tabv::planner ALIAS tabv_planner)
 target_include_directories(tabv_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -28,6 +29,8 @@ tabv_add_gtest(test_planner LABEL planner
     test/verify_test.cpp
     test/refiner_test.cpp
     test/random_world_test.cpp
+    test/replanner_test.cpp
+    test/braking_test.cpp
   LIBS tabv::planner)
 
 tabv_add_benchmark(bench_planner_core SOURCES bench/bench_planner_core.cpp LIBS tabv::planner)

@@ -23,6 +23,7 @@
 #include "tabv/mapping/occupancy_map.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
+#include "tabv/planner/braking.hpp"
 #include "tabv/planner/esdf_field.hpp"
 #include "tabv/planner/planner.hpp"
 #include "tabv/planner/replanner.hpp"
@@ -150,6 +151,21 @@ class PlannerComponent final : public Component {
     }
   }
 
+  // Publishes a trajectory starting at start_time_s (clock time), planned at t_s; false (and an
+  // error status) if the write fails.
+  bool publish_trajectory(const model::Trajectory& trajectory, double start_time_s, double t_s) {
+    model::trajectory_to_msg(trajectory.pieces(), trajectory.yaw_policy(), trajectory.yaw_rad(), &*traj_msg_);
+    traj_msg_->header.stamp_ns = static_cast<int64_t>(t_s * 1e9);
+    traj_msg_->id = ++trajectory_id_;
+    traj_msg_->start_time_ns = static_cast<int64_t>(std::llround(start_time_s * 1e9));
+    std::string error;
+    if (!traj_pub_.publish(*traj_msg_, &error)) {
+      publish_status(StatusLevel::kError, "cannot publish the trajectory: " + error, t_s);
+      return false;
+    }
+    return true;
+  }
+
   // The ESDF over the planning window from the latest map (free space without one).
   std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, double* build_ms) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -223,7 +239,26 @@ class PlannerComponent final : public Component {
     if (!r.ok()) {
       ++failures_;
       replanner_.plan_failed(t_s);
-      publish_status(StatusLevel::kWarn, std::string("plan failed (") + ToString(r.status) + "): " + r.message, t_s);
+      const std::string text =
+          std::string("plan failed (") + last_reason_ + ", " + ToString(r.status) + "): " + r.message;
+      if (failures_ <= 20 || failures_ % 100 == 0) ctx_.log().warn("%s", text.c_str());
+      publish_status(StatusLevel::kWarn, text, t_s);
+      // No new plan, and the one in force runs into what the map now shows: stop along the
+      // reference (braking.hpp) rather than follow it on; the retries go on from there.
+      // The stop starts at the next check, not lookahead_s ahead: planning time is not needed.
+      double stop_time_s = 0.0;
+      const StartState from = replanner_.start_state(t_s, p, yaw, mode, &stop_time_s, 1.0 / p_.check_rate_hz);
+      const bool moving = from.v_W.norm() > 0.05;
+      if (moving && field_ && replanner_.collision_ahead(t_s, *field_)) {
+        const BrakingResult brake = braking_trajectory(from, p_.limits, p_.refiner.rest_accel_mps2, vehicle_);
+        if (brake.trajectory && publish_trajectory(*brake.trajectory, stop_time_s, t_s)) {
+          replanner_.set_trajectory(brake.trajectory, stop_time_s, t_s);
+          replanner_.plan_failed(t_s);
+          ++brakes_;
+          ctx_.log().warn("braking: trajectory %llu stops in %.1f s (the one in force runs into the map)",
+                          static_cast<unsigned long long>(trajectory_id_), brake.duration_s);
+        }
+      }
       return;
     }
     // Planning takes wall time while the simulator goes on: the start may have passed by now. From
@@ -242,15 +277,7 @@ class PlannerComponent final : public Component {
       last_late_s_ = now_s - start_time_s;
       ++late_plans_;
     }
-    model::trajectory_to_msg(r.trajectory->pieces(), r.trajectory->yaw_policy(), r.trajectory->yaw_rad(), &*traj_msg_);
-    traj_msg_->header.stamp_ns = static_cast<int64_t>(t_s * 1e9);
-    traj_msg_->id = ++trajectory_id_;
-    traj_msg_->start_time_ns = static_cast<int64_t>(std::llround(start_time_s * 1e9));
-    std::string error;
-    if (!traj_pub_.publish(*traj_msg_, &error)) {
-      publish_status(StatusLevel::kError, "cannot publish the trajectory: " + error, t_s);
-      return;
-    }
+    if (!publish_trajectory(*r.trajectory, start_time_s, t_s)) return;
     replanner_.set_trajectory(r.trajectory, start_time_s, t_s);
     ctx_.log().info(
         "trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms; %zu occupied voxels (map of "
@@ -273,6 +300,7 @@ class PlannerComponent final : public Component {
     status_.publish(level, message,
                     {{"plans", static_cast<double>(plans_)},
                      {"failures", static_cast<double>(failures_)},
+                     {"brakes", static_cast<double>(brakes_)},
                      {"trajectory_id", static_cast<double>(trajectory_id_)},
                      {"goal_id", static_cast<double>(replanner_.goal_id())},
                      {"frontend_ms", last_frontend_ms_},
@@ -305,6 +333,7 @@ class PlannerComponent final : public Component {
   std::uint64_t trajectory_id_ = 0;
   int plans_ = 0;
   int failures_ = 0;
+  int brakes_ = 0;  ///< stopping trajectories published after a failed plan
   std::string last_reason_ = "none";
   double last_frontend_ms_ = 0.0;
   double last_backend_ms_ = 0.0;

@@ -161,6 +161,17 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
       const KinodynamicSearch search(search_params_, search_limits, vehicle_);
       result.search = search.Search(start, goal, field);
       result.frontend_s += result.search.time_s;
+      const double narrow = limits_.vehicle_radius_m + retry_.narrow_clearance_margin_m;
+      if (attempt == 0 && result.search.status == SearchStatus::kNoPath && narrow < limits_.safety_distance_m) {
+        search_limits.safety_distance_m = narrow;
+        const KinodynamicSearch narrow_search(search_params_, search_limits, vehicle_);
+        SearchSummary second = narrow_search.Search(start, goal, field);
+        result.frontend_s += second.time_s;
+        if (second.ok()) {
+          result.search = std::move(second);
+          result.attempt_reasons.push_back("no path at d_s: searched at the radius + narrow_clearance_margin_m");
+        }
+      }
       if (!result.search.ok()) {
         if (attempt == 0) {
           result.status = IsInputError(result.search.status) ? PlanStatus::kInvalidInput : PlanStatus::kNoPath;

@@ -63,23 +63,31 @@ ReplanReason Replanner::should_replan(double t_s, const Eigen::Vector3d& p_W, co
   const double t_traj = t_s - start_time_s_;
   // A trajectory that has ended short of the goal (a partial plan) is replanned at once.
   if (t_traj > trajectory_->duration_s()) return ReplanReason::kPeriod;
-  if (field != nullptr && t_s - planned_at_s_ >= params_.min_replan_interval_s) {
-    const double end = std::min(trajectory_->duration_s(), t_traj + params_.collision_check_horizon_s);
-    Eigen::Vector3d derivs[5];
-    for (double t = std::max(0.0, t_traj); t <= end; t += params_.collision_check_step_s) {
-      trajectory_->flat_derivatives(t, derivs);
-      if (field->distance(derivs[0]) < clearance_m_) return ReplanReason::kCollisionAhead;
-    }
+  if (field != nullptr && t_s - planned_at_s_ >= params_.min_replan_interval_s && collision_ahead(t_s, *field)) {
+    return ReplanReason::kCollisionAhead;
   }
   if (t_s - planned_at_s_ >= params_.replan_period_s) return ReplanReason::kPeriod;
   return ReplanReason::kNone;
 }
 
+bool Replanner::collision_ahead(double t_s, const DistanceField& field) const {
+  if (!trajectory_) return false;
+  const double t_traj = t_s - start_time_s_;
+  const double end = std::min(trajectory_->duration_s(), t_traj + params_.collision_check_horizon_s);
+  Eigen::Vector3d derivs[5];
+  for (double t = std::max(0.0, t_traj); t <= end; t += params_.collision_check_step_s) {
+    trajectory_->flat_derivatives(t, derivs);
+    if (field.distance(derivs[0]) < clearance_m_ + params_.collision_check_margin_m) return true;
+  }
+  return false;
+}
+
 StartState Replanner::start_state(double t_s, const Eigen::Vector3d& p_W, double yaw_rad, model::Mode mode,
-                                  double* start_time_s) const {
+                                  double* start_time_s, double lookahead_s) const {
   StartState s;
+  const double lookahead = lookahead_s < 0.0 ? params_.lookahead_s : lookahead_s;
   if (trajectory_) {
-    const double t_start = t_s + params_.lookahead_s;
+    const double t_start = t_s + lookahead;
     const double t_traj = t_start - start_time_s_;
     if (t_traj >= 0.0 && t_traj <= trajectory_->duration_s()) {
       const model::TrajectorySample sample = trajectory_->evaluate(t_traj);
@@ -97,7 +105,7 @@ StartState Replanner::start_state(double t_s, const Eigen::Vector3d& p_W, double
   s.p_W = p_W;
   s.heading_rad = yaw_rad;
   s.mode = mode;
-  *start_time_s = t_s + params_.lookahead_s;
+  *start_time_s = t_s + lookahead;
   return s;
 }
 

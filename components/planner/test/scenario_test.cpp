@@ -108,6 +108,31 @@ TEST(ScenarioTest, LowWallIsDrivenAround) {
   EXPECT_LT(r.verify.max_ground_deviation_m, 0.05);
 }
 
+// A start inside a corridor narrower than 2 d_s (walls 0.48 m from its axis, d_s = 0.5 m, radius
+// 0.35 m) too tall to fly over: the search at d_s finds no path, the narrow search (radius + 0.1 m)
+// drives out. Without it (a margin that reaches d_s) the plan fails.
+TEST(ScenarioTest, StartInAGapNarrowerThanTheSafetyDistanceDrivesOut) {
+  PrimitiveField world(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -4, 0), Eigen::Vector3d(12, 4, 3.5)));
+  world.add_box({Eigen::Vector3d(-1, 0.48, 0), Eigen::Vector3d(3, 1.5, 5)});
+  world.add_box({Eigen::Vector3d(-1, -1.5, 0), Eigen::Vector3d(3, -0.48, 5)});
+  const Planner planner = MakePlanner();
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(8, 0, 0), &world);
+  Print("narrow gap", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_FALSE(r.attempt_reasons.empty());
+  EXPECT_NE(r.attempt_reasons.front().find("no path at d_s"), std::string::npos);
+  EXPECT_GT(r.verify.min_clearance_m, PlannerLimits().vehicle_radius_m);
+
+  SearchParams search;
+  search.max_time_s = 600.0;
+  RefinerOptions refiner;
+  refiner.max_solver_time_s = 600.0;
+  RetryParams no_narrow;
+  no_narrow.narrow_clearance_margin_m = PlannerLimits().safety_distance_m - PlannerLimits().vehicle_radius_m;
+  const Planner strict(PlannerLimits(), search, refiner, VerifyParams(), no_narrow, model::VehicleParams());
+  EXPECT_EQ(strict.Plan(GroundStart(0, 0, 0), GroundGoal(8, 0, 0), &world).status, PlanStatus::kNoPath);
+}
+
 // The goal is 3 m behind the vehicle, facing the other way: a U-turn, forward all the time.
 TEST(ScenarioTest, GoalBehindTurnsWithoutLateralMotion) {
   const PrimitiveField world = open_world();

@@ -214,6 +214,18 @@ NavigationResult run_navigation(const NavigationOptions& options) {
           planned.points.push_back(d[0]);
           planned.aerial.push_back(a.trajectory->mode_at(t) == model::Mode::kAerial);
         }
+        if (world) {
+          // On the true world, terrestrial pieces at the contact height (as the tracking error).
+          for (double t = 0.0; t <= a.trajectory->duration_s(); t += 0.02) {
+            a.trajectory->flat_derivatives(t, d);
+            if (a.trajectory->mode_at(t) == model::Mode::kTerrestrial) d[0].z() = vehicle.contact_height_m();
+            const double c = world->signed_distance(d[0], nullptr);
+            if (c < planned.true_min_clearance_m) {
+              planned.true_min_clearance_m = c;
+              planned.true_min_clearance_time_s = a.start_time_s + t;
+            }
+          }
+        }
         result.trajectories.push_back(std::move(planned));
         pending = a;  // in force from its start time on
       });
@@ -398,6 +410,16 @@ nlohmann::json to_json(const NavigationResult& r) {
   j["wall_time_s"] = r.wall_time_s;
   j["real_time_factor"] = r.real_time_factor;
   j["replans"] = r.replans;
+  // Per plan: its least true clearance over its whole duration and when (diagnostic: a plan through
+  // an unseen obstacle shows as < 0 here even if a later plan replaced it in time).
+  nlohmann::json plans = nlohmann::json::array();
+  for (const PlannedTrajectory& p : r.trajectories) {
+    plans.push_back({{"id", p.id},
+                     {"start_time_s", p.start_time_s},
+                     {"true_min_clearance_m", p.true_min_clearance_m},
+                     {"true_min_clearance_time_s", p.true_min_clearance_time_s}});
+  }
+  j["plans"] = plans;
   j["plan_failures"] = r.plan_failures;
   j["late_plans"] = r.late_plans;
   j["tracking_rmse_m"] = r.tracking_rmse_m;

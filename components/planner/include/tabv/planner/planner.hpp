@@ -9,6 +9,10 @@
 ///   2. refine the search path again with its durations times relaxed_time_scale (a relaxed
 ///      allocation) and twice the iterations;
 ///   3. search again with the clearance widened by reseed_clearance_m (another seed path), refine.
+/// If the search of attempt 0 finds no path (open set exhausted) and d_s is above the vehicle radius,
+/// it searches once more keeping only radius + narrow_clearance_margin_m (a vehicle that is already
+/// closer than d_s to obstacles, e.g. in a gap it was planned through, can get out; the refinement
+/// still pushes towards d_s and verify() still asks for the radius).
 /// If nothing passes, the result is a failure with the reason of the last attempt and no trajectory.
 /// The path is cut at cusps (a stop where the driving direction changes, only with allow_reverse):
 /// each stretch is refined with rest conditions at its ends and the pieces are concatenated.
@@ -33,6 +37,8 @@ struct RetryParams {
   double retime_scale = 1.15;       ///< duration factor of attempt 1
   double relaxed_time_scale = 1.5;  ///< duration factor of attempt 2
   double reseed_clearance_m = 0.2;  ///< extra search clearance of attempt 3
+  /// Search clearance above the vehicle radius of the narrow search after "no path" (see above).
+  double narrow_clearance_margin_m = 0.1;
 
   template <class V>
   void visit(V& v) {
@@ -40,6 +46,8 @@ struct RetryParams {
     v("retime_scale", retime_scale, {"", 1.0, 10.0, "duration factor of the re-timed attempt"});
     v("relaxed_time_scale", relaxed_time_scale, {"", 1.0, 10.0, "duration factor of the relaxed attempt"});
     v("reseed_clearance_m", reseed_clearance_m, {"m", 0.0, 5.0, "extra search clearance of the reseeded attempt"});
+    v("narrow_clearance_margin_m", narrow_clearance_margin_m,
+      {"m", 0.0, 5.0, "clearance above the radius of the search after 'no path'"});
   }
 };
 

@@ -5,11 +5,10 @@
 ///
 /// Replans when the goal changes, when there is no trajectory, on a period, and when the map shows
 /// the trajectory ahead within collision_check_horizon_s closer to an obstacle than the vehicle
-/// radius. A new trajectory starts lookahead_s ahead of now from the reference state of the
-/// trajectory in force at that time (position, velocity, acceleration, heading, mode), so the
-/// reference the NMPC tracks stays continuous; without one it starts from the odometry at rest.
-/// The planning window (where the ESDF is built) is the box around start and goal grown by
-/// window_margin_m, from the ground to max_flight_height_m.
+/// radius plus collision_check_margin_m. A new trajectory starts lookahead_s ahead of now from the reference state of
+/// the trajectory in force at that time (position, velocity, acceleration, heading, mode), so the reference the NMPC
+/// tracks stays continuous; without one it starts from the odometry at rest. The planning window (where the ESDF is
+/// built) is the box around start and goal grown by window_margin_m, from the ground to max_flight_height_m.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -28,11 +27,15 @@ struct ReplanParams {
   double lookahead_s = 0.6;                ///< a new trajectory starts this far ahead of now (> planning latency)
   double collision_check_horizon_s = 4.0;  ///< how far ahead the trajectory is checked on each new map
   double collision_check_step_s = 0.05;    ///< sampling of that check
-  double min_replan_interval_s = 0.5;      ///< never more often than this (map-triggered replans)
-  double retry_interval_s = 1.0;           ///< after a failed plan, try again after this long
-  double window_margin_m = 4.0;            ///< the planning window around start and goal
-  double esdf_resolution_m = 0.1;          ///< voxel size of the planning ESDF
-  double goal_reached_m = 0.3;             ///< no replanning within this distance of the goal
+  /// The check asks for the vehicle radius plus this: the map's voxels, the tracking error and a
+  /// pillar seen only in part would otherwise let a trajectory graze what it passes (the plans
+  /// themselves keep d_s).
+  double collision_check_margin_m = 0.1;
+  double min_replan_interval_s = 0.5;  ///< never more often than this (map-triggered replans)
+  double retry_interval_s = 1.0;       ///< after a failed plan, try again after this long
+  double window_margin_m = 4.0;        ///< the planning window around start and goal
+  double esdf_resolution_m = 0.1;      ///< voxel size of the planning ESDF
+  double goal_reached_m = 0.3;         ///< no replanning within this distance of the goal
 
   template <class V>
   void visit(V& v) {
@@ -41,6 +44,8 @@ struct ReplanParams {
     v("collision_check_horizon_s", collision_check_horizon_s,
       {"s", 0.1, 60.0, "how far ahead the trajectory is checked on the map"});
     v("collision_check_step_s", collision_check_step_s, {"s", 0.005, 1.0, "sampling of that check"});
+    v("collision_check_margin_m", collision_check_margin_m,
+      {"m", 0.0, 5.0, "the check asks for the vehicle radius plus this"});
     v("min_replan_interval_s", min_replan_interval_s, {"s", 0.0, 60.0, "no map-triggered replan more often"});
     v("retry_interval_s", retry_interval_s, {"s", 0.0, 60.0, "wait after a failed plan"});
     v("window_margin_m", window_margin_m, {"m", 0.5, 100.0, "planning window margin around start and goal"});
@@ -65,14 +70,18 @@ class Replanner {
   void plan_failed(double t_s);
   void clear_goal() { goal_.reset(); }
 
+  /// Whether the trajectory in force, from t_s on for collision_check_horizon_s, comes closer to an
+  /// obstacle of `field` than the vehicle radius plus collision_check_margin_m.
+  bool collision_ahead(double t_s, const DistanceField& field) const;
   /// Whether to plan now. `field` (may be null) is the latest map for the collision check.
   ReplanReason should_replan(double t_s, const Eigen::Vector3d& p_W, const DistanceField* field) const;
 
   /// The start of a new plan made at t_s: the reference of the trajectory in force at
   /// t_s + lookahead_s, else the odometry (position, heading, mode) at rest. *start_time_s is the
   /// clock time the new trajectory starts at.
-  StartState start_state(double t_s, const Eigen::Vector3d& p_W, double yaw_rad, model::Mode mode,
-                         double* start_time_s) const;
+  /// lookahead_s < 0: ReplanParams::lookahead_s (a stop starts sooner, see the component).
+  StartState start_state(double t_s, const Eigen::Vector3d& p_W, double yaw_rad, model::Mode mode, double* start_time_s,
+                         double lookahead_s = -1.0) const;
 
   /// Box around start and goal grown by window_margin_m, z from ground_z to ground_z + height_m.
   Eigen::AlignedBox3d window(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, double ground_z,

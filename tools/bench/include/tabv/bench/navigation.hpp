@@ -67,6 +67,10 @@ struct PlannedTrajectory {
   double start_time_s = 0.0;
   std::vector<Eigen::Vector3d> points;  ///< sampled every 0.1 s
   std::vector<bool> aerial;
+  /// Least true distance to an obstacle along the whole trajectory (terrestrial pieces at the
+  /// contact height), and when (clock time); infinity without a world file.
+  double true_min_clearance_m = std::numeric_limits<double>::infinity();
+  double true_min_clearance_time_s = 0.0;
 };
 
 struct NavigationResult {

@@ -18,7 +18,7 @@ components:
       wait_planner: true             # next step: perception and planning take no sim time, runs repeat
       wait_mission: true
       planner_period_s: 0.1          # = the planner's 1 / check_rate_hz and the mission's check_period_s
-      lockstep_timeout_s: 2.0        # planning may take a while on a loaded machine
+      lockstep_timeout_s: 30.0       # above the planner's iteration budgets on a loaded machine (CI)
   - name: mapping
     library: tabv_mapping_component
     params:
@@ -47,4 +47,4 @@ components:
     library: tabv_indi_component
     params:
       lockstep_control_period_s: 0.005
-      lockstep_timeout_s: 0.5
+      lockstep_timeout_s: 5.0        # a loaded machine can hold the NMPC thread for longer than 0.5 s

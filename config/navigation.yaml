@@ -18,7 +18,7 @@ components:
       wait_planner: true             # next step: perception and planning take no sim time, runs repeat
       wait_mission: true
       planner_period_s: 0.1          # = the planner's 1 / check_rate_hz and the mission's check_period_s
-      lockstep_timeout_s: 30.0       # above the planner's iteration budgets on a loaded machine (CI)
+      lockstep_timeout_s: 10.0       # the most the simulator allows: planning on a loaded machine (CI)
   - name: mapping
     library: tabv_mapping_component
     params:

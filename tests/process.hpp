@@ -87,6 +87,26 @@ class Process {
 
 using testing::isolate_dds;
 
+/// What a finished child returned and printed; hung = it was still running after the timeout (then
+/// killed, code -1).
+struct ProcessResult {
+  int code = -1;
+  std::string out;
+  bool core = false;
+  bool hung = false;
+};
+
+/// Runs `args` to its end, at most `timeout`.
+inline ProcessResult run_process(const std::vector<std::string>& args, std::chrono::milliseconds timeout) {
+  Process p(args);
+  ProcessResult r;
+  r.hung = !p.wait(timeout);
+  r.code = r.hung ? -1 : p.exit_code();
+  r.out = p.output();
+  r.core = !r.hung && p.dumped_core();
+  return r;
+}
+
 inline int count_lines_with(const std::string& text, const std::string& needle) {
   int n = 0;
   std::stringstream ss(text);

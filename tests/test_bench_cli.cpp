@@ -14,19 +14,14 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::vector<std::string>& args) {
-  Process p(args);
-  EXPECT_TRUE(p.wait(20s)) << args[0] << " hung";
-  return {p.exit_code(), p.output()};
+ProcessResult run(const std::vector<std::string>& args) {
+  ProcessResult r = run_process(args, 20s);
+  EXPECT_FALSE(r.hung) << args[0] << " hung";
+  return r;
 }
 
 void expect_error(const std::vector<std::string>& args, const std::string& expected) {
-  const Result r = run(args);
+  const ProcessResult r = run(args);
   std::string cmd;
   for (const std::string& a : args) cmd += a + " ";
   EXPECT_EQ(r.code, 2) << cmd << "\n" << r.out;

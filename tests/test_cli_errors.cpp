@@ -10,19 +10,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Result {
-  int code;
-  std::string out;
-  bool core;
-};
-
-Result run_tabv(const std::vector<std::string>& args) {
+ProcessResult run_tabv(const std::vector<std::string>& args) {
   isolate_dds();
   std::vector<std::string> all{TABV_EXE};
   all.insert(all.end(), args.begin(), args.end());
-  Process p(all);
-  EXPECT_TRUE(p.wait(20s)) << "tabv hung";
-  return {p.exit_code(), p.output(), p.dumped_core()};
+  ProcessResult r = run_process(all, 20s);
+  EXPECT_FALSE(r.hung) << "tabv hung";
+  return r;
 }
 
 std::string write_graph(const std::string& name, const std::string& text) {
@@ -34,7 +28,7 @@ std::string write_graph(const std::string& name, const std::string& text) {
 // Runs a graph file that must fail; checks the single error line.
 void expect_graph_error(const std::string& name, const std::string& text, const std::string& expected_part) {
   const std::string path = write_graph(name, text);
-  Result r = run_tabv({"run", path, "--duration", "1"});
+  ProcessResult r = run_tabv({"run", path, "--duration", "1"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_FALSE(r.core);
   std::string first_line = r.out.substr(0, r.out.find('\n'));
@@ -84,7 +78,7 @@ TEST(CliErrors, TwoTypesOnOneTopic) {
   const std::string path = write_graph(
       "two_types",
       "components:\n  - {name: t, library: tabv_example_talker}\n  - {name: o, library: tabv_test_odom_pub}\n");
-  Result r = run_tabv({"run", path});
+  ProcessResult r = run_tabv({"run", path});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "tabv: error: graph " + path + ": topic '/ping' has two types: component '/t' (" + path +
                        ":2) publishes tabv::msgs::Ping (port 'ping'), but component '/o' (" + path +
@@ -95,7 +89,7 @@ TEST(CliErrors, TwoTypesOnOneTopic) {
 TEST(CliErrors, BadCommandLine) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"run", "/nonexistent.yaml"}, {"run"}, {"frobnicate"}, {"run", "x", "--domain", "999"}, {}}) {
-    Result r = run_tabv(args);
+    ProcessResult r = run_tabv(args);
     EXPECT_EQ(r.code, 2) << r.out;
     EXPECT_FALSE(r.core);
   }
@@ -103,7 +97,7 @@ TEST(CliErrors, BadCommandLine) {
 
 TEST(CliErrors, HelpOnEveryLevel) {
   for (const auto& args : std::vector<std::vector<std::string>>{{"--help"}, {"run", "--help"}}) {
-    Result r = run_tabv(args);
+    ProcessResult r = run_tabv(args);
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
   }

@@ -13,17 +13,12 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result tabv(const std::vector<std::string>& args) {
+ProcessResult tabv(const std::vector<std::string>& args) {
   std::vector<std::string> all{TABV_EXE};
   all.insert(all.end(), args.begin(), args.end());
-  Process p(all);
-  EXPECT_TRUE(p.wait(30s)) << "tabv hung";
-  return {p.exit_code(), p.output()};
+  ProcessResult r = run_process(all, 30s);
+  EXPECT_FALSE(r.hung) << "tabv hung";
+  return r;
 }
 
 // The ping graph with the talker at 100 Hz, running for the whole test suite of this process.
@@ -51,13 +46,13 @@ Process* CliLive::run_ = nullptr;
 std::string CliLive::graph_path_;
 
 TEST_F(CliLive, TopicListShowsTopicsWithTypes) {
-  Result r = tabv({"topic", "list", "-t", "--wait", "1.5"});
+  ProcessResult r = tabv({"topic", "list", "-t", "--wait", "1.5"});
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("/ping [tabv::msgs::Ping]"), std::string::npos) << r.out;
 }
 
 TEST_F(CliLive, EchoOncePrintsFieldNamesAndValues) {
-  Result r = tabv({"topic", "echo", "/ping", "--once", "--timeout", "10"});
+  ProcessResult r = tabv({"topic", "echo", "/ping", "--once", "--timeout", "10"});
   ASSERT_EQ(r.code, 0) << r.out;
   // The talker's content rule for message n: position (n, 2n, 3n), samples[k] = n + 0.5 k, text "hi n".
   std::smatch m;
@@ -80,7 +75,7 @@ TEST_F(CliLive, EchoOncePrintsFieldNamesAndValues) {
 }
 
 TEST_F(CliLive, HzReportsTheRateWithinTenPercent) {
-  Result r = tabv({"topic", "hz", "/ping", "--duration", "3"});
+  ProcessResult r = tabv({"topic", "hz", "/ping", "--duration", "3"});
   ASSERT_EQ(r.code, 0) << r.out;
   std::string last;
   const std::regex rate(R"(average rate: ([0-9.]+))");
@@ -92,7 +87,7 @@ TEST_F(CliLive, HzReportsTheRateWithinTenPercent) {
 }
 
 TEST_F(CliLive, InfoVerboseNamesThePublishingComponent) {
-  Result r = tabv({"topic", "info", "/ping", "-v", "--wait", "1.5"});
+  ProcessResult r = tabv({"topic", "info", "/ping", "-v", "--wait", "1.5"});
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("Type: tabv::msgs::Ping"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Publisher count: 1"), std::string::npos) << r.out;
@@ -105,14 +100,14 @@ TEST_F(CliLive, InfoVerboseNamesThePublishingComponent) {
 }
 
 TEST_F(CliLive, NodeListShowsTheComponents) {
-  Result r = tabv({"node", "list", "--wait", "1.5"});
+  ProcessResult r = tabv({"node", "list", "--wait", "1.5"});
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("/talker\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("/listener\n"), std::string::npos) << r.out;
 }
 
 TEST_F(CliLive, UnknownTopicExitsOneWithAMessage) {
-  Result r = tabv({"topic", "echo", "/nope", "--once", "--wait", "0.5"});
+  ProcessResult r = tabv({"topic", "echo", "/nope", "--once", "--wait", "0.5"});
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("no publisher of '/nope'"), std::string::npos) << r.out;
 }

@@ -103,12 +103,12 @@ int main(int argc, char** argv) {
       std::printf("heading-goals (Fig. 5), %s planner, seed %llu\n", planner_name.c_str(),
                   static_cast<unsigned long long>(seed));
       std::printf("| metric | %s | paper |\n|---|---|---|\n", planner_name.c_str());
-      std::printf("| goals reached | %d / %d | %s |\n", r.goals_reached, r.goals_total,
+      std::printf("| goals reached | %d / %d | %s |\n", r.run.goals_reached, r.goals_total,
                   planner_name == "proposed" ? "all" : "not even the first");
       std::printf("| max lateral slip | %.3f m/s | - |\n", r.max_lateral_slip_mps);
       std::printf("| max heading rate | %.3f rad/s | - |\n", r.max_heading_rate_radps);
       std::printf("| crashed | %s | - |\n", r.crashed ? "yes" : "no");
-      std::printf("| lockstep timeouts | %d | - |\n", r.lockstep_timeouts);
+      std::printf("| lockstep timeouts | %d | - |\n", r.run.lockstep_timeouts);
       std::printf("| plans / failures | %d / %d | - |\n", r.run.replans, r.run.plan_failures);
       std::printf("| sim / wall time | %.1f s / %.1f s | - |\n", r.run.sim_time_s, r.run.wall_time_s);
       if (!json_path.empty()) {

@@ -64,8 +64,10 @@ TEST(BrakingTest, TerrestrialAtFullSpeed) {
   const BrakeRun r = Brake(Mode::kTerrestrial, Eigen::Vector3d(1.5 * std::cos(0.3), 1.5 * std::sin(0.3), 0),
                            Eigen::Vector3d::Zero(), 0.3);
   ExpectStops(r);
-  // A constant deceleration of a_max would stop in v^2 / (2 a_max) = 0.56 m; this one takes longer.
-  EXPECT_GT(0.5 * r.result.duration_s * 1.5, 0.56);
+  // A constant deceleration of a_max would stop in v^2 / (2 a_max) = 0.56 m; this one, within the
+  // limit, stops at v T / 2, farther.
+  const double stop_distance_m = 0.5 * r.start.v_W.norm() * r.result.duration_s;
+  EXPECT_GT(stop_distance_m, 1.5 * 1.5 / (2.0 * PlannerLimits().max_accel_mps2));
 }
 
 TEST(BrakingTest, TerrestrialWhileAccelerating) {

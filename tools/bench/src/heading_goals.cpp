@@ -49,9 +49,7 @@ HeadingGoalsResult run_heading_goals(const HeadingGoalsOptions& options) {
   nav.max_wall_time_s = options.max_wall_time_s;
   r.run = run_navigation(nav);
 
-  r.goals_reached = r.run.goals_reached;
   r.goals_total = r.run.goals_total > 0 ? r.run.goals_total : static_cast<int>(r.goals.size());
-  r.lockstep_timeouts = r.run.lockstep_timeouts;
   for (const PathSample& s : r.run.path) {
     r.max_tilt_rad = std::max(r.max_tilt_rad, s.tilt_rad);
     if (s.aerial) continue;  // the wheels' constraint holds on the ground only
@@ -67,13 +65,13 @@ nlohmann::json to_json(const HeadingGoalsResult& r) {
   j["case"] = "heading-goals";
   j["planner"] = r.options.planner;
   j["seed"] = r.options.seed;
-  j["goals_reached"] = r.goals_reached;
+  j["goals_reached"] = r.run.goals_reached;
   j["goals_total"] = r.goals_total;
   j["max_lateral_slip_mps"] = r.max_lateral_slip_mps;
   j["max_heading_rate_radps"] = r.max_heading_rate_radps;
   j["max_tilt_rad"] = r.max_tilt_rad;
   j["crashed"] = r.crashed;
-  j["lockstep_timeouts"] = r.lockstep_timeouts;
+  j["lockstep_timeouts"] = r.run.lockstep_timeouts;
   nlohmann::json goals = nlohmann::json::array();
   for (const HeadingGoal& g : r.goals) {
     goals.push_back({{"position_m", {g.p_W.x(), g.p_W.y(), g.p_W.z()}}, {"heading_rad", g.heading_rad}});
@@ -151,7 +149,7 @@ std::string heading_goals_svg(const HeadingGoalsResult& r) {
   }
   for (std::size_t k = 0; k < r.goals.size(); ++k) {
     const HeadingGoal& g = r.goals[k];
-    const bool reached = static_cast<int>(k) < r.goals_reached;
+    const bool reached = static_cast<int>(k) < r.run.goals_reached;
     s << "<circle cx=\"" << X(g.p_W.x()) << "\" cy=\"" << Y(g.p_W.y()) << "\" r=\"" << 0.4 * scale
       << "\" fill=\"none\" stroke=\"" << (reached ? "#1e88e5" : "#e53935") << "\" stroke-width=\"1.5\"/>";
     if (std::isfinite(g.heading_rad)) s << arrow(g.p_W.x(), g.p_W.y(), g.heading_rad, 0.8, "#1e88e5", 2.5);
@@ -159,7 +157,7 @@ std::string heading_goals_svg(const HeadingGoalsResult& r) {
   }
   const double ly = Y(y0) + 22;
   s << "<text x=\"20\" y=\"" << ly << "\">heading goals, " << r.options.planner << " planner (seed " << r.options.seed
-    << "): " << r.goals_reached << "/" << r.goals_total << " goals, max lateral slip "
+    << "): " << r.run.goals_reached << "/" << r.goals_total << " goals, max lateral slip "
     << fmt("%.2f m/s, max heading rate %.2f rad/s", r.max_lateral_slip_mps, r.max_heading_rate_radps)
     << (r.crashed ? ", CRASHED" : "") << "</text>\n";
   s << "<text x=\"20\" y=\"" << ly + 18

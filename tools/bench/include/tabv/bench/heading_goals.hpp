@@ -41,15 +41,13 @@ struct HeadingGoal {
 
 struct HeadingGoalsResult {
   HeadingGoalsOptions options;
-  NavigationResult run;  ///< the recorded run (path with yaw, slip and heading rate; trajectories)
+  NavigationResult run;  ///< the recorded run (goals reached, lockstep timeouts, path with yaw, slip, heading rate)
   std::vector<HeadingGoal> goals;
-  int goals_reached = 0;
-  int goals_total = 0;
+  int goals_total = 0;  ///< of the goal file (the run's count when it reported one)
   double max_lateral_slip_mps = 0.0;
   double max_heading_rate_radps = 0.0;
   double max_tilt_rad = 0.0;
   bool crashed = false;
-  int lockstep_timeouts = 0;
 };
 
 /// Runs the case. Throws tabv::Error for bad options (planner not proposed|previous, bad files).

@@ -192,19 +192,28 @@ void envelope_line(const float* g, const std::uint8_t* ob, int n, float cap, int
 // Second pass, kLanes consecutive voxels of a row at once: b[l] <- min_d G[l + d s], G[l - d s]
 // + d^2 (G[l] for d = 0), d = 1, 2, ... while d^2 < the largest b of the lanes. Exact: a voxel
 // at d^2 >= b cannot lower b (G >= 0). G holds whole squared distances (and cap), so the float
-// arithmetic is exact. The rows above and below the plane hold cap (at least sqrt(cap) + 1 of them).
+// arithmetic is exact. Rows d and d + 1 are taken in one step (two independent minima, so that the
+// chain through b is half as long); row d + 1 past the stop changes nothing for the same reason.
+// The rows above and below the plane hold cap (at least sqrt(cap) + 1 of them: the last step
+// starts at d^2 < cap and reads row d + 1 <= ceil(sqrt(cap)) < pad).
 #if defined(__SSE2__)
 inline void min_plus_lanes(const float* G, std::ptrdiff_t s, __m128* b0_out, __m128* b1_out) {
   __m128 b0 = _mm_loadu_ps(G), b1 = _mm_loadu_ps(G + 4);
   const float* up = G;
   const float* down = G;
-  for (int d = 1;; ++d) {
+  const auto step = [](__m128 b, const float* u, const float* w, std::ptrdiff_t s2, __m128 dd, __m128 dd1) {
+    const __m128 near = _mm_add_ps(_mm_min_ps(_mm_loadu_ps(u - s2), _mm_loadu_ps(w + s2)), dd);
+    const __m128 far = _mm_add_ps(_mm_min_ps(_mm_loadu_ps(u - 2 * s2), _mm_loadu_ps(w + 2 * s2)), dd1);
+    return _mm_min_ps(b, _mm_min_ps(near, far));
+  };
+  for (int d = 1;; d += 2) {
     const __m128 dd = _mm_set1_ps(static_cast<float>(d * d));
     if (_mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(b0, dd), _mm_cmpgt_ps(b1, dd))) == 0) break;
-    up -= s;
-    down += s;
-    b0 = _mm_min_ps(b0, _mm_add_ps(_mm_min_ps(_mm_loadu_ps(up), _mm_loadu_ps(down)), dd));
-    b1 = _mm_min_ps(b1, _mm_add_ps(_mm_min_ps(_mm_loadu_ps(up + 4), _mm_loadu_ps(down + 4)), dd));
+    const __m128 dd1 = _mm_set1_ps(static_cast<float>((d + 1) * (d + 1)));
+    b0 = step(b0, up, down, s, dd, dd1);
+    b1 = step(b1, up + 4, down + 4, s, dd, dd1);
+    up -= 2 * s;
+    down += 2 * s;
   }
   *b0_out = b0;
   *b1_out = b1;
@@ -275,12 +284,15 @@ __attribute__((target("avx2"))) inline __m256 min_plus_lanes_avx2(const float* G
   __m256 b = _mm256_loadu_ps(G);
   const float* up = G;
   const float* down = G;
-  for (int d = 1;; ++d) {
+  for (int d = 1;; d += 2) {  // rows d and d + 1 per step (see min_plus_lanes)
     const __m256 dd = _mm256_set1_ps(static_cast<float>(d * d));
     if (_mm256_movemask_ps(_mm256_cmp_ps(b, dd, _CMP_GT_OQ)) == 0) break;
-    up -= s;
-    down += s;
-    b = _mm256_min_ps(b, _mm256_add_ps(_mm256_min_ps(_mm256_loadu_ps(up), _mm256_loadu_ps(down)), dd));
+    const __m256 dd1 = _mm256_set1_ps(static_cast<float>((d + 1) * (d + 1)));
+    const __m256 near = _mm256_add_ps(_mm256_min_ps(_mm256_loadu_ps(up - s), _mm256_loadu_ps(down + s)), dd);
+    const __m256 far = _mm256_add_ps(_mm256_min_ps(_mm256_loadu_ps(up - 2 * s), _mm256_loadu_ps(down + 2 * s)), dd1);
+    b = _mm256_min_ps(b, _mm256_min_ps(near, far));
+    up -= 2 * s;
+    down += 2 * s;
   }
   return b;
 }
@@ -400,7 +412,7 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
     s.h.resize(nx + 2);
     s.zn.resize(nx + 2);
     s.zd.resize(nx + 2);
-    s.line.resize(std::max(sx, 2 * nx));
+    s.line.resize(sx + 3 * nx);
     s.flags.assign(ny * sx, 0);
     s.same.assign(padded, 0.0f);
     s.other.assign(padded, 0.0f);
@@ -513,6 +525,10 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
       }
       envelope_line(p + j * nx, fl, n.x(), cap, reach, same + j * sx, other + j * sx, w);
     }
+    // Each row's signed metres into `line`; with smoothing, the row's x filter into a ring of
+    // three rows, and row j - 1's y filter written once row j is in the ring (row -1 and row ny
+    // replicate rows 0 and ny - 1).
+    float* ring[3] = {line + sx, line + sx + nx, line + sx + 2 * nx};
     for (std::size_t j = 0; j < ny; ++j) {
 #if defined(TABV_ESDF_AVX2)
       if (avx2) {
@@ -524,27 +540,25 @@ EsdfBuildSummary Esdf::build(const OccupancyGrid& grid) {
           signed_lanes(same + j * sx + i0, other + j * sx + i0, s_row, flags + j * sx + i0, hf, half, line + i0);
         }
       }
-      float* row = p + j * nx;
-      if (smooth) {
-        row[0] = 0.25f * (3.0f * line[0] + line[1]);
-        for (std::size_t i = 1; i + 1 < nx; ++i) row[i] = 0.25f * (line[i - 1] + 2.0f * line[i] + line[i + 1]);
-        row[nx - 1] = 0.25f * (line[nx - 2] + 3.0f * line[nx - 1]);
-      } else {
-        std::copy(line, line + nx, row);
+      if (!smooth) {
+        std::copy(line, line + nx, p + j * nx);
+        continue;
       }
+      float* xr = ring[j % 3];
+      xr[0] = 0.25f * (3.0f * line[0] + line[1]);
+      for (std::size_t i = 1; i + 1 < nx; ++i) xr[i] = 0.25f * (line[i - 1] + 2.0f * line[i] + line[i + 1]);
+      xr[nx - 1] = 0.25f * (line[nx - 2] + 3.0f * line[nx - 1]);
+      if (j == 0) continue;
+      const float* above = ring[(j - 1) % 3];
+      const float* below = j >= 2 ? ring[(j - 2) % 3] : above;
+      float* out = p + (j - 1) * nx;
+      for (std::size_t i = 0; i < nx; ++i) out[i] = 0.25f * (below[i] + 2.0f * above[i] + xr[i]);
     }
     if (smooth) {
-      // y: the previous row's unfiltered values in `prev`, the current one in `cur`.
-      float* prev = line;
-      float* cur = line + nx;
-      std::copy(p, p + nx, prev);  // row -1 replicates row 0
-      for (std::size_t j = 0; j < ny; ++j) {
-        float* row = p + j * nx;
-        std::copy(row, row + nx, cur);
-        const float* nxt = j + 1 < ny ? row + nx : cur;
-        for (std::size_t i = 0; i < nx; ++i) row[i] = 0.25f * (prev[i] + 2.0f * cur[i] + nxt[i]);
-        std::swap(prev, cur);
-      }
+      const float* last = ring[(ny - 1) % 3];
+      const float* before = ring[(ny - 2) % 3];  // ny >= 2
+      float* out = p + (ny - 1) * nx;
+      for (std::size_t i = 0; i < nx; ++i) out[i] = 0.25f * (before[i] + 2.0f * last[i] + last[i]);
     }
   });
 

@@ -126,7 +126,7 @@ class Esdf {
   struct Scratch {
     std::vector<int> v;                   // first pass (lower envelope): sites, ...
     std::vector<std::int64_t> h, zn, zd;  // ... their offsets and interval ends
-    std::vector<float> line;              // one row's result; two rows for the y smoothing
+    std::vector<float> line;              // one row's result, then three rows of the x filter (y filter)
     std::vector<std::uint8_t> flags;      // the plane's obstacle flags (rows as in same / other)
     std::vector<float> same, other;       // second pass: the plane as seen from each kind, padded
   };

@@ -51,7 +51,11 @@ BrakingResult braking_trajectory(const StartState& start, const PlannerLimits& l
     piece.duration_s = T;
     piece.mode = start.mode;
     piece.direction = eta;
-    Quintic(start.p_W, v0, a0, start.p_W + 0.5 * T * v0, Eigen::Vector3d::Zero(), a1, T, &piece.coeffs);
+    // The stop point at the distance of a linear slow-down; in flight within the band (a stop
+    // while descending would otherwise end below the ground, one while climbing above the band).
+    Eigen::Vector3d p1 = start.p_W + 0.5 * T * v0;
+    if (!ground) p1.z() = std::clamp(p1.z(), ground_body_height, limits.ground_height_m + limits.max_flight_height_m);
+    Quintic(start.p_W, v0, a0, p1, Eigen::Vector3d::Zero(), a1, T, &piece.coeffs);
     auto trajectory = std::make_shared<const model::Trajectory>(
         std::vector<model::TrajectoryPiece>{piece}, model::YawPolicy::kAlongVelocity, start.heading_rad, vehicle);
     out.verify = verify(*trajectory, free_space, check_limits, ground_body_height, verify_params);

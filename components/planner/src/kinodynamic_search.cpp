@@ -107,6 +107,21 @@ KinodynamicSearch::KinodynamicSearch(const SearchParams& params, const PlannerLi
   }
 }
 
+Vec3 KinodynamicSearch::SearchStart(const StartState& start) const {
+  Vec3 p = start.p_W;
+  if (start.mode == Mode::kTerrestrial) {
+    p.z() = ground_z_;
+  } else if (p.allFinite()) {
+    // Within start_band_tolerance_m of the band: its nearest height inside (else left outside, refused).
+    const double z_max = limits_.ground_height_m + limits_.max_flight_height_m;
+    const double tol = params_.start_band_tolerance_m;
+    if ((p.z() < ground_z_ && p.z() >= ground_z_ - tol) || (p.z() > z_max && p.z() <= z_max + tol)) {
+      p.z() = std::clamp(p.z(), ground_z_, z_max);
+    }
+  }
+  return p;
+}
+
 SearchStatus KinodynamicSearch::CheckInput(const StartState& start, const Goal& goal, const DistanceField* field,
                                            std::string* message) const {
   auto fail = [message](SearchStatus s, const std::string& m) {
@@ -123,8 +138,7 @@ SearchStatus KinodynamicSearch::CheckInput(const StartState& start, const Goal& 
     return fail(SearchStatus::kInvalidGoal, "goal heading is not finite (required for a terrestrial arrival)");
   }
   const Eigen::AlignedBox3d box = field->bounds();
-  Vec3 ps = start.p_W;
-  if (start.mode == Mode::kTerrestrial) ps.z() = ground_z_;
+  const Vec3 ps = SearchStart(start);
   Vec3 pg = goal.p_W;
   if (goal.mode == GoalMode::kTerrestrial) pg.z() = ground_z_;
   const double z_max = limits_.ground_height_m + limits_.max_flight_height_m;
@@ -138,9 +152,12 @@ SearchStatus KinodynamicSearch::CheckInput(const StartState& start, const Goal& 
     s << "goal " << pg.transpose() << " is outside the map or the flight band";
     return fail(SearchStatus::kGoalOutsideMap, s.str());
   }
+  // Closer than the radius but not than escape_min_clearance_m: planned from (the search's
+  // escape rule below).
   const double ds = field->distance(ps);
-  if (ds < limits_.vehicle_radius_m) {
-    s << "start is " << ds << " m from an obstacle (vehicle radius " << limits_.vehicle_radius_m << " m)";
+  if (ds < limits_.escape_min_clearance_m) {
+    s << "start is " << ds << " m from an obstacle (vehicle radius " << limits_.vehicle_radius_m
+      << " m, escape from at least " << limits_.escape_min_clearance_m << " m)";
     return fail(SearchStatus::kStartInCollision, s.str());
   }
   const double dg = field->distance(pg);
@@ -331,7 +348,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
   Node root;
   root.mode = start.mode;
   root.piece_mode = start.mode;
-  root.p = start.p_W;
+  root.p = SearchStart(start);
   root.heading = start.heading_rad;
   if (start.mode == Mode::kTerrestrial) {
     root.p.z() = ground_z_;
@@ -428,10 +445,15 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     ++expansions;
     if (current.mode == Mode::kAerial) ++summary.expanded_aerial_nodes;
     const int parent = top.index;
-    // Primitives leaving the start may pass closer than d_s (down to the radius) so that a start
-    // near an obstacle can get away from it.
-    const double clearance = parent == 0 ? limits_.vehicle_radius_m : limits_.safety_distance_m;
-    const Walk at_current{current.p, field->distance(current.p) - clearance};
+    // The clearance a node's primitives keep. From the start: the radius, so that a start moving
+    // towards an obstacle can turn away, or 1 cm less than the start's own if that is less (the
+    // escape of a start closer than the radius). From any other node: d_s, or the node's own
+    // clearance if that is less (a node that left a start inside d_s): a path inside d_s may not
+    // close in, and need not be out of it after one primitive.
+    const double d_current = field->distance(current.p);
+    const double clearance = parent == 0 ? std::min(limits_.vehicle_radius_m, d_current - 0.01)
+                                         : std::min(limits_.safety_distance_m, d_current);
+    const Walk at_current{current.p, d_current - clearance};
     if (current.mode == Mode::kTerrestrial) {
       // ---- terrestrial unicycle primitives (eq. 15) ----
       const double c0 = std::cos(current.heading), s0 = std::sin(current.heading);

@@ -19,9 +19,14 @@ bool Fail(std::string* error, const std::string& message) {
 }  // namespace
 
 bool PlannerLimits::check_consistency(std::string* error) const {
-  if (safety_distance_m >= vehicle_radius_m) return true;
-  return Fail(error,
-              "safety_distance_m: must be >= vehicle_radius_m (the refinement keeps d_s, the check needs the radius)");
+  if (safety_distance_m < vehicle_radius_m) {
+    return Fail(
+        error, "safety_distance_m: must be >= vehicle_radius_m (the refinement keeps d_s, the check needs the radius)");
+  }
+  if (escape_min_clearance_m > vehicle_radius_m) {
+    return Fail(error, "escape_min_clearance_m: must be <= vehicle_radius_m (it lowers the radius for a start only)");
+  }
+  return true;
 }
 
 bool PlannerLimits::IsValid(std::string* error) const { return config::is_valid(*this, error); }

@@ -32,6 +32,8 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
   Eigen::Vector3d d[5];
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
   model::TrajectorySample sample;
+  bool escaping = false;
+  double escape_floor = 0.0;
   for (int k = 0; k < n; ++k) {
     const double t = duration * k / (n - 1);
     trajectory.flat_derivatives(t, d);
@@ -52,9 +54,21 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
     r.max_accel_mps2 = std::max(r.max_accel_mps2, a.norm());
     if (a.norm() > tol * limits.max_accel_mps2) fail(t, "acceleration", a.norm(), tol * limits.max_accel_mps2);
 
+    // Clearance at least the radius; a trajectory that starts closer (the search's escape,
+    // PlannerLimits::escape_min_clearance_m) may not come closer than its start (less 1 cm) until
+    // it is clear by the radius.
     const double clearance = field.distance(d[0]);
     r.min_clearance_m = std::min(r.min_clearance_m, clearance);
-    if (clearance < limits.vehicle_radius_m) fail(t, "clearance", clearance, limits.vehicle_radius_m);
+    if (k == 0 && clearance < limits.vehicle_radius_m) {
+      escaping = true;
+      escape_floor = std::max(limits.escape_min_clearance_m, clearance) - 0.01;
+    }
+    if (escaping && clearance >= limits.vehicle_radius_m) escaping = false;
+    const double least = escaping ? escape_floor : limits.vehicle_radius_m;
+    if (clearance < least) fail(t, escaping ? "clearance (escaping)" : "clearance", clearance, least);
+    if (!terrestrial && d[0].z() < ground_body_height_m - params.ground_height_tolerance_m) {
+      fail(t, "aerial height below the ground", d[0].z(), ground_body_height_m - params.ground_height_tolerance_m);
+    }
 
     if (terrestrial) {
       const double dev = std::abs(d[0].z() - ground_body_height_m);

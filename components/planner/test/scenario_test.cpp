@@ -108,13 +108,14 @@ TEST(ScenarioTest, LowWallIsDrivenAround) {
   EXPECT_LT(r.verify.max_ground_deviation_m, 0.05);
 }
 
-// A start inside a corridor narrower than 2 d_s (walls 0.48 m from its axis, d_s = 0.5 m, radius
-// 0.35 m) too tall to fly over: the search at d_s finds no path, the narrow search (radius + 0.1 m)
-// drives out. Without it (a margin that reaches d_s) the plan fails.
-TEST(ScenarioTest, StartInAGapNarrowerThanTheSafetyDistanceDrivesOut) {
+// A corridor narrower than 2 d_s (walls 0.48 m from its axis, d_s = 0.5 m, radius 0.35 m) too
+// tall to fly over, the only way to the goal (the walls close the map's width): the search at d_s
+// finds no path, the narrow search (radius + 0.1 m) drives through. Without it (a margin that
+// reaches d_s) the plan fails.
+TEST(ScenarioTest, GapNarrowerThanTheSafetyDistanceIsDrivenThroughByTheNarrowSearch) {
   PrimitiveField world(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -4, 0), Eigen::Vector3d(12, 4, 3.5)));
-  world.add_box({Eigen::Vector3d(-1, 0.48, 0), Eigen::Vector3d(3, 1.5, 5)});
-  world.add_box({Eigen::Vector3d(-1, -1.5, 0), Eigen::Vector3d(3, -0.48, 5)});
+  world.add_box({Eigen::Vector3d(3, 0.48, 0), Eigen::Vector3d(5, 4.5, 5)});
+  world.add_box({Eigen::Vector3d(3, -4.5, 0), Eigen::Vector3d(5, -0.48, 5)});
   const Planner planner = MakePlanner();
   const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(8, 0, 0), &world);
   Print("narrow gap", r);
@@ -131,6 +132,53 @@ TEST(ScenarioTest, StartInAGapNarrowerThanTheSafetyDistanceDrivesOut) {
   no_narrow.narrow_clearance_margin_m = PlannerLimits().safety_distance_m - PlannerLimits().vehicle_radius_m;
   const Planner strict(PlannerLimits(), search, refiner, VerifyParams(), no_narrow, model::VehicleParams());
   EXPECT_EQ(strict.Plan(GroundStart(0, 0, 0), GroundGoal(8, 0, 0), &world).status, PlanStatus::kNoPath);
+}
+
+// A start inside d_s of a wall (0.45 m: a stop next to an obstacle seen late) is planned from at
+// d_s, without the narrow search: a path inside d_s may not close in, and need not leave d_s in one
+// primitive. The trajectory never comes closer than the start.
+TEST(ScenarioTest, StartInsideTheSafetyDistanceGetsAway) {
+  PrimitiveField world(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -4, 0), Eigen::Vector3d(12, 4, 3.5)));
+  world.add_box({Eigen::Vector3d(-1, 0.45, 0), Eigen::Vector3d(3, 1.5, 5)});
+  const Planner planner = MakePlanner();
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(8, 0, 0), &world);
+  Print("start inside d_s", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.attempt_reasons.empty()) << r.attempt_reasons.front();
+  EXPECT_GE(r.verify.min_clearance_m, 0.45 - 0.01);
+}
+
+// Escape (PlannerLimits::escape_min_clearance_m = 0.2 m): a start 0.25 m from a pillar, closer than
+// the radius, is planned from, and until the trajectory is clear by the radius its clearance does
+// not fall below the start's (less 1 cm, verify's tolerance); a start at 0.15 m is refused.
+TEST(ScenarioTest, StartCloserThanTheRadiusEscapesWithoutClosingIn) {
+  const double radius = 0.5;
+  PrimitiveField world(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -4, 0), Eigen::Vector3d(12, 4, 3.5)));
+  world.add_cylinder({Eigen::Vector2d(0.0, 0.25 + radius), radius, 0.0, 5.0});
+  const Planner planner = MakePlanner();
+  const PlanResult r = planner.Plan(GroundStart(0, 0, 0), GroundGoal(8, 0, 0), &world);
+  Print("escape", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const model::Trajectory& traj = *r.trajectory;
+  const double ground_z = model::VehicleParams().contact_height_m();
+  bool clear = false;
+  double least_before_clear = 1e9;
+  for (double t = 0.0; t <= traj.duration_s() && !clear; t += 0.005) {
+    Eigen::Vector3d d[5];
+    traj.flat_derivatives(t, d);
+    // Analytic clearance of the body centre (on the ground plane) from the pillar's axis.
+    const double c = std::hypot(d[0].x(), d[0].y() - (0.25 + radius)) - radius;
+    least_before_clear = std::min(least_before_clear, c);
+    clear = c >= PlannerLimits().vehicle_radius_m;
+    EXPECT_NEAR(d[0].z(), ground_z, 0.05);
+  }
+  EXPECT_TRUE(clear);
+  EXPECT_GE(least_before_clear, 0.25 - 0.011);
+  EXPECT_GT(r.verify.min_clearance_m, 0.25 - 0.011);
+
+  const PlanResult too_near = planner.Plan(GroundStart(0, 0.1, 0), GroundGoal(8, 0, 0), &world);
+  EXPECT_EQ(too_near.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(too_near.message.find("start_in_collision"), std::string::npos) << too_near.message;
 }
 
 // The goal is 3 m behind the vehicle, facing the other way: a U-turn, forward all the time.
@@ -220,6 +268,28 @@ TEST(ScenarioTest, AerialStartLandsAtATerrestrialGoal) {
   r.trajectory->flat_derivatives(0.0, d);
   EXPECT_NEAR((d[0] - start.p_W).norm(), 0.0, 1e-9);
   EXPECT_NEAR(d[1].norm(), 0.0, 1e-9);
+}
+
+// A hover a millimetre above the flight band's top (3 m; the height control's error) is planned
+// from, the trajectory starting where the vehicle is; 0.5 m above (beyond start_band_tolerance_m,
+// 0.2 m) is refused.
+TEST(ScenarioTest, AerialStartJustAboveTheBandIsPlannedFrom) {
+  const PrimitiveField world = open_world();
+  const Planner planner = MakePlanner();
+  StartState start;
+  start.mode = Mode::kAerial;
+  start.p_W = Eigen::Vector3d(0.0, 0.0, PlannerLimits().max_flight_height_m + 0.001);
+  const PlanResult r = planner.Plan(start, GroundGoal(5.0, 0.0, 0.0), &world);
+  Print("above the band", r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  Eigen::Vector3d d[5];
+  r.trajectory->flat_derivatives(0.0, d);
+  EXPECT_NEAR((d[0] - start.p_W).norm(), 0.0, 1e-9);
+
+  start.p_W.z() = PlannerLimits().max_flight_height_m + 0.5;
+  const PlanResult far = planner.Plan(start, GroundGoal(5.0, 0.0, 0.0), &world);
+  EXPECT_EQ(far.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(far.message.find("start_outside_map"), std::string::npos) << far.message;
 }
 
 // From the ground to a hover point: it takes off and ends in the air at rest.

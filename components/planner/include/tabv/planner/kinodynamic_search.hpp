@@ -83,6 +83,9 @@ class KinodynamicSearch {
   /// Checks of the bad-input cases only (kSuccess if the problem is well posed).
   SearchStatus CheckInput(const StartState& start, const Goal& goal, const DistanceField* field,
                           std::string* message) const;
+  /// Where the search starts from: start.p_W, on the ground for a terrestrial start, and for an
+  /// aerial one within start_band_tolerance_m of the flight band, at its nearest height inside.
+  Eigen::Vector3d SearchStart(const StartState& start) const;
 
  private:
   SearchParams params_;

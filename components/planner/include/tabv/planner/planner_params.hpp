@@ -21,9 +21,14 @@ struct PlannerLimits {
   double max_heading_accel_radps2 = 3.0;  ///< alpha_max of eq. 29
   double safety_distance_m = 0.5;         ///< d_s of eq. 24, from the body centre to obstacles
   double vehicle_radius_m = 0.35;         ///< collision radius (arm 0.23 m + propeller; half track 0.28 m)
-  double ground_height_m = 0.0;           ///< height of the ground plane in W
-  double max_flight_height_m = 3.0;       ///< highest body height above the ground
-  bool allow_reverse = false;             ///< eta = -1 allowed (the paper uses eta = 1 only)
+  /// A start closer to an obstacle than vehicle_radius_m (a stop next to a pillar seen late, the
+  /// map refined under a waiting vehicle) but at least this far is planned from: until such a plan
+  /// is clear by the radius it must not come closer than its start (the escape). Nearer starts are
+  /// refused (start_in_collision). Equal to vehicle_radius_m: no escape.
+  double escape_min_clearance_m = 0.2;
+  double ground_height_m = 0.0;      ///< height of the ground plane in W
+  double max_flight_height_m = 3.0;  ///< highest body height above the ground
+  bool allow_reverse = false;        ///< eta = -1 allowed (the paper uses eta = 1 only)
 
   template <class V>
   void visit(V& v) {
@@ -35,6 +40,8 @@ struct PlannerLimits {
       {"rad/s^2", 0.05, 50.0, "alpha_max: terrestrial heading-acceleration limit (eq. 29)"});
     v("safety_distance_m", safety_distance_m, {"m", 0.0, 5.0, "d_s: obstacle distance the refinement keeps (eq. 24)"});
     v("vehicle_radius_m", vehicle_radius_m, {"m", 0.0, 5.0, "collision radius: the least accepted clearance"});
+    v("escape_min_clearance_m", escape_min_clearance_m,
+      {"m", 0.0, 5.0, "a start this close (< radius) is planned from, moving away first"});
     v("ground_height_m", ground_height_m, {"m", -100.0, 100.0, "height of the ground plane"});
     v("max_flight_height_m", max_flight_height_m, {"m", 0.2, 100.0, "highest flight height above the ground"});
     v("allow_reverse", allow_reverse, {"", {}, {}, "allow driving backwards (eta = -1)"});
@@ -69,9 +76,12 @@ struct SearchParams {
   double goal_tolerance_m = 0.4;            ///< position tolerance of the goal test
   double goal_heading_tolerance_rad = 0.5;  ///< heading tolerance of terrestrial goals
   double max_landing_height_m = 2.0;        ///< landing primitives start from at most this height above ground
-  int collision_checks_per_primitive = 8;   ///< distance-field samples per primitive
-  int max_expansions = 200000;              ///< node expansions before giving up
-  double max_time_s = 1.0;                  ///< wall-time budget
+  /// An aerial start at most this far above or below the flight band (a hover at the band's top, a
+  /// stop's overshoot) is searched from the nearest height inside it.
+  double start_band_tolerance_m = 0.2;
+  int collision_checks_per_primitive = 8;  ///< distance-field samples per primitive
+  int max_expansions = 200000;             ///< node expansions before giving up
+  double max_time_s = 1.0;                 ///< wall-time budget
 
   template <class V>
   void visit(V& v) {
@@ -94,6 +104,8 @@ struct SearchParams {
     v("goal_tolerance_m", goal_tolerance_m, {"m", 0.01, 10.0, "goal position tolerance"});
     v("goal_heading_tolerance_rad", goal_heading_tolerance_rad, {"rad", 0.01, 3.2, "goal heading tolerance"});
     v("max_landing_height_m", max_landing_height_m, {"m", 0.0, 100.0, "highest start of a landing primitive"});
+    v("start_band_tolerance_m", start_band_tolerance_m,
+      {"m", 0.0, 10.0, "an aerial start this far outside the flight band is searched from inside it"});
     v("collision_checks_per_primitive", collision_checks_per_primitive, {"", 2, 100, "distance samples per primitive"});
     v("max_expansions", max_expansions, {"", 1, 1.0e8, "node expansions before giving up"});
     v("max_time_s", max_time_s, {"s", 0.001, 600.0, "wall-time budget of one search"});

@@ -56,14 +56,18 @@ dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override) {
   static std::set<dds_domainid_t> created;
   std::lock_guard<std::mutex> lock(mutex);
   if (created.count(id) != 0) return 0;
+  // Cyclone reads CYCLONEDDS_URI itself only when it is given no configuration; a domain created
+  // here with a configuration string (the tag) must name the URI's files and fragments itself. The
+  // string is Cyclone's list form: file names and XML fragments separated by commas, later ones
+  // adding to earlier ones.
   std::string xml = xml_override;
   const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (xml.empty() && (uri == nullptr || *uri == '\0')) xml = default_config_xml();
+  const bool have_uri = uri != nullptr && *uri != '\0';
+  if (xml.empty()) xml = have_uri ? std::string(uri) : default_config_xml();
   if (const char* tag = std::getenv("TABV_DDS_TAG"); tag != nullptr && *tag != '\0') {
-    xml += std::string("<Discovery><Tag>") + tag + "</Tag></Discovery>";
+    xml += std::string(xml.empty() ? "" : ",") + "<Discovery><Tag>" + tag + "</Tag></Discovery>";
   }
   created.insert(id);
-  if (xml.empty()) return 0;
   dds_entity_t dom = dds_create_domain(id, xml.c_str());
   if (dom == DDS_RETCODE_PRECONDITION_NOT_MET) return 0;  // already exists (created elsewhere)
   dds_check(dom, "create DDS domain " + std::to_string(id) + " with configuration " + xml);

@@ -4,10 +4,10 @@
 ///
 /// Configuration precedence for a domain:
 ///  1. an explicit XML snippet (graph file `dds.config`), else
-///  2. the CYCLONEDDS_URI environment variable if it is set (Cyclone reads it itself), else
+///  2. the CYCLONEDDS_URI environment variable if it is set (its files and XML fragments), else
 ///  3. the default below.
-/// In every case the discovery tag from TABV_DDS_TAG is added when that variable is set, so that
-/// tests running concurrently on one machine never see each other.
+/// In every case the discovery tag from TABV_DDS_TAG is added after it when that variable is set,
+/// so that tests running concurrently on one machine never see each other.
 #include <dds/dds.h>
 
 #include <cstdint>
@@ -58,8 +58,9 @@ std::string default_config_xml();
 dds_domainid_t resolve_domain_id(std::optional<int> cli, std::optional<int> graph);
 
 /// Creates the domain `id` with the configuration chosen as described above. Idempotent within a
-/// process: a second call for the same id is a no-op. Returns the domain entity or 0 when the
-/// domain is configured from CYCLONEDDS_URI.
+/// process: a second call for the same id is a no-op. Returns the domain entity, or 0 when the
+/// domain existed already. Throws tabv::Error, with the configuration, when Cyclone refuses it (a
+/// CYCLONEDDS_URI file that does not exist).
 dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override = "");
 
 /// Participant QoS user data that marks what a participant is: "tabv:component" for a component

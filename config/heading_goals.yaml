@@ -10,7 +10,7 @@ components:
   - name: sim
     library: tabv_sim_component
     params:
-      world_file: config/worlds/empty.yaml
+      world_file: worlds/empty.yaml
       start_x_m: 0.0
       start_y_m: 0.0
       start_yaw_rad: 0.0
@@ -29,7 +29,7 @@ components:
   - name: mission
     library: tabv_mission_component
     params:
-      goals_file: config/goals/heading_goals.yaml
+      goals_file: goals/heading_goals.yaml
       start_delay_s: 0.5
   - name: nmpc
     library: tabv_nmpc_component

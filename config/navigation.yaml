@@ -10,7 +10,7 @@ components:
   - name: sim
     library: tabv_sim_component
     params:
-      world_file: config/worlds/forest20.yaml
+      world_file: worlds/forest20.yaml
       start_x_m: -8.0
       start_y_m: 0.0
       wait_control_command: true
@@ -39,7 +39,7 @@ components:
   - name: mission
     library: tabv_mission_component
     params:
-      goals_file: config/goals/forest20.yaml
+      goals_file: goals/forest20.yaml
       start_delay_s: 0.5
   - name: nmpc
     library: tabv_nmpc_component

@@ -12,11 +12,10 @@ add_library(tabv_runtime SHARED
   src/component_runtime.cpp
   src/graph_file.cpp
   src/graph.cpp
+  src/elf_exports.cpp
   src/status.cpp
 )
 add_library(tabv::runtime ALIAS tabv_runtime)
-# Shipped graphs name files of the source tree (config/vehicle.yaml); see Context::resolve_path.
-target_compile_definitions(tabv_runtime PRIVATE TABV_SOURCE_DIR_FOR_RUNTIME="${PROJECT_SOURCE_DIR}")
 target_include_directories(tabv_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tabv_runtime
   PUBLIC tabv::config tabv::msgs CycloneDDS::ddsc Threads::Threads

@@ -77,6 +77,21 @@ void load(Kind kind, const std::string& path) {
   }
 }
 
+// A shipped graph's libraries are names (a path would need --allow-library-paths) and every file
+// param (`*_file`) names a file beside the graph file, where Context::resolve_path looks for it.
+void check_graph_files(const std::string& path) {
+  const GraphSpec spec = load_graph_file(path);
+  for (const ComponentSpec& c : spec.components) {
+    EXPECT_EQ(c.library.find('/'), std::string::npos) << path << ": library '" << c.library << "' is a path";
+    for (const auto& kv : c.params) {
+      const std::string key = kv.first.Scalar();
+      if (key.size() < 5 || key.compare(key.size() - 5, 5, "_file") != 0 || !kv.second.IsScalar()) continue;
+      const fs::path file = fs::path(path).parent_path() / kv.second.Scalar();
+      EXPECT_TRUE(fs::is_regular_file(file)) << path << ": " << c.name << "." << key << ": no file " << file;
+    }
+  }
+}
+
 std::string read(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
@@ -90,7 +105,9 @@ TEST(ConfigFiles, EveryFileUnderConfigLoads) {
     if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
     const fs::path rel = fs::relative(entry.path(), kConfig);
     try {
-      load(kind_of(rel), entry.path().string());
+      const Kind kind = kind_of(rel);
+      load(kind, entry.path().string());
+      if (kind == Kind::kGraph) check_graph_files(entry.path().string());
     } catch (const std::exception& e) {
       ADD_FAILURE() << "config/" << rel.string() << ": " << e.what();
     }
@@ -124,7 +141,6 @@ void expect_typo_rejected(Kind kind, const std::string& file, const std::string&
   const fs::path tmp =
       fs::temp_directory_path() / ("tabv_typo_" + std::to_string(getpid()) + "_" + fs::path(file).filename().string());
   std::ofstream(tmp) << text;
-  // Graph files name other files relative to the repository root (see Context::resolve_path).
   std::string what;
   try {
     load(kind, tmp.string());

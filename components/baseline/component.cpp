@@ -34,13 +34,14 @@ namespace tabv::baseline {
 /// The component's params: its files and status period, then every CascadedParams field at the
 /// same level (listed by `tabv params tabv_cascaded_component`).
 struct CascadedComponentParams {
-  std::string vehicle_file = "config/vehicle.yaml";
+  std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
   CascadedParams cascaded;
   double status_period_s = 0.1;
   double terrestrial_thrust_N = model::FlatnessParams{}.terrestrial_thrust_N;
   template <class V>
   void visit(V& v) {
-    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("vehicle_file", vehicle_file,
+      {"", {}, {}, "vehicle params file (model library format); empty: the paper's vehicle"});
     v("", cascaded, {});
     v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period (sim time)"});
     v("terrestrial_thrust_N", terrestrial_thrust_N, {"N", 0.0, 100.0, "constant ground reference thrust"});
@@ -54,7 +55,9 @@ class CascadedComponent final : public Component {
   explicit CascadedComponent(Context& ctx)
       : ctx_(ctx),
         p_(ctx.params().load<CascadedComponentParams>()),
-        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        vehicle_(p_.vehicle_file.empty()
+                     ? model::VehicleParams{}
+                     : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
         params_(checked(ctx, p_.cascaded)),
         status_period_s_(p_.status_period_s),
         controller_(vehicle_, params_),

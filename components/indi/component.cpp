@@ -37,14 +37,15 @@ namespace tabv::indi {
 /// The component's params: its files, status and lockstep settings, then every IndiParams field
 /// at the same level (listed by `tabv params tabv_indi_component`).
 struct IndiComponentParams {
-  std::string vehicle_file = "config/vehicle.yaml";
+  std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
   IndiParams indi;
   double status_period_s = 0.1;
   double lockstep_control_period_s = 0.0;
   double lockstep_timeout_s = 0.05;
   template <class V>
   void visit(V& v) {
-    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("vehicle_file", vehicle_file,
+      {"", {}, {}, "vehicle params file (model library format); empty: the paper's vehicle"});
     v("", indi, {});
     v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period"});
     v("lockstep_control_period_s", lockstep_control_period_s,
@@ -60,7 +61,9 @@ class IndiComponent final : public Component {
   explicit IndiComponent(Context& ctx)
       : ctx_(ctx),
         p_(ctx.params().load<IndiComponentParams>()),
-        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        vehicle_(p_.vehicle_file.empty()
+                     ? model::VehicleParams{}
+                     : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
         params_(p_.indi),
         status_period_s_(p_.status_period_s),
         lockstep_period_ns_(static_cast<int64_t>(1e9 * p_.lockstep_control_period_s)),

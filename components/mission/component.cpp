@@ -26,14 +26,15 @@ namespace tabv::mission {
 
 struct MissionParams {
   std::string goals_file;
-  std::string vehicle_file = "config/vehicle.yaml";
+  std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
   double start_delay_s = 0.5;
   double status_period_s = 0.5;
   double check_period_s = 0.1;
   template <class V>
   void visit(V& v) {
     v("goals_file", goals_file, {"", {}, {}, "goal file (mission README)", config::kRequired});
-    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params: the body height of ground goals"});
+    v("vehicle_file", vehicle_file,
+      {"", {}, {}, "vehicle params (body height of ground goals); empty: the paper's vehicle"});
     v("start_delay_s", start_delay_s, {"s", 0.0, 3600.0, "clock time of the first goal"});
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
     v("check_period_s", check_period_s,
@@ -48,8 +49,10 @@ class MissionComponent final : public Component {
   explicit MissionComponent(Context& ctx)
       : ctx_(ctx),
         p_(ctx.params().load<MissionParams>()),
-        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
-        sequencer_(load(ctx.resolve_path(p_.goals_file))),
+        vehicle_(p_.vehicle_file.empty()
+                     ? model::VehicleParams{}
+                     : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
+        sequencer_(load(ctx.resolve_path(p_.goals_file, "goals_file"))),
         goal_pub_(ctx.advertise<tabv_msgs_Goal>("goal", QosProfile::latched())),
         ack_pub_(ctx.advertise<tabv_msgs_Clock>("mission_ack", QosProfile::reliable())),
         check_period_ns_(static_cast<int64_t>(std::llround(p_.check_period_s * 1e9))),

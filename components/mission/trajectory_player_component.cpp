@@ -35,7 +35,7 @@ class TrajectoryPlayer final : public Component {
   explicit TrajectoryPlayer(Context& ctx)
       : ctx_(ctx),
         p_(ctx.params().load<TrajectoryPlayerParams>()),
-        file_(load(ctx.resolve_path(p_.trajectory_file))),
+        file_(load(ctx.resolve_path(p_.trajectory_file, "trajectory_file"))),
         start_delay_s_(p_.start_delay_s),
         pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())) {
     // Validate the pieces now (a bad file fails the graph load, not the flight).

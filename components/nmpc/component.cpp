@@ -34,13 +34,14 @@ namespace tabv::nmpc {
 /// The component's params: its files and status period, then every NmpcParams field at the same
 /// level (listed by `tabv params tabv_nmpc_component`).
 struct NmpcComponentParams {
-  std::string vehicle_file = "config/vehicle.yaml";
+  std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
   NmpcParams nmpc;
   double status_period_s = 0.1;
   double terrestrial_thrust_N = model::FlatnessParams{}.terrestrial_thrust_N;
   template <class V>
   void visit(V& v) {
-    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("vehicle_file", vehicle_file,
+      {"", {}, {}, "vehicle params file (model library format); empty: the paper's vehicle"});
     v("", nmpc, {});
     v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period"});
     v("terrestrial_thrust_N", terrestrial_thrust_N, {"N", 0.0, 100.0, "constant ground reference thrust"});
@@ -63,7 +64,9 @@ class NmpcComponent final : public Component {
   explicit NmpcComponent(Context& ctx)
       : ctx_(ctx),
         p_(load_params(ctx)),
-        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        vehicle_(p_.vehicle_file.empty()
+                     ? model::VehicleParams{}
+                     : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
         params_(p_.nmpc),
         status_period_s_(p_.status_period_s),
         controller_(params_, vehicle_),

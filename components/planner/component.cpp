@@ -35,7 +35,7 @@
 namespace tabv::planner {
 
 struct PlannerComponentParams {
-  std::string vehicle_file = "config/vehicle.yaml";
+  std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
   double check_rate_hz = 10.0;
   double status_period_s = 1.0;
   double esdf_max_distance_m = 2.0;
@@ -52,7 +52,8 @@ struct PlannerComponentParams {
   baseline::PreviousPlannerParams previous;
   template <class V>
   void visit(V& v) {
-    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("vehicle_file", vehicle_file,
+      {"", {}, {}, "vehicle params file (model library format); empty: the paper's vehicle"});
     v("check_rate_hz", check_rate_hz,
       {"Hz", 0.1, 1000.0,
        "replanning checks on odometry stamps that are multiples of 1 / rate (sim: planner_period_s)"});
@@ -85,7 +86,9 @@ class PlannerComponent final : public Component {
   explicit PlannerComponent(Context& ctx)
       : ctx_(ctx),
         p_(ctx.params().load<PlannerComponentParams>()),
-        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        vehicle_(p_.vehicle_file.empty()
+                     ? model::VehicleParams{}
+                     : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
         planner_(make_planner(p_, vehicle_)),
         replanner_(p_.replan, p_.limits.vehicle_radius_m),
         traj_pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())),

@@ -43,9 +43,9 @@
 namespace tabv::sim {
 
 struct SimComponentParams {
-  std::string vehicle_file = "config/vehicle.yaml";
-  std::string sim_file;    ///< SimParams YAML; empty: defaults
-  std::string world_file;  ///< world YAML; empty: flat ground only
+  std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
+  std::string sim_file;      ///< SimParams YAML; empty: defaults
+  std::string world_file;    ///< world YAML; empty: flat ground only
   double start_x_m = 0.0;
   double start_y_m = 0.0;
   double start_z_m = 0.0;  ///< > 0 with start_hovering: start in the air
@@ -65,7 +65,8 @@ struct SimComponentParams {
   double disturbance_start_s = 0.0;
   template <class V>
   void visit(V& v) {
-    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle parameters (model library format)"});
+    v("vehicle_file", vehicle_file,
+      {"", {}, {}, "vehicle params file (model library format); empty: the paper's vehicle"});
     v("sim_file", sim_file, {"", {}, {}, "simulator parameters; empty: defaults"});
     v("world_file", world_file, {"", {}, {}, "world description; empty: flat ground"});
     v("start_x_m", start_x_m, {"m", -1e4, 1e4, ""});
@@ -117,9 +118,13 @@ class SimComponent final : public Component {
         truth_pub_(ctx.advertise<tabv_msgs_Odometry>("~/ground_truth",
                                                      QosProfile{Reliability::kReliable, Durability::kVolatile, 2000})),
         status_(ctx) {
-    const model::VehicleParams vehicle = model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file));
-    const SimParams sim_params = p_.sim_file.empty() ? SimParams{} : load_sim_params(ctx.resolve_path(p_.sim_file));
-    World world = p_.world_file.empty() ? World() : load_world(ctx.resolve_path(p_.world_file), ctx.seed());
+    const model::VehicleParams vehicle =
+        p_.vehicle_file.empty() ? model::VehicleParams{}
+                                : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"));
+    const SimParams sim_params =
+        p_.sim_file.empty() ? SimParams{} : load_sim_params(ctx.resolve_path(p_.sim_file, "sim_file"));
+    World world =
+        p_.world_file.empty() ? World() : load_world(ctx.resolve_path(p_.world_file, "world_file"), ctx.seed());
     const InitialState initial =
         p_.start_hovering ? InitialState::hovering(vehicle, Eigen::Vector3d(p_.start_x_m, p_.start_y_m, p_.start_z_m),
                                                    p_.start_yaw_rad)

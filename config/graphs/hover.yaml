@@ -9,13 +9,13 @@ components:
     params:
       start_hovering: true
       start_z_m: 1.0
-      world_file: config/worlds/empty.yaml
+      world_file: ../worlds/empty.yaml
       wait_control_command: true
       lockstep_timeout_s: 0.5            # only a dead controller takes this long; keeps runs repeatable on a loaded machine
   - name: mission
     library: tabv_trajectory_player
     params:
-      trajectory_file: config/trajectories/hover_1m.yaml
+      trajectory_file: ../trajectories/hover_1m.yaml
       start_delay_s: 0.0
   - name: nmpc
     library: tabv_nmpc_component

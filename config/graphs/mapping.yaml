@@ -11,13 +11,13 @@ components:
     params:
       start_hovering: true
       start_z_m: 1.0
-      world_file: config/worlds/pillars.yaml
+      world_file: ../worlds/pillars.yaml
       wait_control_command: true
       lockstep_timeout_s: 0.5
   - name: mission
     library: tabv_trajectory_player
     params:
-      trajectory_file: components/mapping/test/data/fly_forward.yaml
+      trajectory_file: ../../components/mapping/test/data/fly_forward.yaml
       start_delay_s: 0.0
   - name: nmpc
     library: tabv_nmpc_component

@@ -7,6 +7,6 @@ components:
   - name: sim
     library: tabv_sim_component
     params:
-      vehicle_file: config/vehicle.yaml
-      world_file: config/worlds/pillars.yaml
+      vehicle_file: ../vehicle.yaml
+      world_file: ../worlds/pillars.yaml
       lockstep: false

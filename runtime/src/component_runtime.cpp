@@ -25,15 +25,16 @@ void Context::add_wall_timer(double period_s, std::function<void()> callback) {
   runtime_->add_timer(period_s, std::move(callback), true);
 }
 bool Context::realtime() const { return runtime_->config().realtime; }
-std::string Context::resolve_path(const std::string& path) const {
+std::string Context::resolve_path(const std::string& path, const std::string& param) const {
   namespace fs = std::filesystem;
   if (path.empty() || fs::path(path).is_absolute()) return path;
-  const fs::path in_graph_dir = fs::path(runtime_->config().base_dir) / path;
+  const fs::path beside = (fs::path(runtime_->config().base_dir) / path).lexically_normal();
   std::error_code ec;
-  if (fs::exists(in_graph_dir, ec)) return in_graph_dir.lexically_normal().string();
-  const fs::path in_source = fs::path(TABV_SOURCE_DIR_FOR_RUNTIME) / path;
-  if (fs::exists(in_source, ec)) return in_source.lexically_normal().string();
-  return in_graph_dir.lexically_normal().string();
+  if (!fs::exists(beside, ec)) {
+    throw Error(runtime_->params.where(param) + ": file '" + path + "' not found: '" + beside.string() +
+                "' does not exist (a relative path resolves beside the graph file)");
+  }
+  return beside.string();
 }
 const std::string& Subscription::topic() const {
   static const std::string none;

@@ -10,11 +10,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "component_runtime.hpp"
+#include "elf_exports.hpp"
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/names.hpp"
@@ -61,7 +63,55 @@ std::string program_dir() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
+// The build's plugin directory: <directory of the running program>/../lib; "" if unknown.
+std::string build_library_dir() {
+  const std::string exe = program_dir();
+  return exe.empty() ? std::string() : (fs::path(exe) / ".." / "lib").lexically_normal().string();
+}
+
+std::vector<std::string> library_path_env() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("TABV_LIBRARY_PATH"); env != nullptr) {
+    std::stringstream ss(env);
+    for (std::string item; std::getline(ss, item, ':');) {
+      if (!item.empty()) dirs.push_back(item);
+    }
+  }
+  return dirs;
+}
+
+constexpr const char* kEntrySymbol = "tabv_component_v1";
+constexpr const char* kAbiSymbol = "tabv_component_abi";
+
+// The checks made on the library's file before it is loaded: dlopen would run its constructors
+// (and those of the libraries it links) before any check made through dlsym.
+void check_library_file(const std::string& path, const std::string& where) {
+  std::optional<detail::ElfExports> exports;
+  try {
+    exports.emplace(path);
+  } catch (const Error& e) {
+    throw Error(where + ": cannot load library: " + e.what());
+  }
+  if (!exports->has(kEntrySymbol)) {
+    throw Error(where + ": library '" + path +
+                "' is not a tabv component library: it has no symbol tabv_component_v1 "
+                "(register the class with TABV_REGISTER_COMPONENT)");
+  }
+  const std::optional<uint32_t> abi = exports->u32(kAbiSymbol);
+  if (!abi) {
+    throw Error(where + ": library '" + path +
+                "' exports no constant tabv_component_abi: it was built for a component ABI version "
+                "before 3, this runtime has version " +
+                std::to_string(TABV_COMPONENT_ABI_VERSION) + ": rebuild the library");
+  }
+  if (*abi != TABV_COMPONENT_ABI_VERSION) {
+    throw Error(where + ": library '" + path + "' was built for component ABI version " + std::to_string(*abi) +
+                ", this runtime has version " + std::to_string(TABV_COMPONENT_ABI_VERSION) + ": rebuild the library");
+  }
+}
+
 std::unique_ptr<detail::LoadedLibrary> open_library(const std::string& path, const std::string& where) {
+  check_library_file(path, where);
   auto lib = std::make_unique<detail::LoadedLibrary>();
   lib->path = path;
   dlerror();
@@ -71,14 +121,11 @@ std::unique_ptr<detail::LoadedLibrary> open_library(const std::string& path, con
     throw Error(where + ": cannot load library '" + path + "': " + (err ? err : "unknown dlopen error"));
   }
   using EntryFn = const tabv_component_info* (*)();
-  void* sym = dlsym(lib->handle, "tabv_component_v1");
-  if (sym == nullptr) {
-    throw Error(where + ": library '" + path +
-                "' is not a tabv component library: it has no symbol tabv_component_v1 "
-                "(register the class with TABV_REGISTER_COMPONENT)");
-  }
+  void* sym = dlsym(lib->handle, kEntrySymbol);
+  if (sym == nullptr) throw Error(where + ": library '" + path + "' has no symbol tabv_component_v1 once loaded");
   lib->info = reinterpret_cast<EntryFn>(sym)();
   if (lib->info == nullptr) throw Error(where + ": library '" + path + "' returned no component info");
+  // The entry's own version (a hand-written registration could disagree with its constant).
   if (lib->info->abi_version != TABV_COMPONENT_ABI_VERSION) {
     throw Error(where + ": library '" + path + "' was built for component ABI version " +
                 std::to_string(lib->info->abi_version) + ", this runtime has version " +
@@ -89,7 +136,7 @@ std::unique_ptr<detail::LoadedLibrary> open_library(const std::string& path, con
 }  // namespace
 
 std::string find_component_library(const std::string& library, const std::string& base_dir,
-                                   const std::vector<std::string>& dirs) {
+                                   const std::vector<std::string>& dirs, bool allow_paths) {
   std::vector<std::string> tried;
   auto exists = [&](const fs::path& candidate) {
     tried.push_back(candidate.string());
@@ -97,25 +144,25 @@ std::string find_component_library(const std::string& library, const std::string
     return fs::is_regular_file(candidate, ec);
   };
   if (library.find('/') != std::string::npos) {
+    if (!allow_paths) {
+      throw Error("library '" + library +
+                  "' is a path: a graph names its libraries (lib<name>.so in the build's lib/ or a directory of "
+                  "'libraries:'); to load a file by its path, run with --allow-library-paths");
+    }
     fs::path p = library;
     if (!p.is_absolute()) p = fs::path(base_dir) / p;
     p = p.lexically_normal();
     if (exists(p)) return p.string();
   } else {
-    std::vector<std::string> search = dirs;
-    if (const char* env = std::getenv("TABV_LIBRARY_PATH"); env != nullptr) {
-      std::stringstream ss(env);
-      std::string item;
-      while (std::getline(ss, item, ':')) {
-        if (!item.empty()) search.push_back(item);
-      }
-    }
-    if (std::string exe = program_dir(); !exe.empty()) search.push_back((fs::path(exe) / ".." / "lib").string());
+    std::vector<std::string> search;
+    if (std::string build = build_library_dir(); !build.empty()) search.push_back(build);
+    search.insert(search.end(), dirs.begin(), dirs.end());
+    for (const std::string& dir : library_path_env()) search.push_back(dir);
     const bool has_suffix = library.size() > 3 && library.compare(library.size() - 3, 3, ".so") == 0;
+    const std::string file = has_suffix ? library : "lib" + library + ".so";
     for (const auto& dir : search) {
-      fs::path d = fs::path(dir).lexically_normal();
-      if (has_suffix && exists(d / library)) return (d / library).string();
-      if (!has_suffix && exists(d / ("lib" + library + ".so"))) return (d / ("lib" + library + ".so")).string();
+      const fs::path candidate = fs::path(dir).lexically_normal() / file;
+      if (exists(candidate)) return candidate.string();
     }
   }
   std::string list;
@@ -130,7 +177,8 @@ std::uint64_t component_seed(std::uint64_t run_seed, const std::string& full_nam
 }
 
 ComponentLibrary::ComponentLibrary(const std::string& library, const std::vector<std::string>& dirs)
-    : lib_(open_library(find_component_library(library, fs::current_path().string(), dirs), "component library")) {}
+    : lib_(open_library(find_component_library(library, fs::current_path().string(), dirs, true),
+                        "component library")) {}
 ComponentLibrary::~ComponentLibrary() = default;
 
 const std::string& ComponentLibrary::path() const { return lib_->path; }
@@ -145,26 +193,22 @@ void ComponentLibrary::check_params(ParamSet* set) const {
 
 std::vector<std::string> installed_component_libraries() {
   std::vector<std::string> names;
-  const std::string exe = program_dir();
-  std::vector<fs::path> dirs;
-  if (const char* env = std::getenv("TABV_LIBRARY_PATH"); env != nullptr) {
-    std::stringstream ss(env);
-    for (std::string item; std::getline(ss, item, ':');) {
-      if (!item.empty()) dirs.emplace_back(item);
-    }
-  }
-  if (!exe.empty()) dirs.push_back(fs::path(exe) / ".." / "lib");
-  for (const fs::path& dir : dirs) {
+  std::vector<std::string> dirs;
+  if (std::string build = build_library_dir(); !build.empty()) dirs.push_back(build);
+  for (const std::string& dir : library_path_env()) dirs.push_back(dir);
+  for (const std::string& dir : dirs) {
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
       const std::string file = entry.path().filename().string();
       if (file.rfind("lib", 0) != 0 || entry.path().extension() != ".so") continue;
-      // Only libraries that export the registration symbol (not the cores they link).
-      void* handle = dlopen(entry.path().c_str(), RTLD_LAZY | RTLD_LOCAL);
-      if (handle == nullptr) continue;
-      const bool component = dlsym(handle, "tabv_component_v1") != nullptr;
-      dlclose(handle);
-      if (component) names.push_back(file.substr(3, file.size() - 6));
+      // Only libraries that export the registration symbol (not the cores they link), read from
+      // the file: nothing is loaded.
+      try {
+        if (detail::ElfExports(entry.path().string()).has(kEntrySymbol))
+          names.push_back(file.substr(3, file.size() - 6));
+      } catch (const Error&) {
+        continue;  // not an ELF shared library of this machine
+      }
     }
   }
   std::sort(names.begin(), names.end());
@@ -250,11 +294,11 @@ std::set<std::string> select_components(const GraphSpec& spec, const std::vector
 
 // The component's library, opened once per graph however many components use it.
 detail::LoadedLibrary* load_library(const ComponentSpec& c, const std::string& where, const std::string& base_dir,
-                                    const std::vector<std::string>& dirs,
+                                    const std::vector<std::string>& dirs, bool allow_paths,
                                     std::vector<std::unique_ptr<detail::LoadedLibrary>>* libraries) {
   std::string path;
   try {
-    path = find_component_library(c.library, base_dir, dirs);
+    path = find_component_library(c.library, base_dir, dirs, allow_paths);
   } catch (const Error& e) {
     throw Error(where + ": " + e.what());
   }
@@ -291,6 +335,48 @@ detail::ComponentConfig component_config(const ComponentSpec& c, const GraphSpec
   return config;
 }
 
+// remap and qos keys name ports the component declares (as written or resolved, as the runtime
+// applies them): a key that matches none would be ignored without a word, so it is an error.
+void check_port_keys(const GraphSpec& spec, const ComponentSpec& c, const std::vector<PortInfo>& ports) {
+  std::string known;
+  for (const PortInfo& p : ports) known += (known.empty() ? "" : ", ") + p.port;
+  if (known.empty()) known = "none";
+  auto resolved = [&c](const std::string& port) { return resolve_topic_name(port, c.ns, c.name); };
+  auto line = [&c](const std::map<std::string, int>& lines, const std::string& key) {
+    auto it = lines.find(key);
+    return it != lines.end() ? it->second : c.line;
+  };
+  for (const auto& [from, to] : c.remap) {
+    bool matches = false;
+    for (const PortInfo& p : ports) matches = matches || resolved(p.port) == resolved(from);
+    if (!matches) {
+      throw Error(spec.where(line(c.remap_lines, from)) + ": component '" + c.full_name() + "': remap of '" + from +
+                  "' matches no port of the component (its ports: " + known + ")");
+    }
+  }
+  for (const auto& [key, profile] : c.qos) {
+    bool matches = false;
+    for (const PortInfo& p : ports) matches = matches || key == p.port || key == resolved(p.port);
+    if (!matches) {
+      throw Error(spec.where(line(c.qos_lines, key)) + ": component '" + c.full_name() + "': qos of '" + key +
+                  "' matches no port of the component (its ports: " + known + ")");
+    }
+  }
+}
+
+// Why a writer offering `offered` never matches a reader requesting `requested` (DDS requested
+// vs offered: the writer must offer at least the reader's reliability and durability; history depth
+// is not part of the match), or "" when they match.
+std::string qos_mismatch(const QosProfile& offered, const QosProfile& requested) {
+  if (requested.reliability == Reliability::kReliable && offered.reliability == Reliability::kBestEffort) {
+    return "a best-effort writer never matches a reliable reader";
+  }
+  if (requested.durability == Durability::kTransientLocal && offered.durability == Durability::kVolatile) {
+    return "a volatile writer never matches a transient-local reader";
+  }
+  return "";
+}
+
 }  // namespace
 
 void Graph::construct() {
@@ -311,16 +397,20 @@ void Graph::construct() {
   for (const auto& c : spec_.components) {
     if (!whole_graph && selected.count(c.name) == 0 && selected.count(c.full_name()) == 0) continue;
     const std::string where = spec_.where(c) + ": component '" + c.full_name() + "'";
-    detail::LoadedLibrary* lib = load_library(c, where, base_dir, dirs, &libraries_);
+    const std::string library_where =
+        spec_.where(c.library_line > 0 ? c.library_line : c.line) + ": component '" + c.full_name() + "'";
+    detail::LoadedLibrary* lib =
+        load_library(c, library_where, base_dir, dirs, options_.allow_library_paths, &libraries_);
     auto inst = std::make_unique<Instance>();
     inst->spec = c;
     inst->library = lib;
-    inst->runtime =
-        std::make_unique<detail::ComponentRuntime>(component_config(c, spec_, options_, base_dir), domain_, *clock_);
+    inst->runtime = std::make_unique<detail::ComponentRuntime>(
+        component_config(c, spec_, options_, base_dir), domain_, *clock_);
     try {
       inst->object = lib->info->create(&inst->runtime->context());
       inst->runtime->params.check_all_declared();
       check_params_struct(*lib->info, inst->runtime->params);
+      check_port_keys(spec_, c, inst->runtime->ports());
     } catch (const std::exception& e) {
       const std::string what = e.what();
       // Param errors already name the file, line and component.
@@ -354,6 +444,17 @@ void Graph::check_wiring(bool check_unconnected) const {
       if (e.port->type_name != ends.front().port->type_name) {
         throw Error("graph " + (spec_.path.empty() ? std::string("<graph>") : spec_.path) + ": topic '" + topic +
                     "' has two types: " + describe(ends.front()) + ", but " + describe(e));
+      }
+    }
+    for (const auto& w : ends) {
+      if (w.port->direction != PortInfo::Direction::kPublisher) continue;
+      for (const auto& r : ends) {
+        if (r.port->direction != PortInfo::Direction::kSubscription) continue;
+        const std::string why = qos_mismatch(w.port->qos, r.port->qos);
+        if (why.empty()) continue;
+        throw Error("graph " + (spec_.path.empty() ? std::string("<graph>") : spec_.path) + ": topic '" + topic +
+                    "': " + describe(w) + " with QoS " + w.port->qos.to_string() + ", but " + describe(r) +
+                    " with QoS " + r.port->qos.to_string() + ": " + why + " (give both ports one QoS with 'qos:')");
       }
     }
     if (!check_unconnected) continue;

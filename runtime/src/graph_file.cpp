@@ -170,6 +170,7 @@ class GraphFileReader {
 
  private:
   YAML::Node at(const std::string& path) const { return config::detail::node_at(root_, path); }
+  int line_of(const std::string& path) const { return at(path).Mark().line + 1; }
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
     const YAML::Node node = at(path);
     throw Error(src_.file() + (node.Mark().line >= 0 ? ":" + std::to_string(node.Mark().line + 1) : "") + ": " + what);
@@ -194,10 +195,14 @@ class GraphFileReader {
     std::string why;
     if (!is_valid_namespace(c.ns, &why)) fail(key + ".namespace", "namespace '" + c.ns + "': " + why);
     c.library = e.library;
+    c.library_line = line_of(key + ".library");
     c.plugin = e.plugin;
     params(e, key, &c);
     remaps(e.remap, key + ".remap", &c);
-    for (const auto& [port, value] : e.qos) c.qos[port] = qos(value, key + ".qos." + port, port);
+    for (const auto& [port, value] : e.qos) {
+      c.qos[port] = qos(value, key + ".qos." + port, port);
+      c.qos_lines[port] = line_of(key + ".qos." + port);
+    }
     return c;
   }
 
@@ -244,9 +249,10 @@ class GraphFileReader {
       if (!is_valid_topic_name(from, &why)) fail(at_from, "remap of '" + from + "': " + why);
       if (!is_valid_topic_name(to, &why)) fail(at_to, "remap to '" + to + "': " + why);
       c->remap[from] = to;
+      c->remap_lines[from] = line_of(at_from);
     };
     if (const auto* map = std::get_if<std::map<std::string, std::string>>(&remap)) {
-      for (const auto& [from, to] : *map) add(from, to, key, key + "." + from);
+      for (const auto& [from, to] : *map) add(from, to, key + "." + from, key + "." + from);
     } else {
       const auto& list = std::get<std::vector<RemapEntry>>(remap);
       for (std::size_t i = 0; i < list.size(); ++i) {
@@ -301,8 +307,10 @@ class GraphFileReader {
 
 std::string ComponentSpec::full_name() const { return full_component_name(ns, name); }
 
-std::string GraphSpec::where(const ComponentSpec& c) const {
-  return (path.empty() ? std::string("<graph>") : path) + ":" + std::to_string(c.line);
+std::string GraphSpec::where(const ComponentSpec& c) const { return where(c.line); }
+
+std::string GraphSpec::where(int line) const {
+  return (path.empty() ? std::string("<graph>") : path) + ":" + std::to_string(line);
 }
 
 GraphSpec parse_graph(const std::string& text, const std::string& path) {

@@ -2,14 +2,19 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
+#include "plugins/file_param.hpp"
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/graph.hpp"
 #include "test_util.hpp"
 
 namespace tabv {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::string graph_error(const std::string& text, const std::string& path = "g.yaml") {
   test::isolate_dds();
@@ -150,12 +155,63 @@ TEST(GraphLoad, LibraryWithoutRegistrationSymbol) {
                        "libtabv_test_no_symbol.so' is not a tabv component library: it has no symbol "
                        "tabv_component_v1 (register the class with TABV_REGISTER_COMPONENT)"))
       << e;
+  // Refused from its file: it was never loaded, so its constructor never ran.
+  EXPECT_EQ(std::getenv("TABV_TEST_NO_SYMBOL_LOADED"), nullptr);
 }
 
 TEST(GraphLoad, AbiVersionMismatch) {
   const std::string e = graph_error("components:\n  - {name: a, library: tabv_test_bad_abi}\n");
-  EXPECT_TRUE(contains(e, "was built for component ABI version 999, this runtime has version 2: rebuild the library"))
+  EXPECT_TRUE(contains(e, "was built for component ABI version 999, this runtime has version 3: rebuild the library"))
       << e;
+  EXPECT_EQ(std::getenv("TABV_TEST_BAD_ABI_LOADED"), nullptr);
+}
+
+TEST(GraphLoad, NotAnElfFile) {
+  const std::string dir = "/tmp/tabv_test_notelf_" + std::to_string(getpid());
+  fs::create_directories(dir);
+  std::ofstream(dir + "/libtabv_test_text.so") << "not a library\n";
+  const std::string e = graph_error("libraries: [" + dir + "]\ncomponents:\n  - {name: a, library: tabv_test_text}\n");
+  EXPECT_EQ(e, "g.yaml:3: component '/a': cannot load library: '" + dir +
+                   "/libtabv_test_text.so' is not a 64-bit ELF shared library of this machine");
+  fs::remove_all(dir);
+}
+
+TEST(GraphLoad, LibraryPathNeedsTheFlag) {
+  const std::string path = test::lib_dir() + "/libtabv_example_talker.so";
+  EXPECT_EQ(graph_error("components:\n  - name: a\n    library: " + path + "\n"),
+            "g.yaml:3: component '/a': library '" + path +
+                "' is a path: a graph names its libraries (lib<name>.so in the build's lib/ or a directory of "
+                "'libraries:'); to load a file by its path, run with --allow-library-paths");
+  EXPECT_TRUE(contains(graph_error("components:\n  - {name: a, library: ../lib/libtabv_example_talker.so}\n"),
+                       "g.yaml:2: component '/a': library '../lib/libtabv_example_talker.so' is a path"));
+  test::isolate_dds();
+  RunOptions opts;
+  opts.allow_library_paths = true;
+  Graph g(parse_graph("components:\n  - name: a\n    library: " + path + "\n", "g.yaml"), opts);
+  EXPECT_EQ(g.component_names(), std::vector<std::string>{"/a"});
+}
+
+TEST(GraphLoad, TheBuildsLibrariesComeBeforeTheGraphsDirectories) {
+  // A graph directory holding a file named like a library of the build: the build's one is loaded.
+  const std::string dir = "/tmp/tabv_test_libdir_" + std::to_string(getpid());
+  fs::create_directories(dir);
+  fs::copy_file(test::lib_dir() + "/libtabv_test_no_symbol.so", dir + "/libtabv_example_talker.so",
+                fs::copy_options::overwrite_existing);
+  // ... and a library only the graph directory has is found there.
+  fs::copy_file(test::lib_dir() + "/libtabv_example_listener.so", dir + "/libtabv_test_extra_listener.so",
+                fs::copy_options::overwrite_existing);
+  test::isolate_dds();
+  Graph g(parse_graph("libraries: [" + dir +
+                          "]\ncomponents:\n  - {name: t, library: tabv_example_talker}\n"
+                          "  - {name: l, library: tabv_test_extra_listener}\n",
+                      "g.yaml"),
+          RunOptions{});
+  EXPECT_EQ(g.component_names(), (std::vector<std::string>{"/t", "/l"}));
+  const std::string e = graph_error("libraries: [" + dir + "]\ncomponents:\n  - {name: a, library: nothing_here}\n");
+  EXPECT_TRUE(contains(e, "library 'nothing_here' not found (searched: " + test::lib_dir() + "/libnothing_here.so, " +
+                              dir + "/libnothing_here.so"))
+      << e;
+  fs::remove_all(dir);
 }
 
 TEST(GraphLoad, PluginMismatch) {
@@ -204,6 +260,65 @@ TEST(GraphLoad, TwoTypesOnOneTopic) {
   EXPECT_EQ(e,
             "graph g.yaml: topic '/ping' has two types: component '/talker' (g.yaml:2) publishes tabv::msgs::Ping "
             "(port 'ping'), but component '/odom' (g.yaml:3) publishes tabv::msgs::Odometry (port 'ping')");
+}
+
+TEST(GraphLoad, RemapOrQosOfNoPort) {
+  EXPECT_EQ(graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    remap:\n      pnig: /x\n"),
+            "g.yaml:5: component '/t': remap of 'pnig' matches no port of the component (its ports: ping)");
+  EXPECT_EQ(graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    remap:\n"
+                        "      - {from: ping, to: /a}\n      - {from: /t/ping, to: /b}\n"),
+            "g.yaml:6: component '/t': remap of '/t/ping' matches no port of the component (its ports: ping)");
+  EXPECT_EQ(graph_error("components:\n  - name: t\n    library: tabv_example_talker\n    qos:\n"
+                        "      ping: sensor\n      pong: reliable\n"),
+            "g.yaml:6: component '/t': qos of 'pong' matches no port of the component (its ports: ping)");
+  // A port by its name or its resolved name.
+  test::isolate_dds();
+  Graph g(parse_graph("components:\n  - {name: t, library: tabv_example_talker, remap: {/ping: /x}, qos: {/ping: "
+                      "latched}}\n  - {name: l, library: tabv_example_listener, remap: {ping: /x}, qos: {ping: "
+                      "latched}}\n",
+                      "g.yaml"),
+          RunOptions{});
+  EXPECT_EQ(g.ports("/t").front().topic, "/x");
+  EXPECT_EQ(g.ports("/t").front().qos, QosProfile::latched());
+}
+
+TEST(GraphLoad, IncompatibleQosNamesBothPorts) {
+  EXPECT_EQ(graph_error("components:\n  - {name: t, library: tabv_example_talker, qos: {ping: sensor}}\n"
+                        "  - {name: l, library: tabv_example_listener}\n"),
+            "graph g.yaml: topic '/ping': component '/t' (g.yaml:2) publishes tabv::msgs::Ping (port 'ping') with "
+            "QoS best_effort, volatile, keep_last 5, but component '/l' (g.yaml:3) subscribes tabv::msgs::Ping "
+            "(port 'ping') with QoS reliable, volatile, keep_last 10: a best-effort writer never matches a "
+            "reliable reader (give both ports one QoS with 'qos:')");
+  EXPECT_TRUE(contains(graph_error("components:\n  - {name: t, library: tabv_example_talker}\n"
+                                   "  - {name: l, library: tabv_example_listener, qos: {ping: latched}}\n"),
+                       "a volatile writer never matches a transient-local reader"));
+  // A writer offering more than the reader asks for matches.
+  test::isolate_dds();
+  EXPECT_NO_THROW(Graph(parse_graph("components:\n  - {name: t, library: tabv_example_talker, qos: {ping: latched}}\n"
+                                    "  - {name: l, library: tabv_example_listener, qos: {ping: sensor}}\n",
+                                    "g.yaml"),
+                        RunOptions{}));
+}
+
+TEST(GraphLoad, RelativePathsResolveBesideTheGraphFileOnly) {
+  test::isolate_dds();
+  const std::string dir = "/tmp/tabv_test_paths_" + std::to_string(getpid());
+  fs::create_directories(dir + "/data");
+  std::ofstream(dir + "/data/x.yaml") << "a: 1\n";
+  const std::string graph = dir + "/g.yaml";
+  {
+    Graph g(
+        parse_graph("components:\n  - {name: f, library: tabv_test_file_param, params: {file: data/x.yaml}}\n", graph),
+        RunOptions{});
+    EXPECT_EQ(static_cast<test::FileParam*>(g.component("/f"))->resolved, dir + "/data/x.yaml");
+  }
+  // A file of the source tree, named relative to it, is not looked for there.
+  EXPECT_EQ(graph_error("components:\n  - name: f\n    library: tabv_test_file_param\n    params:\n"
+                        "      file: config/vehicle.yaml\n",
+                        graph),
+            graph + ":5: component '/f': param 'file': file 'config/vehicle.yaml' not found: '" + dir +
+                "/config/vehicle.yaml' does not exist (a relative path resolves beside the graph file)");
+  fs::remove_all(dir);
 }
 
 TEST(GraphLoad, UnconnectedRequiredInput) {

@@ -1,5 +1,5 @@
 // `tabv run GRAPH.yaml [--only a,b] [--domain N] [--seed N] [--duration S] [--realtime] [--json FILE]
-//  [--report FILE] [--world FILE] [--goals FILE]`
+//  [--report FILE] [--world FILE] [--goals FILE] [--allow-library-paths]`
 #include "run.hpp"
 
 #include <signal.h>
@@ -33,6 +33,7 @@ struct RunArgs {
   std::string report;
   std::string world;
   std::string goals;
+  bool allow_library_paths = false;
 };
 
 bool has_component(const GraphSpec& spec, const std::string& library) {
@@ -58,6 +59,7 @@ int run_navigation_graph(const RunArgs& args, sigset_t* stop_signals) {
   if (!args.goals.empty()) o.goals_file = args.goals;
   o.seed = args.seed;
   o.realtime = args.realtime;
+  o.allow_library_paths = args.allow_library_paths;
   if (args.duration_s > 0.0) o.max_sim_time_s = args.duration_s;
   const bool tty = isatty(fileno(stderr)) != 0;
   o.progress = [tty, last = std::chrono::steady_clock::time_point()](const bench::NavigationProgress& p) mutable {
@@ -113,6 +115,7 @@ int run(const RunArgs& args) {
   options.only = args.only;
   options.seed = args.seed;
   options.realtime = args.realtime;
+  options.allow_library_paths = args.allow_library_paths;
   Graph graph(std::move(spec), options);
   graph.start();
   std::fprintf(stderr, "tabv run: %zu component(s) on domain %u: ", graph.component_names().size(),
@@ -174,6 +177,9 @@ void register_run_command(CLI::App& app, int* exit_code) {
   run_cmd->add_option("--world", args->world, "Navigation graphs: the simulator's world file")
       ->check(CLI::ExistingFile);
   run_cmd->add_option("--goals", args->goals, "Navigation graphs: the mission's goal file")->check(CLI::ExistingFile);
+  run_cmd->add_flag("--allow-library-paths", args->allow_library_paths,
+                    "Accept 'library:' values that are paths (default: names, looked up in the build's lib/, then "
+                    "the graph's 'libraries:')");
   run_cmd->callback([args, exit_code] { *exit_code = run(*args); });
 }
 

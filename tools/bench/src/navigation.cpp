@@ -45,14 +45,11 @@ ComponentSpec* find_component(GraphSpec* spec, const std::string& library) {
   return nullptr;
 }
 
-// A path as the components resolve it (Context::resolve_path): beside the graph file, else in the
-// source tree.
+// A path as the components resolve it (Context::resolve_path): beside the graph file.
 std::string resolve(const std::string& path, const std::string& graph_file) {
   const fs::path p(path);
   if (p.is_absolute()) return path;
-  const fs::path beside = fs::path(graph_file).parent_path() / p;
-  if (fs::exists(beside)) return beside.string();
-  return (fs::path(TABV_SOURCE_DIR) / p).string();
+  return (fs::absolute(graph_file).parent_path() / p).lexically_normal().string();
 }
 
 std::string param_string(const ComponentSpec& c, const char* key, const std::string& fallback) {
@@ -121,8 +118,9 @@ NavigationResult run_navigation(const NavigationOptions& options) {
   if (sim_c == nullptr || mission_c == nullptr) {
     throw Error(graph_file + ": a navigation graph needs tabv_sim_component and tabv_mission_component");
   }
-  if (options.world_file) sim_c->params["world_file"] = *options.world_file;
-  if (options.goals_file) mission_c->params["goals_file"] = *options.goals_file;
+  // The caller's files are relative to the working directory, not to the graph file.
+  if (options.world_file) sim_c->params["world_file"] = fs::absolute(*options.world_file).string();
+  if (options.goals_file) mission_c->params["goals_file"] = fs::absolute(*options.goals_file).string();
   if (options.planner) {
     ComponentSpec* planner_spec = find_component(&spec, "tabv_planner_component");
     if (planner_spec == nullptr) throw Error(graph_file + ": --planner needs a tabv_planner_component in the graph");
@@ -141,13 +139,15 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     result.bounds_max_xy_m = world->info().bounds.max_xy_m;
   }
   const ComponentSpec* nmpc_c = find_component(&spec, "tabv_nmpc_component");
-  const model::VehicleParams vehicle = model::load_vehicle_params(resolve(
-      nmpc_c ? param_string(*nmpc_c, "vehicle_file", "config/vehicle.yaml") : "config/vehicle.yaml", graph_file));
+  const std::string vehicle_file = nmpc_c ? param_string(*nmpc_c, "vehicle_file", "") : "";
+  const model::VehicleParams vehicle =
+      vehicle_file.empty() ? model::VehicleParams{} : model::load_vehicle_params(resolve(vehicle_file, graph_file));
   const double rotor_area_m2 = M_PI * std::pow(sim::SimParams{}.rotor_radius_m, 2);
 
   RunOptions run;
   run.seed = options.seed;
   run.realtime = options.realtime;
+  run.allow_library_paths = options.allow_library_paths;
   run.library_dirs = {TABV_COMPONENT_DIR};
   const dds_domainid_t domain = dds::resolve_domain_id(std::nullopt, spec.domain_id);
   dds::ensure_domain(domain, spec.dds_config);

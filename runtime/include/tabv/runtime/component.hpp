@@ -34,8 +34,9 @@
 #include "tabv/runtime/qos.hpp"
 
 /// Bumped whenever Context, Component or the registration entry change layout or meaning. The loader
-/// refuses a library built against another version.
-#define TABV_COMPONENT_ABI_VERSION 2u
+/// refuses a library built against another version (see TABV_REGISTER_COMPONENT). 3: the exported
+/// constant tabv_component_abi.
+#define TABV_COMPONENT_ABI_VERSION 3u
 
 namespace tabv {
 
@@ -168,9 +169,11 @@ class Context {
   void add_wall_timer(double period_s, std::function<void()> callback);
   /// True when `tabv run --realtime` asked to pace simulated time to the wall clock.
   bool realtime() const;
-  /// A path param made absolute: relative paths are taken from the graph file's directory (then,
-  /// if not found there, from the project's source tree, so the shipped graphs work from anywhere).
-  std::string resolve_path(const std::string& path) const;
+  /// A path param made absolute: a relative path is taken from the graph file's directory (the
+  /// working directory for a graph parsed from text) and from nowhere else. Throws tabv::Error
+  /// naming the param `param` (its file and line), the path and where it was looked for when a
+  /// relative path names no file there. "" stays "".
+  std::string resolve_path(const std::string& path, const std::string& param) const;
 
   /// Ports declared so far.
   const std::vector<PortInfo>& ports() const;
@@ -254,15 +257,18 @@ struct tabv_component_info {
 }
 
 /// Registers `Class` (constructible from tabv::Context&) under the name `PluginName`. Use once per
-/// component library, in component.cpp.
-#define TABV_REGISTER_COMPONENT(Class, PluginName)                                                   \
-  extern "C" __attribute__((visibility("default"))) const tabv_component_info* tabv_component_v1() { \
-    static const tabv_component_info info{                                                           \
-        TABV_COMPONENT_ABI_VERSION,                                                                  \
-        PluginName,                                                                                  \
-        [](::tabv::Context* context) -> ::tabv::Component* { return new Class(*context); },          \
-        [](::tabv::Component* component) { delete component; },                                      \
-        ::tabv::detail::ComponentParams<Class>::fields,                                              \
-        ::tabv::detail::ComponentParams<Class>::check};                                              \
-    return &info;                                                                                    \
+/// component library, in component.cpp. It exports two symbols: the constant tabv_component_abi,
+/// which the loader reads from the library's file before loading it (a library of another ABI
+/// version is refused before any of its code runs), and the entry point tabv_component_v1.
+#define TABV_REGISTER_COMPONENT(Class, PluginName)                                                                  \
+  extern "C" __attribute__((visibility("default"))) const uint32_t tabv_component_abi = TABV_COMPONENT_ABI_VERSION; \
+  extern "C" __attribute__((visibility("default"))) const tabv_component_info* tabv_component_v1() {                \
+    static const tabv_component_info info{                                                                          \
+        TABV_COMPONENT_ABI_VERSION,                                                                                 \
+        PluginName,                                                                                                 \
+        [](::tabv::Context* context) -> ::tabv::Component* { return new Class(*context); },                         \
+        [](::tabv::Component* component) { delete component; },                                                     \
+        ::tabv::detail::ComponentParams<Class>::fields,                                                             \
+        ::tabv::detail::ComponentParams<Class>::check};                                                             \
+    return &info;                                                                                                   \
   }

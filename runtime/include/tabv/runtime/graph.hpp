@@ -7,13 +7,13 @@
 ///     domain_id: 0                      # optional; `--domain` overrides, else TABV_DOMAIN_ID, else 0
 ///     clock: wall                       # wall | sim (sim: time from the /clock topic)
 ///     dds: {config: "<General>...</General>"}   # optional Cyclone XML, replaces the loopback default
-///     libraries: [../../build/lib]      # optional extra search paths, relative to this file
+///     libraries: [../../build/lib]      # optional search paths after the build's lib/, relative to this file
 ///     qos_profiles:                     # optional named profiles besides sensor/reliable/latched
 ///       fast: {reliability: best_effort, durability: volatile, depth: 1}
 ///     components:
 ///       - name: talker                  # unique within its namespace
 ///         namespace: /demo              # optional, default "/"
-///         library: tabv_examples        # lib<name>.so in the search path, or a path to a .so
+///         library: tabv_examples        # lib<name>.so in the search path (a path needs --allow-library-paths)
 ///         plugin: tabv::examples::Talker   # optional; must match the library's registered class
 ///         params: {rate_hz: 100}        # and/or params_file: talker.yaml (inline wins)
 ///         remap: {ping: /chatter}       # port or resolved name -> topic
@@ -22,7 +22,19 @@
 ///       - {name: pub_side, components: [talker]}
 ///
 /// Loading is strict: an unknown key, a wrong type, a duplicate name, a bad name or a missing file is
-/// an error naming the file and the line.
+/// an error naming the file and the line. When the components are constructed (Graph), a `library:`
+/// path without RunOptions::allow_library_paths, a `remap` or `qos` key that matches no port the
+/// component declares, two types on one topic, a publisher and a subscriber of one topic whose QoS
+/// never match (best effort offered, reliable requested; volatile offered, transient local
+/// requested) and an unconnected required input are errors too.
+///
+/// Libraries: see find_component_library for where a name is looked up. Before a library is
+/// loaded, its file's ELF symbol table must export tabv_component_v1 and the constant
+/// tabv_component_abi equal to TABV_COMPONENT_ABI_VERSION (TABV_REGISTER_COMPONENT defines both);
+/// a file that fails this is refused without being loaded, so none of its code runs. A library
+/// that passes is loaded with dlopen(RTLD_NOW | RTLD_LOCAL), which runs its static constructors and
+/// those of the libraries it links before the runtime calls it: the check catches wrong files and
+/// stale builds, it does not make a hostile library safe to load.
 #include <dds/dds.h>
 
 #include <cstdint>
@@ -51,6 +63,9 @@ struct ComponentSpec {
   std::map<std::string, std::string> remap;        ///< as written (from -> to)
   std::map<std::string, QosProfile> qos;           ///< port -> profile
   int line = 0;                                    ///< line of the entry in the graph file
+  int library_line = 0;                            ///< line of its `library:` key
+  std::map<std::string, int> remap_lines;          ///< remap key (as written) -> its line
+  std::map<std::string, int> qos_lines;            ///< qos key -> its line
   std::string full_name() const;
 };
 
@@ -70,6 +85,8 @@ struct GraphSpec {
   std::vector<ProcessSpec> processes;
   /// "file:line" of a component, for messages.
   std::string where(const ComponentSpec& c) const;
+  /// "file:line" of a line of the graph file.
+  std::string where(int line) const;
 };
 
 /// Reads and validates a graph file. Throws tabv::Error ("file:line: ...").
@@ -83,6 +100,9 @@ struct RunOptions {
   uint64_t seed = 0;
   bool realtime = false;                  ///< `--realtime`: components that make sim time pace it
   std::vector<std::string> library_dirs;  ///< searched after the graph's own
+  /// Accept `library:` values that are paths (`tabv run --allow-library-paths`); by default a
+  /// graph names its libraries and they are found in the search path only.
+  bool allow_library_paths = false;
   /// Fail when a required input has no publisher in the graph (only checked for a whole graph).
   bool check_unconnected = true;
 };
@@ -142,8 +162,9 @@ std::uint64_t component_seed(std::uint64_t run_seed, const std::string& full_nam
 /// `tabv params`, and the checks of graph files in tests.
 class ComponentLibrary {
  public:
-  /// `library` as in a graph file: a name (lib<name>.so in `dirs`, $TABV_LIBRARY_PATH, the build's
-  /// lib/) or a path. Throws tabv::Error if it cannot be found, loaded or is not a component.
+  /// `library`: a name (as find_component_library looks it up in `dirs`) or a path (a tool's
+  /// explicit argument: `tabv params ./libx.so`). Throws tabv::Error if it cannot be found, loaded
+  /// or is not a component library of this ABI.
   explicit ComponentLibrary(const std::string& library, const std::vector<std::string>& dirs = {});
   ~ComponentLibrary();
   ComponentLibrary(const ComponentLibrary&) = delete;
@@ -166,10 +187,12 @@ class ComponentLibrary {
 /// The component libraries (lib*.so with a tabv registration) in the default search path.
 std::vector<std::string> installed_component_libraries();
 
-/// Finds a component library: a path (absolute, or relative to `base_dir`), or a name looked up as
-/// lib<name>.so in `dirs`, then $TABV_LIBRARY_PATH, then <directory of the running program>/../lib.
-/// Throws tabv::Error listing the places searched.
+/// Finds a component library. A name is looked up as lib<name>.so (or <name> if it ends in .so) in
+/// the build's plugin directory (<directory of the running program>/../lib) first, then in `dirs`
+/// in order, then in $TABV_LIBRARY_PATH, so that a graph's directories can add libraries but not
+/// replace the build's own. A value with a '/' is a path (absolute, or relative to `base_dir`),
+/// accepted only when `allow_paths`. Throws tabv::Error listing the places searched.
 std::string find_component_library(const std::string& library, const std::string& base_dir,
-                                   const std::vector<std::string>& dirs);
+                                   const std::vector<std::string>& dirs, bool allow_paths);
 
 }  // namespace tabv

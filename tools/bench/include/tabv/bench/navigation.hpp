@@ -35,6 +35,8 @@ struct NavigationProgress {
   int collisions = 0;
 };
 
+/// world_file and goals_file, when relative, are taken from the working directory (the graph's own
+/// params resolve beside the graph file).
 struct NavigationOptions {
   std::string graph_file;                 ///< default: config/navigation.yaml of the source tree
   std::optional<std::string> world_file;  ///< replaces the sim component's world_file
@@ -44,6 +46,7 @@ struct NavigationOptions {
   double max_sim_time_s = 150.0;          ///< the run fails when the mission has not ended by then
   double max_wall_time_s = 900.0;
   bool realtime = false;
+  bool allow_library_paths = false;  ///< RunOptions::allow_library_paths (`--allow-library-paths`)
   /// Called about twice a wall second while the run goes.
   std::function<void(const NavigationProgress&)> progress;
   /// Polled while the run goes; true ends it (Ctrl-C in `tabv run`), with failure "stopped".

@@ -1,0 +1,3 @@
+#include "file_param.hpp"
+
+TABV_REGISTER_COMPONENT(tabv::test::FileParam, "tabv::test::FileParam")

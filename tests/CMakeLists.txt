@@ -19,6 +19,22 @@ if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi
   add_dependencies(test_closed_loop tabv_components)
 endif()
 
+# A lockstep timeout ends `tabv run` with status 1 (needs the simulator).
+if(TARGET tabv_sim_component)
+  tabv_add_gtest(test_run_lockstep LABEL graph TIMEOUT 120
+    SOURCES test_run_lockstep.cpp
+    LIBS tabv::test_support)
+  target_compile_definitions(test_run_lockstep PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+  add_dependencies(test_run_lockstep tabv tabv_components)
+endif()
+
+# Ctrl-C of `tabv run`: a hung constructor, a hung stop, a clean stop.
+tabv_add_gtest(test_run_signals LABEL tools TIMEOUT 120
+  SOURCES test_run_signals.cpp
+  LIBS tabv::test_support)
+target_compile_definitions(test_run_signals PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+add_dependencies(test_run_signals tabv tabv_components)
+
 tabv_add_gtest(test_cli_live LABEL tools TIMEOUT 180
   SOURCES test_cli_live.cpp
   LIBS tabv::runtime tabv::test_support)

@@ -49,8 +49,9 @@ class Process {
   bool started() const { return pid_ > 0; }
   void signal(int sig) { kill(pid_, sig); }
 
-  /// Waits up to `timeout` for the exit. Returns false on timeout (the process is then killed).
-  bool wait(std::chrono::milliseconds timeout) {
+  /// Waits up to `timeout` for the exit. Returns false on timeout (the process is then killed,
+  /// unless `kill_on_timeout` is false).
+  bool wait(std::chrono::milliseconds timeout, bool kill_on_timeout = true) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < until) {
       int status = 0;
@@ -62,6 +63,7 @@ class Process {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    if (!kill_on_timeout) return false;
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);
     exited_ = true;
@@ -71,6 +73,15 @@ class Process {
   /// Exit code; -1 if it was killed by a signal or timed out.
   int exit_code() const { return (status_ >= 0 && WIFEXITED(status_)) ? WEXITSTATUS(status_) : -1; }
   bool dumped_core() const { return status_ >= 0 && WIFSIGNALED(status_); }
+  /// Waits up to `timeout` until the output has `text`; false if it has not (the process runs on).
+  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout) const {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (output().find(text) == std::string::npos) {
+      if (std::chrono::steady_clock::now() >= until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
   std::string output() const {
     std::ifstream in(output_path_);
     std::stringstream ss;

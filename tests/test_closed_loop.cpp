@@ -69,6 +69,7 @@ std::vector<OdomSample> run_hover(double until_s, uint64_t seed,
       if (n > 0) dds_return_loan(rd, samples, n);
       if (n <= 0) std::this_thread::sleep_for(1ms);
     }
+    EXPECT_EQ(g.run_failures(), std::vector<std::string>{}) << "a lockstep timeout: the run is not repeatable";
   }
   dds_delete(pp);
   return out;

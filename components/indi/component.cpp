@@ -19,7 +19,8 @@
 // Lockstep (`lockstep_control_period_s` > 0, sim graphs): the controller above answers states at
 // multiples of that period. An IMU sample at t is then answered only once the control command
 // stamped floor(t / period) * period is here (at most `lockstep_timeout_s` of wall time later),
-// so that a run does not depend on which of two threads was faster.
+// so that a run does not depend on which of two threads was faster. A timeout fails the run
+// (Context::fail_run: `tabv run` stops and exits with status 1).
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -83,6 +84,7 @@ class IndiComponent final : public Component {
     if (lockstep_period_ns_ > 0) {
       ctx.add_wall_timer(0.001, [this] {
         if (imu_waiting_ && steady_ns() - imu_wait_since_ns_ > lockstep_timeout_ns_) {
+          if (timeouts_ == 0) ctx_.fail_run("lockstep timeout: no control command for an IMU sample");
           if (timeouts_++ < 10) ctx_.log().warn("lockstep: no control command for the IMU sample; going on without");
           answer_imu();
         }

@@ -22,13 +22,17 @@
 // stamped with the IMU sample's time and, when `wait_control_command` is set, a control command
 // stamped with the odometry sample's time. Only then does it step again, so a closed loop runs as
 // fast as the computation allows and is repeatable. A missing answer is waited for at most
-// `lockstep_timeout_s` of wall time; then the step goes ahead with the last command and a warning.
+// `lockstep_timeout_s` of wall time; then the step goes ahead with the last command, and the run has
+// failed: the first timeout is reported to the runtime (Context::fail_run: `tabv run` stops and
+// exits with status 1), the status turns to level error and counts them (`lockstep_timeouts`, which
+// the benchmark harnesses read and report).
 // With `tabv run --realtime` simulated time is also held back to the wall clock. Before the first
 // step the component waits `startup_wait_s` (wall) for discovery and latched data to settle, so that
 // the same seed gives the same run.
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -233,6 +237,12 @@ class SimComponent final : public Component {
       if (!answered()) {
         if (steady_ns() - waiting_since_ns_ < static_cast<int64_t>(p_.lockstep_timeout_s * 1e9)) return;
         ++timeouts_;
+        if (timeouts_ == 1) {
+          char text[160];
+          std::snprintf(text, sizeof text, "lockstep timeout: no answer for tick %.3f s within %.0f ms", sim_->time_s(),
+                        p_.lockstep_timeout_s * 1e3);
+          ctx_.fail_run(text);
+        }
         if (timeouts_ < 10 || timeouts_ % 1000 == 0) {
           ctx_.log().warn("lockstep: no answer for tick %.3f s within %.0f ms; stepping with the last command",
                           sim_->time_s(), p_.lockstep_timeout_s * 1e3);
@@ -334,7 +344,10 @@ class SimComponent final : public Component {
     if (now >= next_status_ns_) {
       next_status_ns_ = now + static_cast<int64_t>(p_.status_period_s * 1e9);
       const auto& st = sim_->true_state();
-      status_.publish(StatusLevel::kInfo, sim_->physics_status().ok ? "ok" : sim_->physics_status().message,
+      const std::string message = !sim_->physics_status().ok ? sim_->physics_status().message
+                                  : timeouts_ > 0 ? std::to_string(timeouts_) + " lockstep timeout(s): the run failed"
+                                                  : std::string("ok");
+      status_.publish(timeouts_ > 0 ? StatusLevel::kError : StatusLevel::kInfo, message,
                       {{"time_s", sim_->time_s()},
                        {"collisions", static_cast<double>(sim_->collisions().size())},
                        {"lockstep_timeouts", static_cast<double>(timeouts_)},

@@ -25,6 +25,10 @@ void Context::add_wall_timer(double period_s, std::function<void()> callback) {
   runtime_->add_timer(period_s, std::move(callback), true);
 }
 bool Context::realtime() const { return runtime_->config().realtime; }
+void Context::fail_run(const std::string& message) {
+  runtime_->logger.error("the run fails: %s", message.c_str());
+  if (runtime_->config().failures != nullptr) runtime_->config().failures->add(runtime_->full_name(), message);
+}
 std::string Context::resolve_path(const std::string& path, const std::string& param) const {
   namespace fs = std::filesystem;
   if (path.empty() || fs::path(path).is_absolute()) return path;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -12,6 +13,23 @@
 
 namespace tabv::detail {
 
+/// What components of one graph reported with Context::fail_run, in order.
+class RunFailures {
+ public:
+  void add(const std::string& component, const std::string& message) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    messages_.push_back(component + ": " + message);
+  }
+  std::vector<std::string> messages() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return messages_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::string> messages_;
+};
+
 struct ComponentConfig {
   std::string name;      ///< "talker"
   std::string ns = "/";  ///< "/" or "/a/b"
@@ -20,8 +38,9 @@ struct ComponentConfig {
   std::map<std::string, QosProfile> qos;  ///< port (as written or resolved) -> override
   uint64_t seed = 0;
   bool realtime = false;
-  std::string base_dir;  ///< directory of the graph file
-  std::string origin;    ///< "graph.yaml:12" for messages
+  std::string base_dir;             ///< directory of the graph file
+  std::string origin;               ///< "graph.yaml:12" for messages
+  RunFailures* failures = nullptr;  ///< the graph's; null: Context::fail_run only logs
 };
 
 class ComponentRuntime {

@@ -249,7 +249,8 @@ SimClock* Graph::sim_clock() {
   return clock_->type() == ClockType::kSim ? static_cast<SimClock*>(clock_.get()) : nullptr;
 }
 
-Graph::Graph(GraphSpec spec, RunOptions options) : spec_(std::move(spec)), options_(std::move(options)) {
+Graph::Graph(GraphSpec spec, RunOptions options)
+    : spec_(std::move(spec)), options_(std::move(options)), failures_(std::make_unique<detail::RunFailures>()) {
   // A graph that fails to load prints only its error: hold the components' start-up lines.
   Logger::hold();
   try {
@@ -319,7 +320,7 @@ detail::LoadedLibrary* load_library(const ComponentSpec& c, const std::string& w
 
 // What the component's runtime gets: names, params, resolved remaps, QoS, its seed.
 detail::ComponentConfig component_config(const ComponentSpec& c, const GraphSpec& spec, const RunOptions& options,
-                                         const std::string& base_dir) {
+                                         const std::string& base_dir, detail::RunFailures* failures) {
   detail::ComponentConfig config;
   config.name = c.name;
   config.ns = c.ns;
@@ -332,6 +333,7 @@ detail::ComponentConfig component_config(const ComponentSpec& c, const GraphSpec
   config.origin = spec.where(c);
   config.realtime = options.realtime;
   config.base_dir = base_dir;
+  config.failures = failures;
   return config;
 }
 
@@ -405,7 +407,7 @@ void Graph::construct() {
     inst->spec = c;
     inst->library = lib;
     inst->runtime = std::make_unique<detail::ComponentRuntime>(
-        component_config(c, spec_, options_, base_dir), domain_, *clock_);
+        component_config(c, spec_, options_, base_dir, failures_.get()), domain_, *clock_);
     try {
       inst->object = lib->info->create(&inst->runtime->context());
       inst->runtime->params.check_all_declared();
@@ -530,6 +532,8 @@ const std::vector<PortInfo>& Graph::ports(const std::string& full_name) const {
   }
   throw Error("no component '" + full_name + "' runs in this graph");
 }
+
+std::vector<std::string> Graph::run_failures() const { return failures_->messages(); }
 
 Component* Graph::component(const std::string& full_name) const {
   for (const auto& inst : instances_) {

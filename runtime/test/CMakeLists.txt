@@ -4,6 +4,7 @@ add_library(tabv_test_bad_abi MODULE plugins/bad_abi.cpp)
 target_link_libraries(tabv_test_bad_abi PRIVATE tabv::runtime)
 tabv_add_component(tabv_test_odom_pub SOURCES plugins/odom_pub.cpp)
 tabv_add_component(tabv_test_probe SOURCES plugins/probe.cpp)
+tabv_add_component(tabv_test_hang SOURCES plugins/hang.cpp)
 tabv_add_component(tabv_test_file_param SOURCES plugins/file_param.cpp)
 add_dependencies(tabv_components tabv_test_no_symbol tabv_test_bad_abi)
 

@@ -5,13 +5,16 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/graph.hpp"
@@ -22,6 +25,37 @@
 namespace tabv::cli {
 
 namespace {
+
+// Ctrl-C. The first SIGINT or SIGTERM while the graph runs asks it to stop (the run loop polls
+// g_stop_signal, then stops and destroys the components); a second one, or the first while the
+// graph is still loading (a constructor that hangs), ends the process at once with status 128 +
+// the signal. Handlers, not blocked signals, so that no phase of the run can hold them.
+std::atomic<int> g_stop_signal{0};
+std::atomic<bool> g_loading{true};
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free,
+              "used from a signal handler");
+
+void on_stop_signal(int sig) {
+  if (g_loading.load() || g_stop_signal.load() != 0) {
+    const char msg[] = "\ntabv run: stopped at once (a second signal, or a signal while the graph loads)\n";
+    const ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)ignored;
+    _exit(128 + sig);
+  }
+  g_stop_signal.store(sig);
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : "SIGTERM"; }
+
 struct RunArgs {
   std::string graph;
   std::vector<std::string> only;
@@ -52,7 +86,7 @@ void write_file(const std::string& path, const std::string& text, const char* wh
 #ifdef TABV_HAVE_SYSTEM_BENCH
 // A navigation graph (one with the mission component) runs through the navigation harness: a
 // progress line while it runs, a summary at the end, --json and --report.
-int run_navigation_graph(const RunArgs& args, sigset_t* stop_signals) {
+int run_navigation_graph(const RunArgs& args) {
   bench::NavigationOptions o;
   o.graph_file = args.graph;
   if (!args.world.empty()) o.world_file = args.world;
@@ -71,10 +105,10 @@ int run_navigation_graph(const RunArgs& args, sigset_t* stop_signals) {
                  p.aerial ? "flying " : "driving", p.replans, p.collisions, tty ? "  " : "\n");
     std::fflush(stderr);
   };
-  o.should_stop = [stop_signals] {
-    timespec zero{0, 0};
-    const int sig = sigtimedwait(stop_signals, nullptr, &zero);
-    return sig == SIGINT || sig == SIGTERM;
+  // Polled from the harness's run loop only, once the graph is loaded and started.
+  o.should_stop = [] {
+    g_loading = false;
+    return g_stop_signal.load() != 0;
   };
   const bench::NavigationResult r = bench::run_navigation(o);
   std::fprintf(stderr, "\n");
@@ -94,18 +128,10 @@ int run_navigation_graph(const RunArgs& args, sigset_t* stop_signals) {
 #endif
 
 int run(const RunArgs& args) {
-  // Block the stop signals in every thread (DDS threads inherit the mask) and wait for them here.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-
+  install_stop_handlers();
   GraphSpec spec = load_graph_file(args.graph);
 #ifdef TABV_HAVE_SYSTEM_BENCH
-  if (args.only.empty() && has_component(spec, "tabv_mission_component")) {
-    return run_navigation_graph(args, &stop_signals);
-  }
+  if (args.only.empty() && has_component(spec, "tabv_mission_component")) return run_navigation_graph(args);
 #endif
   if (!args.report.empty() || !args.world.empty() || !args.goals.empty()) {
     throw Error("--report, --world and --goals need a navigation graph (one with tabv_mission_component)");
@@ -118,6 +144,7 @@ int run(const RunArgs& args) {
   options.allow_library_paths = args.allow_library_paths;
   Graph graph(std::move(spec), options);
   graph.start();
+  g_loading = false;
   std::fprintf(stderr, "tabv run: %zu component(s) on domain %u: ", graph.component_names().size(),
                static_cast<unsigned>(graph.domain()));
   for (const auto& n : graph.component_names()) std::fprintf(stderr, "%s ", n.c_str());
@@ -127,11 +154,17 @@ int run(const RunArgs& args) {
   const auto wall_start = std::chrono::steady_clock::now();
   const int64_t clock_start = graph.clock().now_ns();
   std::string reason = "duration elapsed";
+  std::vector<std::string> failures;
   for (;;) {
-    timespec wait{0, 50'000'000};
-    int sig = sigtimedwait(&stop_signals, nullptr, &wait);
-    if (sig == SIGINT || sig == SIGTERM) {
-      reason = sig == SIGINT ? "SIGINT" : "SIGTERM";
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (const int sig = g_stop_signal.load(); sig != 0) {
+      reason = signal_name(sig);
+      break;
+    }
+    // A component reported that the run is no longer valid (a lockstep timeout): it ends here.
+    failures = graph.run_failures();
+    if (!failures.empty()) {
+      reason = "run failed";
       break;
     }
     if (args.duration_s > 0.0) {
@@ -145,6 +178,7 @@ int run(const RunArgs& args) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   graph.stop();
   std::fprintf(stderr, "tabv run: stopped (%s) after %.3f s wall time\n", reason.c_str(), wall_s);
+  for (const std::string& f : failures) std::fprintf(stderr, "tabv run: error: %s\n", f.c_str());
   if (!args.json.empty()) {
     nlohmann::json j;
     j["graph"] = args.graph;
@@ -152,12 +186,13 @@ int run(const RunArgs& args) {
     j["components"] = graph.component_names();
     j["wall_time_s"] = wall_s;
     j["stop_reason"] = reason;
+    j["errors"] = failures;
     j["seed"] = args.seed;
     std::ofstream out(args.json);
     if (!out) throw Error("--json: cannot write '" + args.json + "'");
     out << j.dump(2) << "\n";
   }
-  return 0;
+  return failures.empty() ? 0 : 1;
 }
 }  // namespace
 

@@ -169,6 +169,11 @@ class Context {
   void add_wall_timer(double period_s, std::function<void()> callback);
   /// True when `tabv run --realtime` asked to pace simulated time to the wall clock.
   bool realtime() const;
+  /// Reports that the run has failed although the component goes on: a lockstep timeout (the
+  /// simulator stepped without the controllers' answer, so the same seed no longer gives the same
+  /// run). `tabv run` then stops the graph, prints the message and exits with status 1
+  /// (Graph::run_failures). Thread-safe; call it once per kind of failure, not per occurrence.
+  void fail_run(const std::string& message);
   /// A path param made absolute: a relative path is taken from the graph file's directory (the
   /// working directory for a graph parsed from text) and from nowhere else. Throws tabv::Error
   /// naming the param `param` (its file and line), the path and where it was looked for when a

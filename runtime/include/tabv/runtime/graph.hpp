@@ -109,6 +109,7 @@ struct RunOptions {
 
 namespace detail {
 class ComponentRuntime;
+class RunFailures;
 struct LoadedLibrary;
 }  // namespace detail
 
@@ -135,6 +136,9 @@ class Graph {
   const std::vector<PortInfo>& ports(const std::string& full_name) const;
   /// The component object (for in-process tests), by full name; null if unknown.
   Component* component(const std::string& full_name) const;
+  /// What the components reported with Context::fail_run so far ("/sim: lockstep: ..."), in order;
+  /// empty while the run is valid. Thread-safe.
+  std::vector<std::string> run_failures() const;
   const GraphSpec& spec() const { return spec_; }
 
  private:
@@ -145,6 +149,7 @@ class Graph {
 
   GraphSpec spec_;
   RunOptions options_;
+  std::unique_ptr<detail::RunFailures> failures_;  ///< before the components, which write to it
   dds_domainid_t domain_ = 0;
   std::unique_ptr<Clock> clock_;
   std::vector<std::unique_ptr<detail::LoadedLibrary>> libraries_;

@@ -19,7 +19,8 @@
 // Lockstep (`lockstep_control_period_s` > 0, sim graphs): the controller above answers states at
 // multiples of that period. An IMU sample at t is then answered only once the control command
 // stamped floor(t / period) * period is here (at most `lockstep_timeout_s` of wall time later),
-// so that a run does not depend on which of two threads was faster.
+// so that a run does not depend on which of two threads was faster. A timeout fails the run
+// (Context::fail_run: `tabv run` stops and exits with status 1).
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -37,14 +38,15 @@ namespace tabv::indi {
 /// The component's params: its files, status and lockstep settings, then every IndiParams field
 /// at the same level (listed by `tabv params tabv_indi_component`).
 struct IndiComponentParams {
-  std::string vehicle_file = "config/vehicle.yaml";
+  std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
   IndiParams indi;
   double status_period_s = 0.1;
   double lockstep_control_period_s = 0.0;
   double lockstep_timeout_s = 0.05;
   template <class V>
   void visit(V& v) {
-    v("vehicle_file", vehicle_file, {"", {}, {}, "vehicle params (model library format)"});
+    v("vehicle_file", vehicle_file,
+      {"", {}, {}, "vehicle params file (model library format); empty: the paper's vehicle"});
     v("", indi, {});
     v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period"});
     v("lockstep_control_period_s", lockstep_control_period_s,
@@ -60,7 +62,9 @@ class IndiComponent final : public Component {
   explicit IndiComponent(Context& ctx)
       : ctx_(ctx),
         p_(ctx.params().load<IndiComponentParams>()),
-        vehicle_(model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file))),
+        vehicle_(p_.vehicle_file.empty()
+                     ? model::VehicleParams{}
+                     : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
         params_(p_.indi),
         status_period_s_(p_.status_period_s),
         lockstep_period_ns_(static_cast<int64_t>(1e9 * p_.lockstep_control_period_s)),
@@ -80,6 +84,7 @@ class IndiComponent final : public Component {
     if (lockstep_period_ns_ > 0) {
       ctx.add_wall_timer(0.001, [this] {
         if (imu_waiting_ && steady_ns() - imu_wait_since_ns_ > lockstep_timeout_ns_) {
+          if (timeouts_ == 0) ctx_.fail_run("lockstep timeout: no control command for an IMU sample");
           if (timeouts_++ < 10) ctx_.log().warn("lockstep: no control command for the IMU sample; going on without");
           answer_imu();
         }

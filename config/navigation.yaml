@@ -36,6 +36,10 @@ components:
       # (fence20, seed 1); 1.0 m/s^2 keeps about 12 deg. 0.6 m from obstacles leaves room for a
       # map that is only as good as the last frames.
       limits: {max_speed_mps: 1.5, max_accel_mps2: 1.0, safety_distance_m: 0.6}
+      # A new trajectory starts this far ahead on the one in force. In lockstep the simulator
+      # waits for the planner, so planning takes no sim time and the lookahead need not cover it
+      # (the default 0.6 s is for the wall clock); until the new one starts the NMPC tracks the old.
+      replan: {lookahead_s: 0.2}
   - name: mission
     library: tabv_mission_component
     params:

@@ -1,5 +1,7 @@
 # tabv::sim_world — World (obstacles over a ground plane), world files, forest generator and the
 # analytic queries (signed distance, occupancy, ray casting). No MuJoCo: the planner links this.
+# Its include path also carries the header-only camera geometry (tabv/sim/pinhole.hpp) that the
+# depth camera and the mapping share.
 add_library(tabv_sim_world SHARED
   src/world.cpp
   src/world_file.cpp

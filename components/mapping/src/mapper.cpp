@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tabv/sim/pinhole.hpp"
+
 namespace tabv::mapping {
 
 const char* to_string(CloudStatus status) {
@@ -28,16 +30,6 @@ const char* to_string(CloudStatus status) {
   return "?";
 }
 
-Eigen::Matrix3d camera_rotation_BC(double tilt_down_rad) {
-  Eigen::Matrix3d R_B_opt;  // optical axes in B: z_C = x_B, x_C = -y_B, y_C = -z_B
-  // clang-format off
-  R_B_opt << 0,  0, 1,
-            -1,  0, 0,
-             0, -1, 0;
-  // clang-format on
-  return Eigen::AngleAxisd(tilt_down_rad, Eigen::Vector3d::UnitY()).toRotationMatrix() * R_B_opt;
-}
-
 namespace {
 const MappingParams& checked(const MappingParams& p) {
   std::string error;
@@ -48,7 +40,7 @@ const MappingParams& checked(const MappingParams& p) {
 
 Mapper::Mapper(const MappingParams& params)
     : params_(checked(params)), poses_(params.pose_buffer_s), filter_(params), map_(OccupancyMapOptions::from(params)) {
-  T_BC_.linear() = camera_rotation_BC(params.camera_tilt_down_rad);
+  T_BC_.linear() = sim::optical_rotation_BC(params.camera_tilt_down_rad);
   T_BC_.translation() =
       Eigen::Vector3d(params.camera_position_B_m[0], params.camera_position_B_m[1], params.camera_position_B_m[2]);
 }

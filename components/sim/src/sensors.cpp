@@ -32,28 +32,18 @@ void ImuNoiseModel::sample(const Eigen::Vector3d& true_gyro_B, const Eigen::Vect
 
 // ---- depth camera --------------------------------------------------------------------------------
 
-DepthCamera::DepthCamera(const DepthCameraParams& p, std::uint64_t seed) : params_(p), rng_(seed) {
-  // Optical frame C (z forward, x right, y down) to B (x forward, y left, z up), then the tilt:
-  // a downward tilt is a positive rotation about y_B.
-  Eigen::Matrix3d R_B_opt;
-  // clang-format off
-  R_B_opt << 0,  0, 1,
-            -1,  0, 0,
-             0, -1, 0;
-  // clang-format on
-  R_BC_ = Eigen::AngleAxisd(p.tilt_down_rad, Eigen::Vector3d::UnitY()).toRotationMatrix() * R_B_opt;
-
+DepthCamera::DepthCamera(const DepthCameraParams& p, std::uint64_t seed)
+    : params_(p),
+      R_BC_(optical_rotation_BC(p.tilt_down_rad)),
+      pinhole_(PinholeModel::from_fov(p.width_px, p.height_px, p.horizontal_fov_rad, p.vertical_fov_rad)),
+      rng_(seed) {
   const int w = p.width_px;
   const int h = p.height_px;
-  const double fx = 0.5 * w / std::tan(0.5 * p.horizontal_fov_rad);
-  const double fy = 0.5 * h / std::tan(0.5 * p.vertical_fov_rad);
-  const double cx = 0.5 * w;
-  const double cy = 0.5 * h;
   rays_C_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   range_per_depth_.resize(rays_C_.size());
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
-      const Eigen::Vector3d d((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0);
+      const Eigen::Vector3d d = pinhole_.ray_C(u, v);
       const std::size_t k = static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
       range_per_depth_[k] = d.norm();
       rays_C_[k] = d / range_per_depth_[k];

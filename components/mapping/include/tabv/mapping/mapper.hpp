@@ -52,10 +52,6 @@ struct CloudReport {
   bool inserted() const { return status == CloudStatus::kInserted; }
 };
 
-/// Rotation from the camera optical frame C (z forward, x right, y down) to the body frame B for a
-/// camera looking along x_B and tilted down by tilt_down_rad about y_B (the simulator's mount).
-Eigen::Matrix3d camera_rotation_BC(double tilt_down_rad);
-
 class Mapper {
  public:
   /// Throws std::invalid_argument naming the field if params are invalid.

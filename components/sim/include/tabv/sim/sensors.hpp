@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "tabv/sim/pinhole.hpp"
 #include "tabv/sim/random.hpp"
 #include "tabv/sim/sim_params.hpp"
 #include "tabv/sim/world.hpp"
@@ -66,6 +67,8 @@ class DepthCamera {
 
   /// Rotation from the optical frame C to the body frame B (includes the mount tilt).
   const Eigen::Matrix3d& R_BC() const { return R_BC_; }
+  /// The pixel -> ray model (pinhole.hpp).
+  const PinholeModel& pinhole() const { return pinhole_; }
 
   /// Renders the frame for a body pose into *frame (whose buffer is reused).
   void render(const World& world, const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB, std::int64_t stamp_ns,
@@ -77,6 +80,7 @@ class DepthCamera {
  private:
   DepthCameraParams params_;
   Eigen::Matrix3d R_BC_;
+  PinholeModel pinhole_;
   // Per pixel: unit ray direction in C and the ray length per metre of depth (1 / cos).
   std::vector<Eigen::Vector3d> rays_C_;
   std::vector<double> range_per_depth_;

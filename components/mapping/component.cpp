@@ -156,6 +156,7 @@ class MappingComponent final : public Component {
                     {{"points_in", static_cast<double>(last_.points_in)},
                      {"points_kept", static_cast<double>(last_.points_kept)},
                      {"points_invalid", static_cast<double>(last_.points_invalid)},
+                     {"points_no_return", static_cast<double>(last_.points_no_return)},
                      {"insert_ms", last_.total_ms},
                      {"insert_ms_max", insert_ms_max_},
                      {"known_volume_m3", known_volume_m3_},

@@ -13,6 +13,9 @@ components:
       start_z_m: 1.0
       world_file: config/worlds/pillars.yaml
       wait_control_command: true
+      # Each cloud is mapped before the next step: clearing the open view of a cloud (no-return
+      # rays, 15-20 ms) is slower than the sim's faster-than-real-time pace.
+      wait_mapping: true
       lockstep_timeout_s: 0.5
   - name: mission
     library: tabv_trajectory_player

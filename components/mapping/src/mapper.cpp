@@ -93,23 +93,40 @@ CloudReport Mapper::insert_cloud(std::int64_t stamp_ns, const std::string& frame
   T_WB.translation() = pose.p_WB;
   const Eigen::Isometry3d T_WC = T_WB * T_BC_;
   const auto t1 = std::chrono::steady_clock::now();
-  filter_.filter(xyz, n_points, in_world, T_WC, &filtered_);
+  filter_.filter(xyz, n_points, width, height, in_world, T_WC, &filtered_);
   const auto t2 = std::chrono::steady_clock::now();
   r.filter_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
   r.points_invalid = filtered_.invalid;
+  r.points_no_measurement = filtered_.no_measurement;
   r.points_no_return = filtered_.no_return;
+  r.points_no_return_unused = filtered_.no_return_unused;
   r.points_ground = filtered_.ground;
+  r.camera_model_mismatch = filtered_.camera_model_mismatch;
+  // The no-return pixels of a cloud that is not the configured camera's image: their rays are
+  // unknown, so they are not used (the cloud's points are).
+  std::string mismatch;
+  if (filtered_.camera_model_mismatch && filtered_.no_return_unused > 0) {
+    mismatch = std::to_string(filtered_.no_return_unused) + " no-return (+Inf) pixels not used: the cloud is " +
+               std::to_string(width) + " x " + std::to_string(height) +
+               ", the camera (camera_width_px x camera_height_px) " + std::to_string(params_.camera_width_px) + " x " +
+               std::to_string(params_.camera_height_px);
+  }
   if (filtered_.hits_W.empty() && filtered_.free_rays_W.empty()) {
     return drop(r, CloudStatus::kNoValidPoints,
-                at + "no usable point (" + std::to_string(filtered_.no_return) + " no return, " +
-                    std::to_string(filtered_.invalid) + " Inf/partial NaN, " + std::to_string(filtered_.too_near) +
-                    " nearer than min_range_m)");
+                at + "no usable point (" + std::to_string(filtered_.no_measurement) + " no measurement (NaN), " +
+                    std::to_string(filtered_.no_return_unused) + " no return (+Inf) not used, " +
+                    std::to_string(filtered_.invalid) + " malformed (-Inf, partial Inf/NaN), " +
+                    std::to_string(filtered_.too_near) + " nearer than min_range_m)" +
+                    (mismatch.empty() ? "" : "; " + mismatch));
   }
   r.insert = map_.insert(filtered_.origin_W, filtered_.hits_W, filtered_.free_rays_W);
   r.points_kept = filtered_.hits_W.size() + filtered_.free_rays_W.size();
+  r.hits_kept = filtered_.hits_W.size();
+  r.free_rays_kept = filtered_.free_rays_W.size();
   if (filtered_.invalid > 0) {
-    r.message = at + std::to_string(filtered_.invalid) + " points with Inf or partial NaN filtered out";
+    r.message = at + std::to_string(filtered_.invalid) + " malformed points (-Inf, partial Inf/NaN) filtered out";
   }
+  if (!mismatch.empty()) r.message += (r.message.empty() ? at : "; ") + mismatch;
   last_cloud_ns_ = stamp_ns;
   any_cloud_ = true;
   ++clouds_inserted_;

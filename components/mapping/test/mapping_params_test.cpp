@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tabv/mapping/mapping_params.hpp"
+#include "tabv/sim/sim_params.hpp"
 
 namespace tabv::mapping {
 namespace {
@@ -30,7 +31,22 @@ TEST(MappingParams, DefaultsAreValidAndEveryFieldIsListed) {
   EXPECT_TRUE(p.IsValid(&error)) << error;
   Lister lister;
   p.visit(lister);
-  EXPECT_EQ(lister.keys.size(), 17u);
+  EXPECT_EQ(lister.keys.size(), 22u);
+}
+
+// The graphs leave both at their defaults: the mapper's camera model must be the simulator's
+// camera, and a no-return ray as long as its max depth.
+TEST(MappingParams, CameraDefaultsAreTheSimulatorsDepthCamera) {
+  const MappingParams p;
+  const sim::DepthCameraParams cam;
+  EXPECT_EQ(p.camera_width_px, cam.width_px);
+  EXPECT_EQ(p.camera_height_px, cam.height_px);
+  EXPECT_EQ(p.camera_horizontal_fov_rad, cam.horizontal_fov_rad);
+  EXPECT_EQ(p.camera_vertical_fov_rad, cam.vertical_fov_rad);
+  EXPECT_EQ(p.camera_tilt_down_rad, cam.tilt_down_rad);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(p.camera_position_B_m[static_cast<std::size_t>(i)], cam.position_B_m[i]);
+  EXPECT_EQ(p.no_return_range_m, cam.max_depth_m);
+  EXPECT_EQ(p.max_range_m, cam.max_depth_m);
 }
 
 TEST(MappingParams, ErrorsNameTheField) {

@@ -68,17 +68,25 @@ void DepthCamera::render(const World& world, const Eigen::Vector3d& p_WB, const 
   frame->p_WC = p_WC;
   frame->q_WC = Eigen::Quaterniond(R_WC);
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
   int valid = 0;
+  int no_return = 0;
   float* out = frame->xyz.data();
   for (std::size_t k = 0; k < rays_C_.size(); ++k, out += 3) {
     const Eigen::Vector3d d_W = R_WC * rays_C_[k];
     const double max_range = params_.max_depth_m * range_per_depth_[k];
     const RayHit hit = world.cast_ray(p_WC, d_W, max_range, params_.see_ground);
-    double depth = hit.hit ? hit.distance_m / range_per_depth_[k] : 0.0;
-    if (hit.hit && params_.depth_noise_coeff_per_m > 0.0) {
-      depth += rng_.normal(params_.depth_noise_coeff_per_m * depth * depth);
+    if (!hit.hit) {
+      // Nothing within max_depth_m: the ray is known free that far (the mapping clears it).
+      out[0] = out[1] = out[2] = inf;
+      ++no_return;
+      continue;
     }
-    if (!hit.hit || depth < params_.min_depth_m || depth > params_.max_depth_m) {
+    double depth = hit.distance_m / range_per_depth_[k];
+    if (params_.depth_noise_coeff_per_m > 0.0) depth += rng_.normal(params_.depth_noise_coeff_per_m * depth * depth);
+    if (depth < params_.min_depth_m || depth > params_.max_depth_m) {
+      // Something is there but out of the measurable depths (too near, or noise beyond the far
+      // limit): no measurement, which says nothing about free space.
       out[0] = out[1] = out[2] = nan;
       continue;
     }
@@ -91,6 +99,7 @@ void DepthCamera::render(const World& world, const Eigen::Vector3d& p_WB, const 
     ++valid;
   }
   frame->valid_points = valid;
+  frame->no_return_points = no_return;
 }
 
 }  // namespace tabv::sim

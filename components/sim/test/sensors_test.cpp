@@ -1,8 +1,10 @@
 // Sensor models against their definitions: IMU white noise, bias random walk and turn-on bias
-// statistics; the depth camera's geometry against closed-form pinhole projections.
+// statistics; the depth camera's geometry against closed-form pinhole projections, and its
+// no-return (+Inf) and no-measurement (NaN) pixels.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "tabv/sim/sensors.hpp"
 
@@ -109,6 +111,12 @@ DepthCameraParams level_camera() {
   return p;
 }
 
+bool all_inf(const float* q) {
+  const float inf = std::numeric_limits<float>::infinity();
+  return q[0] == inf && q[1] == inf && q[2] == inf;
+}
+bool all_nan(const float* q) { return std::isnan(q[0]) && std::isnan(q[1]) && std::isnan(q[2]); }
+
 TEST(DepthCamera, GroundPixelsMatchPinholeProjection) {
   const DepthCameraParams p = level_camera();
   DepthCamera cam(p, 1);
@@ -128,8 +136,12 @@ TEST(DepthCamera, GroundPixelsMatchPinholeProjection) {
       const double yn = (v + 0.5 - 0.5 * p.height_px) / fy;  // down
       // A level camera looking along +x_W sees the ground at depth h / yn for rows below the centre.
       const bool expect_hit = yn > 0.0 && h / yn <= p.max_depth_m && h / yn >= p.min_depth_m;
-      ASSERT_EQ(!std::isnan(q[0]), expect_hit) << "pixel " << u << ", " << v;
-      if (!expect_hit) continue;
+      ASSERT_EQ(std::isfinite(q[0]), expect_hit) << "pixel " << u << ", " << v;
+      // The rest look at the sky or at ground beyond max_depth_m (none is nearer than min_depth_m).
+      if (!expect_hit) {
+        ASSERT_TRUE(all_inf(q)) << "pixel " << u << ", " << v;
+        continue;
+      }
       ++valid;
       const double depth = h / yn;
       EXPECT_NEAR(q[0], 1.0 + depth, 1e-4);       // forward = +x_W
@@ -138,6 +150,7 @@ TEST(DepthCamera, GroundPixelsMatchPinholeProjection) {
     }
   }
   EXPECT_EQ(valid, f.valid_points);
+  EXPECT_EQ(160 * 120 - valid, f.no_return_points);
   EXPECT_GT(valid, 3000);
 }
 
@@ -162,9 +175,10 @@ TEST(DepthCamera, WallAndFieldOfView) {
   EXPECT_NEAR(y_max, 3.9 * 79.5 / fx, 1e-4);
   EXPECT_NEAR(std::atan(79.5 / fx) * 2.0, p.horizontal_fov_rad, 2.0 * std::atan(1.0 / fx));
 
-  // Beyond max depth: nothing.
+  // Beyond max depth: no return.
   cam.render(wall, Eigen::Vector3d(-5.0, 0.0, 3.0), Eigen::Quaterniond::Identity(), 0, &f);
   EXPECT_EQ(f.valid_points, 0);
+  EXPECT_EQ(f.no_return_points, 160 * 120);
   // Turned around, the camera looks along -x_W, away from the wall.
   cam.render(wall, Eigen::Vector3d(0.0, 0.0, 3.0),
              Eigen::Quaterniond(Eigen::AngleAxisd(3.141592653589793, Eigen::Vector3d::UnitZ())), 0, &f);
@@ -183,10 +197,112 @@ TEST(DepthCamera, WallAndFieldOfView) {
       const double z = 3.0 - yn * depth;
       const bool hit = xn > 0.0 && depth <= p.max_depth_m && z >= 0.0 && z <= 10.0;
       expected += hit;
-      EXPECT_EQ(std::isnan(f.xyz[3 * static_cast<std::size_t>(v * 160 + u)]), !hit) << u << ", " << v;
+      EXPECT_EQ(all_inf(&f.xyz[3 * static_cast<std::size_t>(v * 160 + u)]), !hit) << u << ", " << v;
     }
   }
   EXPECT_EQ(f.valid_points, expected);
+  EXPECT_EQ(f.no_return_points, 160 * 120 - expected);
+}
+
+// Open space is +Inf in all three coordinates (no return); an obstacle nearer than min_depth_m,
+// or a return that noise pushes beyond max_depth_m, is NaN (no measurement), never +Inf.
+TEST(DepthCamera, NoReturnIsInfAndTooNearIsNan) {
+  DepthCameraParams p = level_camera();
+  p.see_ground = false;
+  DepthCamera cam(p, 1);
+  DepthFrame f;
+  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+  for (bool world_frame : {true, false}) {
+    p.points_in_world_frame = world_frame;
+    DepthCamera c(p, 1);
+    c.render(World(), Eigen::Vector3d(0.0, 0.0, 3.0), level, 0, &f);
+    EXPECT_EQ(f.valid_points, 0);
+    EXPECT_EQ(f.no_return_points, 160 * 120);
+    for (int k = 0; k < 160 * 120; ++k) ASSERT_TRUE(all_inf(&f.xyz[3 * static_cast<std::size_t>(k)])) << k;
+  }
+  // A wall 0.1 m in front, nearer than min_depth_m 0.2, fills the view.
+  const World near(WorldInfo{}, {Obstacle::box({0.2, 0.0}, {0.2, 40.0}, 10.0)});  // face at x = 0.1
+  cam.render(near, Eigen::Vector3d(0.0, 0.0, 3.0), level, 0, &f);
+  EXPECT_EQ(f.valid_points, 0);
+  EXPECT_EQ(f.no_return_points, 0);
+  for (int k = 0; k < 160 * 120; ++k) ASSERT_TRUE(all_nan(&f.xyz[3 * static_cast<std::size_t>(k)])) << k;
+  // Part of the view: a wall at depths 0.1-0.2 m (x in [0.1, 0.2]) whose side face y = 0 is
+  // 0.05 m to the right of the camera (image right is -y_W). A pixel whose ray is at y <= 0 at
+  // depth 0.2 meets its front or its side nearer than min_depth_m (NaN); the others see nothing.
+  const World half(WorldInfo{}, {Obstacle::box({0.15, -10.0}, {0.1, 20.0}, 10.0)});
+  cam.render(half, Eigen::Vector3d(0.0, 0.05, 3.0), level, 0, &f);
+  const double fx = 80.0 / std::tan(0.5 * p.horizontal_fov_rad);
+  int nan_pixels = 0;
+  for (int v = 0; v < 120; ++v) {
+    for (int u = 0; u < 160; ++u) {
+      const double xn = (u + 0.5 - 80.0) / fx;  // right, per metre of depth
+      const bool on_wall = 0.05 - 0.2 * xn < 0.0;
+      nan_pixels += on_wall ? 1 : 0;
+      const float* q = &f.xyz[3 * static_cast<std::size_t>(v * 160 + u)];
+      ASSERT_TRUE(on_wall ? all_nan(q) : all_inf(q)) << u << ", " << v;
+    }
+  }
+  EXPECT_GT(nan_pixels, 160 * 120 / 4);
+  EXPECT_EQ(f.no_return_points, 160 * 120 - nan_pixels);
+  // A wall at depth 7.95 with sigma = 0.01 * 7.95^2 = 0.63 m: about half the returns are measured
+  // beyond max_depth_m 8. They are NaN: there is something, just not measured.
+  p.points_in_world_frame = true;
+  p.depth_noise_coeff_per_m = 0.01;
+  DepthCamera noisy(p, 5);
+  const World far(WorldInfo{}, {Obstacle::box({8.05, 0.0}, {0.2, 40.0}, 20.0)});  // face at x = 7.95
+  noisy.render(far, Eigen::Vector3d(0.0, 0.0, 6.0), level, 0, &f);
+  nan_pixels = 0;
+  for (int k = 0; k < 160 * 120; ++k) {
+    const float* q = &f.xyz[3 * static_cast<std::size_t>(k)];
+    ASSERT_FALSE(all_inf(q)) << k;
+    nan_pixels += all_nan(q) ? 1 : 0;
+  }
+  EXPECT_EQ(f.no_return_points, 0);
+  EXPECT_EQ(f.valid_points + nan_pixels, 160 * 120);
+  EXPECT_NEAR(nan_pixels, 0.47 * 160 * 120, 0.05 * 160 * 120);  // P(N(7.95, 0.63) > 8) = 0.47
+}
+
+// The ray that a no-return pixel's index rebuilds through PinholeModel (what the mapping does,
+// with the mount composed from the body pose as the mapping does) is the ray the camera cast:
+// the directions to a wall's hits, pixel by pixel, then the same pixels with the wall gone.
+TEST(DepthCamera, NoReturnPixelIndexRebuildsTheCamerasRay) {
+  DepthCameraParams p;
+  p.see_ground = false;
+  p.position_B_m = Eigen::Vector3d(0.1, 0.05, 0.02);
+  p.tilt_down_rad = 0.25;
+  p.width_px = 64;  // not the defaults: width and height must not be mixed up
+  p.height_px = 36;
+  DepthCamera cam(p, 1);
+  const Eigen::Vector3d p_WB(0.3, -0.2, 8.0);
+  const Eigen::Quaterniond q_WB(Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()));
+  const World wall(WorldInfo{}, {Obstacle::box({3.0, 0.0}, {0.2, 40.0}, 30.0)});  // face at x = 2.9
+  DepthFrame f;
+  cam.render(wall, p_WB, q_WB, 0, &f);
+  const int n = p.width_px * p.height_px;
+  ASSERT_EQ(f.valid_points, n);  // every pixel sees the wall
+  const Eigen::Vector3d p_WC = p_WB + q_WB * p.position_B_m;
+  std::vector<Eigen::Vector3d> hit_dir_W(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const float* q = &f.xyz[3 * static_cast<std::size_t>(k)];
+    ASSERT_NEAR(q[0], 2.9, 1e-4);
+    hit_dir_W[static_cast<std::size_t>(k)] = (Eigen::Vector3d(q[0], q[1], q[2]) - p_WC).normalized();
+  }
+  cam.render(World(), p_WB, q_WB, 0, &f);  // the wall gone
+  ASSERT_EQ(f.no_return_points, n);
+  const Eigen::Matrix3d R_WC = q_WB.toRotationMatrix() * optical_rotation_BC(p.tilt_down_rad);
+  const PinholeModel model = PinholeModel::from_fov(p.width_px, p.height_px, p.horizontal_fov_rad, p.vertical_fov_rad);
+  double worst_rad = 0.0;
+  for (int k = 0; k < n; ++k) {
+    ASSERT_TRUE(all_inf(&f.xyz[3 * static_cast<std::size_t>(k)])) << k;
+    const Eigen::Vector3d rebuilt = R_WC * model.ray_C(k % p.width_px, k / p.width_px).normalized();
+    const double angle = std::acos(std::min(1.0, rebuilt.dot(hit_dir_W[static_cast<std::size_t>(k)])));
+    worst_rad = std::max(worst_rad, angle);
+  }
+  // float points 3-6 m away: 1e-6 rad; a half-pixel offset would be 1 / (2 fx) = 0.015 rad.
+  EXPECT_LT(worst_rad, 1e-5);
+  EXPECT_TRUE(R_WC.isApprox((f.q_WC).toRotationMatrix(), 1e-12));
 }
 
 TEST(DepthCamera, CameraFrameOutputAndTilt) {

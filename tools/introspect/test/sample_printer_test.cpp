@@ -131,6 +131,14 @@ TEST(SamplePrinter, LongSequenceAbbreviated) {
                       "9.0, 9.5, 10.0, 10.5, 11.0, 11.5, 12.0, 12.5, 13.0, 13.5, 14.0, 14.5]\n"),
             std::string::npos)
       << full;
+
+  // A depth camera's pixels without a return (+Inf x3) and without a measurement (NaN x3).
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 3; ++i) xyz[i] = inf;
+  for (int i = 3; i < 6; ++i) xyz[i] = nan;
+  EXPECT_NE(printer.to_string(&msg).find("xyz: [inf, inf, inf, nan, nan, nan, 3.0, 3.5, ... (30 total)]\n"),
+            std::string::npos)
+      << printer.to_string(&msg);
 }
 
 TEST(SamplePrinter, SequenceOfStructsWithArrayOfStructs) {

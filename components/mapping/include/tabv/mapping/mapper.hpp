@@ -8,8 +8,18 @@
 /// A cloud that cannot be used is dropped whole with a status naming the reason (CloudStatus)
 /// and never touches the map: empty, larger than max_points, width * height not matching the
 /// points, an unknown frame, no pose within pose_tolerance_s, a stamp not newer than the last
-/// inserted cloud, or no usable point left. Inside a usable cloud, NaN points (no return) and
-/// malformed points (Inf, partial NaN) are filtered out and counted.
+/// inserted cloud, or no usable point left. Inside a usable cloud, each pixel is one of:
+///   * a finite point: a hit (or a free ray if it is floor or beyond max_range_m);
+///   * +Inf in all three coordinates, the camera's "no return" (nothing within its max depth):
+///     the free ray of that pixel, rebuilt from its index with the camera model in the params
+///     (tabv::sim::PinholeModel, the DepthCamera's), of min(no_return_range_m, max_range_m) from the
+///     camera position at the stamp, with no hit (OctoMap's maxrange). A cloud whose width x height
+///     is not camera_width_px x camera_height_px keeps its points, but its +Inf pixels are not used
+///     and the report's message says so;
+///   * NaN in all three coordinates, "no measurement" (e.g. nearer than the camera's min depth):
+///     no information, dropped and counted (it must never clear the obstacle right in front);
+///   * anything else (-Inf, Inf or NaN in some coordinates only, Inf mixed with NaN): malformed,
+///     dropped and counted, with a message.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -32,7 +42,7 @@ enum class CloudStatus {
   kUnknownFrame,   ///< frame_id is neither "world" nor "camera"
   kNoPose,         ///< no pose within pose_tolerance_s of the stamp
   kOutOfOrder,     ///< stamp not newer than the last inserted cloud
-  kNoValidPoints,  ///< every point NaN/Inf or too near
+  kNoValidPoints,  ///< no hit and no free ray left (every point NaN, malformed, too near, or unused +Inf)
 };
 const char* to_string(CloudStatus status);
 
@@ -42,10 +52,17 @@ struct CloudReport {
   std::string message;  ///< empty when inserted cleanly; else the reason, naming the value at fault
   std::int64_t stamp_ns = 0;
   std::size_t points_in = 0;
-  std::size_t points_kept = 0;  ///< hits + free rays after downsampling (0 if dropped)
-  std::size_t points_invalid = 0;
-  std::size_t points_no_return = 0;
+  std::size_t points_kept = 0;              ///< hits + free rays after downsampling (0 if dropped)
+  std::size_t hits_kept = 0;                ///< of which hits
+  std::size_t free_rays_kept = 0;           ///< of which free rays (floor, cut at max_range_m, no return)
+  std::size_t points_invalid = 0;           ///< malformed (-Inf, partial Inf/NaN)
+  std::size_t points_no_measurement = 0;    ///< NaN pixels
+  std::size_t points_no_return = 0;         ///< +Inf pixels used as free rays
+  std::size_t points_no_return_unused = 0;  ///< +Inf pixels not used (camera model mismatch, or off)
   std::size_t points_ground = 0;
+  /// width x height is not camera_width_px x camera_height_px (the message says so when +Inf
+  /// pixels were lost to it; a cloud without any, e.g. an unorganised one, is fine as it is).
+  bool camera_model_mismatch = false;
   double filter_ms = 0.0;
   InsertSummary insert;
   double total_ms = 0.0;

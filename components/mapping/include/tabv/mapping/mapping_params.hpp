@@ -26,6 +26,19 @@ struct MappingParams {
   /// for the ray origin, and for the points when the cloud's frame_id is "camera".
   std::vector<double> camera_position_B_m{0.1, 0.0, 0.0};
   double camera_tilt_down_rad = 0.0;
+  /// The camera's image size and fields of view (the simulator's depth.width_px, height_px,
+  /// horizontal_fov_rad, vertical_fov_rad; the model is tabv::sim::PinholeModel). Used to rebuild
+  /// the ray of a pixel without a return from its index; a cloud of another width x height is
+  /// reported and its no-return pixels are not used.
+  int camera_width_px = 160;
+  int camera_height_px = 120;
+  double camera_horizontal_fov_rad = 1.5184364492350666;  // 87 deg
+  double camera_vertical_fov_rad = 1.0122909661567112;    // 58 deg
+  /// A pixel without a return (+Inf in all three coordinates: nothing within the camera's maximum
+  /// depth) clears its ray from the sensor this far (cut at max_range_m), with no hit; 0 = such
+  /// pixels are ignored. The camera's limit is a depth along its optical axis, and a pixel's range
+  /// is at least its depth, so the camera's max depth (8 m) is never more than the ray knows.
+  double no_return_range_m = 8.0;
 
   // ---- ground ----------------------------------------------------------------------------------
   /// Height of the floor in W.
@@ -64,6 +77,12 @@ struct MappingParams {
     v("max_points", max_points, {"", 1.0, 1.0e7, "larger clouds are dropped as malformed"});
     v("camera_position_B_m", camera_position_B_m, {"m", -10.0, 10.0, "camera position in the body frame"});
     v("camera_tilt_down_rad", camera_tilt_down_rad, {"rad", -1.6, 1.6, "camera tilt down about y_B"});
+    v("camera_width_px", camera_width_px, {"px", 1.0, 4096.0, "image width of the organised cloud"});
+    v("camera_height_px", camera_height_px, {"px", 1.0, 4096.0, "image height of the organised cloud"});
+    v("camera_horizontal_fov_rad", camera_horizontal_fov_rad, {"rad", 1e-3, 3.1, "camera horizontal field of view"});
+    v("camera_vertical_fov_rad", camera_vertical_fov_rad, {"rad", 1e-3, 3.1, "camera vertical field of view"});
+    v("no_return_range_m", no_return_range_m,
+      {"m", 0.0, 100.0, "a no-return (+Inf) pixel clears its ray this far (<= max_range_m); 0 = off"});
     v("ground_height_m", ground_height_m, {"m", -100.0, 100.0, "floor height in the world frame"});
     v("ground_height_tolerance_m", ground_height_tolerance_m,
       {"m", 0.0, 2.0, "points below floor + this never become obstacles"});

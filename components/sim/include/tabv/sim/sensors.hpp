@@ -46,8 +46,14 @@ class ImuNoiseModel {
   Rng rng_;
 };
 
-/// A depth frame as an organised point cloud (width x height, row-major from the top-left pixel).
-/// Pixels without a return (nothing within the depth limits) hold NaN.
+/// A depth frame as an organised point cloud (width x height, row-major from the top-left pixel:
+/// index v * width + u). Each pixel holds one of
+///   * a point (finite xyz): the measured return;
+///   * +Inf in all three coordinates: no return, nothing within max_depth_m along the pixel's ray
+///     (open sky, a far wall); the ray is free that far, and the mapping rebuilds it from the
+///     pixel index with the same PinholeModel (pinhole.hpp);
+///   * NaN in all three coordinates: no measurement, something nearer than min_depth_m (or,
+///     with depth noise, a return pushed beyond max_depth_m); it says nothing about free space.
 struct DepthFrame {
   std::int64_t stamp_ns = 0;
   int width = 0;
@@ -56,7 +62,8 @@ struct DepthFrame {
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();            ///< camera position in W
   Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity();  ///< optical frame C in W
   std::vector<float> xyz;                                    ///< 3 * width * height floats, m
-  int valid_points = 0;
+  int valid_points = 0;                                      ///< finite points
+  int no_return_points = 0;                                  ///< +Inf pixels
 };
 
 /// Pinhole depth camera by ray casting against a World. The optical frame C has z along the

@@ -112,7 +112,10 @@ struct DepthCameraParams {
   int height_px = 120;
   double horizontal_fov_rad = 1.5184364492350666;  ///< 87 deg (RealSense D430)
   double vertical_fov_rad = 1.0122909661567112;    ///< 58 deg
-  double min_depth_m = 0.2;  ///< limits apply to the depth along the optical axis, like a stereo camera
+  /// Limits of the depth along the optical axis, like a stereo camera. A pixel whose ray meets
+  /// nothing within max_depth_m is +Inf (no return: free that far); one that meets something
+  /// nearer than min_depth_m is NaN (no measurement). See DepthFrame.
+  double min_depth_m = 0.2;
   double max_depth_m = 8.0;
   /// Stereo-like depth noise: sigma = range_noise_coeff_per_m * depth^2 (0 = exact).
   double depth_noise_coeff_per_m = 0.0;
@@ -132,8 +135,8 @@ struct DepthCameraParams {
     v("height_px", height_px, {"px", 1, 4096, "image height"});
     v("horizontal_fov_rad", horizontal_fov_rad, {"rad", 1e-3, 3.1, "horizontal field of view"});
     v("vertical_fov_rad", vertical_fov_rad, {"rad", 1e-3, 3.1, "vertical field of view"});
-    v("min_depth_m", min_depth_m, {"m", 0.0, 1000.0, "nearest depth along the optical axis"});
-    v("max_depth_m", max_depth_m, {"m", 0.01, 1000.0, "farthest depth (> min_depth_m)"});
+    v("min_depth_m", min_depth_m, {"m", 0.0, 1000.0, "nearest depth along the optical axis (nearer: NaN)"});
+    v("max_depth_m", max_depth_m, {"m", 0.01, 1000.0, "farthest depth (> min_depth_m; nothing within: +Inf)"});
     v("depth_noise_coeff_per_m", depth_noise_coeff_per_m, {"1/m", 0.0, 10.0, "sigma = coeff * depth^2"});
     v("position_B_m", position_B_m, {"m", -10.0, 10.0, "camera position in B"});
     v("tilt_down_rad", tilt_down_rad, {"rad", -1.6, 1.6, "downward tilt about y_B"});

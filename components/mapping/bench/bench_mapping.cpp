@@ -1,4 +1,4 @@
-// bench_mapping [--json FILE] [--world PATH] [--clouds N] [--repeats N]
+// bench_mapping [--json FILE] [--world PATH] [--clouds N] [--repeats N] [--no-return-range M]
 // Cloud insertion (PCL filter + OctoMap ray casting) for the simulator's 160 x 120 depth camera at
 // 8 m range driving through the forest, and the ESDF: a 20 x 20 x 4 m window and the full
 // 50 x 50 x 5 m map at 0.1 m, by the exact Felzenszwalb-Huttenlocher transform of tabv::mapping::Esdf
@@ -102,11 +102,14 @@ int main(int argc, char** argv) {
   int clouds = 300;
   int repeats = 5;
   double max_distance_m = mapping::EsdfOptions{}.max_distance_m;
+  double no_return_range_m = mapping::MappingParams{}.no_return_range_m;
   app.add_option("--json", json_path, "write the results to this JSON file");
   app.add_option("--world", world_path, "world file (the forest by default)")->capture_default_str();
   app.add_option("--clouds", clouds, "clouds inserted")->capture_default_str();
   app.add_option("--repeats", repeats, "ESDF builds per figure (median kept)")->capture_default_str();
   app.add_option("--max-distance", max_distance_m, "ESDF truncation, m")->capture_default_str();
+  app.add_option("--no-return-range", no_return_range_m, "mapping no_return_range_m (0: no-return pixels unused)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const sim::World world = sim::load_world(world_path);
@@ -114,13 +117,14 @@ int main(int argc, char** argv) {
 
     // ---- 1. insertion: drive through the forest at 1.5 m/s, one 160 x 120 frame per 1/15 s ----
     mapping::MappingParams params;  // 8 m range, 0.1 m voxels
+    params.no_return_range_m = no_return_range_m;
     mapping::Mapper mapper(params);
     sim::DepthCameraParams cam;  // 160 x 120, 87 x 58 deg, 0.2-8 m
     sim::DepthCamera camera(cam, 1);
     sim::DepthFrame frame;
     Eigen::Vector2d xy = world.info().start_xy_m.value_or(Eigen::Vector2d::Zero());
     double yaw = std::atan2(1.0, 1.0);
-    std::vector<double> total_ms, filter_ms, octomap_ms, kept, hits;
+    std::vector<double> total_ms, filter_ms, octomap_ms, kept, hits, hit_points, free_rays, no_return;
     std::int64_t t_ns = 0;
     for (int c = 0; c < clouds; ++c) {
       // Step 0.1 m; turn away while the next step comes within 0.8 m of an obstacle or leaves the map.
@@ -147,12 +151,19 @@ int main(int argc, char** argv) {
       octomap_ms.push_back(r.insert.insert_ms);
       kept.push_back(static_cast<double>(r.points_kept));
       hits.push_back(static_cast<double>(r.insert.occupied_updates + r.insert.free_updates));
+      hit_points.push_back(static_cast<double>(r.hits_kept));
+      free_rays.push_back(static_cast<double>(r.free_rays_kept));
+      no_return.push_back(static_cast<double>(r.points_no_return + r.points_no_return_unused));
     }
     out["insert_ms"] = stats(total_ms);
     out["insert_filter_ms"] = stats(filter_ms);
     out["insert_octomap_ms"] = stats(octomap_ms);
     out["insert_points_kept_median"] = median(kept);
     out["insert_voxel_updates_median"] = median(hits);
+    out["insert_hits_kept_median"] = median(hit_points);
+    out["insert_free_rays_kept_median"] = median(free_rays);    // floor, cut at 8 m, no return
+    out["insert_no_return_pixels_median"] = median(no_return);  // +Inf pixels in the frame
+    out["no_return_range_m"] = params.no_return_range_m;
     out["clouds"] = clouds;
     out["map_known_volume_m3"] = mapper.map().known_volume_m3();
 

@@ -1,4 +1,5 @@
 // bench_mapping [--json FILE] [--world PATH] [--clouds N] [--repeats N] [--no-return-range M]
+//               [--no-return-stride N]
 // Cloud insertion (PCL filter + OctoMap ray casting) for the simulator's 160 x 120 depth camera at
 // 8 m range driving through the forest, and the ESDF: a 20 x 20 x 4 m window and the full
 // 50 x 50 x 5 m map at 0.1 m, by the exact Felzenszwalb-Huttenlocher transform of tabv::mapping::Esdf
@@ -108,6 +109,9 @@ int main(int argc, char** argv) {
   app.add_option("--clouds", clouds, "clouds inserted")->capture_default_str();
   app.add_option("--repeats", repeats, "ESDF builds per figure (median kept)")->capture_default_str();
   app.add_option("--max-distance", max_distance_m, "ESDF truncation, m")->capture_default_str();
+  int no_return_stride = mapping::MappingParams{}.no_return_pixel_stride;
+  app.add_option("--no-return-stride", no_return_stride, "mapping no_return_pixel_stride (1: every no-return pixel)")
+      ->check(CLI::Range(1, 64));
   app.add_option("--no-return-range", no_return_range_m, "mapping no_return_range_m (0: no-return pixels unused)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -118,6 +122,7 @@ int main(int argc, char** argv) {
     // ---- 1. insertion: drive through the forest at 1.5 m/s, one 160 x 120 frame per 1/15 s ----
     mapping::MappingParams params;  // 8 m range, 0.1 m voxels
     params.no_return_range_m = no_return_range_m;
+    params.no_return_pixel_stride = no_return_stride;
     mapping::Mapper mapper(params);
     sim::DepthCameraParams cam;  // 160 x 120, 87 x 58 deg, 0.2-8 m
     sim::DepthCamera camera(cam, 1);
@@ -153,7 +158,8 @@ int main(int argc, char** argv) {
       hits.push_back(static_cast<double>(r.insert.occupied_updates + r.insert.free_updates));
       hit_points.push_back(static_cast<double>(r.hits_kept));
       free_rays.push_back(static_cast<double>(r.free_rays_kept));
-      no_return.push_back(static_cast<double>(r.points_no_return + r.points_no_return_unused));
+      no_return.push_back(
+          static_cast<double>(r.points_no_return + r.points_no_return_unused + r.points_no_return_skipped));
     }
     out["insert_ms"] = stats(total_ms);
     out["insert_filter_ms"] = stats(filter_ms);
@@ -164,6 +170,7 @@ int main(int argc, char** argv) {
     out["insert_free_rays_kept_median"] = median(free_rays);    // floor, cut at 8 m, no return
     out["insert_no_return_pixels_median"] = median(no_return);  // +Inf pixels in the frame
     out["no_return_range_m"] = params.no_return_range_m;
+    out["no_return_pixel_stride"] = params.no_return_pixel_stride;
     out["clouds"] = clouds;
     out["map_known_volume_m3"] = mapper.map().known_volume_m3();
 

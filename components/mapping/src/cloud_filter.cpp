@@ -18,8 +18,8 @@ namespace tabv::mapping {
 void FilteredCloud::clear() {
   hits_W.clear();
   free_rays_W.clear();
-  points_in = no_measurement = no_return = no_return_unused = invalid = too_near = beyond_range = ground =
-      obstacle_points = 0;
+  points_in = no_measurement = no_return = no_return_unused = no_return_skipped = invalid = too_near = beyond_range =
+      ground = obstacle_points = 0;
   camera_model_mismatch = false;
 }
 
@@ -72,6 +72,10 @@ void CloudFilter::filter(const float* xyz, std::size_t n_points, std::uint32_t w
   const auto free_length = static_cast<float>(std::min(params_.no_return_range_m, params_.max_range_m));
   const Eigen::Matrix3f R = in_world_frame ? Eigen::Matrix3f(T_WC.linear().cast<float>()) : Eigen::Matrix3f::Identity();
   const float inf = std::numeric_limits<float>::infinity();
+  // This cloud's sub-grid of no-return pixels: rows v = ov, ov + stride, ..., columns likewise.
+  const auto stride = static_cast<std::uint64_t>(params_.no_return_pixel_stride);
+  const std::uint64_t phase = clouds_++ % (stride * stride);
+  const std::uint64_t ou = phase % stride, ov = phase / stride;
   for (std::size_t i = 0; i < n_points; ++i) {
     const float* p = xyz + 3 * i;
     const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
@@ -81,6 +85,10 @@ void CloudFilter::filter(const float* xyz, std::size_t n_points, std::uint32_t w
       } else if (p[0] == inf && p[1] == inf && p[2] == inf) {
         if (!use_no_return) {
           ++out->no_return_unused;
+          continue;
+        }
+        if ((i % width) % stride != ou || (i / width) % stride != ov) {
+          ++out->no_return_skipped;
           continue;
         }
         ++out->no_return;

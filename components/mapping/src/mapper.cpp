@@ -100,6 +100,7 @@ CloudReport Mapper::insert_cloud(std::int64_t stamp_ns, const std::string& frame
   r.points_no_measurement = filtered_.no_measurement;
   r.points_no_return = filtered_.no_return;
   r.points_no_return_unused = filtered_.no_return_unused;
+  r.points_no_return_skipped = filtered_.no_return_skipped;
   r.points_ground = filtered_.ground;
   r.camera_model_mismatch = filtered_.camera_model_mismatch;
   // The no-return pixels of a cloud that is not the configured camera's image: their rays are

@@ -4,6 +4,7 @@
 // the floor never becomes an obstacle, and bad clouds never reach the map.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -24,6 +25,13 @@ using sim::Obstacle;
 using sim::World;
 
 constexpr std::int64_t kFrameNs = 66'666'667;  // 15 Hz
+
+// Every no-return pixel in every cloud (no_return_pixel_stride 1), for the tests of the rays' geometry.
+MappingParams every_no_return_pixel() {
+  MappingParams p;
+  p.no_return_pixel_stride = 1;
+  return p;
+}
 
 struct Rig {
   explicit Rig(MappingParams p = {}, sim::DepthCameraParams cam = {}) : params(p), camera(cam, 7), mapper(p) {}
@@ -337,7 +345,7 @@ TEST(Mapper, TooNearPixelsNeverClearTheCellInFrontOfTheCamera) {
   const std::vector<Eigen::Vector3d> cells = {{3.05, 0.45, 0.55}, {3.05, 0.35, 0.55}};
   const float inf = std::numeric_limits<float>::infinity();
   for (bool nan_as_no_return : {false, true}) {
-    Rig rig;
+    Rig rig(every_no_return_pixel());
     for (int i = 0; i < 5; ++i) ASSERT_TRUE(rig.see(world, far_B, 0.0).inserted());
     std::vector<double> before;
     for (const Eigen::Vector3d& c : cells) {
@@ -392,7 +400,7 @@ TEST(Mapper, NoReturnRayIsClearedOnlyUpToItsRange) {
     double no_return_range_m, max_range_m, cleared_m;
   };
   for (const Case c : {Case{3.0, 8.0, 3.0}, Case{8.0, 2.0, 2.0}, Case{5.0, 5.0, 5.0}}) {
-    MappingParams p;
+    MappingParams p = every_no_return_pixel();
     p.no_return_range_m = c.no_return_range_m;
     p.max_range_m = c.max_range_m;
     Rig rig(p, cam);
@@ -434,7 +442,7 @@ TEST(CloudFilter, NoReturnPixelsBecomeTheCamerasRays) {
     cam.position_B_m = Eigen::Vector3d(0.1, 0.05, 0.02);
     cam.points_in_world_frame = world_frame;
     sim::DepthCamera camera(cam, 1);
-    MappingParams p;
+    MappingParams p = every_no_return_pixel();
     p.camera_tilt_down_rad = cam.tilt_down_rad;
     p.camera_position_B_m = {0.1, 0.05, 0.02};
     p.downsample_leaf_m = 0.01;  // below the 5 m rays' end spacing (>= 0.04 m): no two merge
@@ -517,7 +525,9 @@ TEST(CloudFilter, NoReturnPixelsBecomeTheCamerasRays) {
 // points still inserted. The same frame as 160 x 120 clears the open view.
 TEST(Mapper, CloudOfAnotherImageSizeKeepsItsPointsButNotItsNoReturnRays) {
   const World world = world_of({Obstacle::cylinder({3.0, 0.4}, 0.3, 2.0)});
-  Rig good, other;
+  MappingParams p = every_no_return_pixel();
+  p.no_return_range_m = 8.0;  // the camera's max depth: the sky point below is 4.4 m away
+  Rig good(p), other(p);
   ASSERT_TRUE(good.see(world, kStart, 0.0).inserted());
   const std::size_t inf_pixels = static_cast<std::size_t>(good.frame.no_return_points);
   ASSERT_GT(inf_pixels, 5000u);  // the upper half of the view, around the pillar
@@ -540,6 +550,49 @@ TEST(Mapper, CloudOfAnotherImageSizeKeepsItsPointsButNotItsNoReturnRays) {
   EXPECT_EQ(other.mapper.map().state(sky), CellState::kUnknown);
   const Eigen::Vector3d face(3.0 - 0.3 + 0.04, 0.4, 0.8);
   EXPECT_EQ(other.mapper.map().state(face), CellState::kOccupied);  // the points are in
+}
+
+// no_return_pixel_stride 4: each cloud uses one pixel in 16 (a 40 x 30 sub-grid of the 160 x 120
+// image), the sub-grid moving each cloud, so that 16 clouds of open sky use every pixel exactly once:
+// the same ray ends as one cloud with stride 1 (whose rays the test above checks against the camera).
+TEST(CloudFilter, NoReturnStrideUsesEveryPixelOnceInStrideSquaredClouds) {
+  sim::DepthCameraParams cam;
+  cam.see_ground = false;
+  sim::DepthCamera camera(cam, 1);
+  MappingParams strided;
+  strided.downsample_leaf_m = 0.01;  // no two ray ends merge
+  ASSERT_EQ(strided.no_return_pixel_stride, 4);
+  MappingParams every = every_no_return_pixel();
+  every.downsample_leaf_m = 0.01;
+  CloudFilter filter(strided), reference(every);
+  const Eigen::Vector3d p_WB(0.0, 0.0, 5.0);
+  const Eigen::Quaterniond q_WB(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+  T_WC.linear() = q_WB.toRotationMatrix() * sim::optical_rotation_BC(strided.camera_tilt_down_rad);
+  T_WC.translation() = p_WB + q_WB * cam.position_B_m;
+  sim::DepthFrame f;
+  camera.render(World(), p_WB, q_WB, 0, &f);
+  ASSERT_EQ(f.no_return_points, 160 * 120);
+  FilteredCloud out;
+  reference.filter(f.xyz.data(), 160 * 120, 160, 120, true, T_WC, &out);
+  ASSERT_EQ(out.free_rays_W.size(), 160u * 120u);
+  const auto less = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::vector<Eigen::Vector3f> all = out.free_rays_W, used;
+  for (int cloud = 0; cloud < 16; ++cloud) {
+    filter.filter(f.xyz.data(), 160 * 120, 160, 120, true, T_WC, &out);
+    EXPECT_EQ(out.no_return, 1200u) << "cloud " << cloud;
+    EXPECT_EQ(out.no_return_skipped, 160u * 120u - 1200u);
+    ASSERT_EQ(out.free_rays_W.size(), 1200u);
+    used.insert(used.end(), out.free_rays_W.begin(), out.free_rays_W.end());
+  }
+  std::sort(all.begin(), all.end(), less);
+  std::sort(used.begin(), used.end(), less);
+  ASSERT_EQ(used.size(), all.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < all.size(); ++i) worst = std::max(worst, double((all[i] - used[i]).norm()));
+  EXPECT_LT(worst, 1e-5);
 }
 
 }  // namespace

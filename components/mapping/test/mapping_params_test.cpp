@@ -31,11 +31,11 @@ TEST(MappingParams, DefaultsAreValidAndEveryFieldIsListed) {
   EXPECT_TRUE(p.IsValid(&error)) << error;
   Lister lister;
   p.visit(lister);
-  EXPECT_EQ(lister.keys.size(), 22u);
+  EXPECT_EQ(lister.keys.size(), 23u);
 }
 
 // The graphs leave both at their defaults: the mapper's camera model must be the simulator's
-// camera, and a no-return ray as long as its max depth.
+// camera, and a no-return ray no longer than its max depth (the distance it knows to be free).
 TEST(MappingParams, CameraDefaultsAreTheSimulatorsDepthCamera) {
   const MappingParams p;
   const sim::DepthCameraParams cam;
@@ -45,7 +45,8 @@ TEST(MappingParams, CameraDefaultsAreTheSimulatorsDepthCamera) {
   EXPECT_EQ(p.camera_vertical_fov_rad, cam.vertical_fov_rad);
   EXPECT_EQ(p.camera_tilt_down_rad, cam.tilt_down_rad);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(p.camera_position_B_m[static_cast<std::size_t>(i)], cam.position_B_m[i]);
-  EXPECT_EQ(p.no_return_range_m, cam.max_depth_m);
+  EXPECT_GT(p.no_return_range_m, 0.0);
+  EXPECT_LE(p.no_return_range_m, cam.max_depth_m);
   EXPECT_EQ(p.max_range_m, cam.max_depth_m);
 }
 

@@ -26,6 +26,7 @@ struct FilteredCloud {
   std::size_t no_measurement = 0;      ///< NaN xyz (e.g. nearer than the camera's min depth): no information
   std::size_t no_return = 0;           ///< +Inf xyz used as free rays of no_return_range_m
   std::size_t no_return_unused = 0;    ///< +Inf xyz not used (camera model mismatch, or no_return_range_m 0)
+  std::size_t no_return_skipped = 0;   ///< +Inf xyz off this cloud's no_return_pixel_stride sub-grid
   bool camera_model_mismatch = false;  ///< width x height is not camera_width_px x camera_height_px
   std::size_t invalid = 0;             ///< -Inf, Inf or NaN in only some coordinates, Inf mixed with NaN: malformed
   std::size_t too_near = 0;            ///< nearer than min_range_m
@@ -47,7 +48,7 @@ class CloudFilter {
   /// in_world_frame: the points are in W already (only the origin is taken from T_WC), else in the
   /// camera frame C and transformed by T_WC. A +Inf pixel becomes the free ray of its pixel
   /// (sim::PinholeModel of the params' camera, rotated by T_WC) if width x height is the params'
-  /// image size and no_return_range_m > 0.
+  /// image size and no_return_range_m > 0, on this cloud's no_return_pixel_stride sub-grid.
   void filter(const float* xyz, std::size_t n_points, std::uint32_t width, std::uint32_t height, bool in_world_frame,
               const Eigen::Isometry3d& T_WC, FilteredCloud* out);
 
@@ -55,6 +56,7 @@ class CloudFilter {
   struct Impl;
   MappingParams params_;
   std::vector<Eigen::Vector3f> rays_C_;  // per pixel of the params' camera, unit
+  std::uint64_t clouds_ = 0;             // clouds filtered: the no-return sub-grid's phase
   std::unique_ptr<Impl> impl_;
 };
 

@@ -52,13 +52,14 @@ struct CloudReport {
   std::string message;  ///< empty when inserted cleanly; else the reason, naming the value at fault
   std::int64_t stamp_ns = 0;
   std::size_t points_in = 0;
-  std::size_t points_kept = 0;              ///< hits + free rays after downsampling (0 if dropped)
-  std::size_t hits_kept = 0;                ///< of which hits
-  std::size_t free_rays_kept = 0;           ///< of which free rays (floor, cut at max_range_m, no return)
-  std::size_t points_invalid = 0;           ///< malformed (-Inf, partial Inf/NaN)
-  std::size_t points_no_measurement = 0;    ///< NaN pixels
-  std::size_t points_no_return = 0;         ///< +Inf pixels used as free rays
-  std::size_t points_no_return_unused = 0;  ///< +Inf pixels not used (camera model mismatch, or off)
+  std::size_t points_kept = 0;               ///< hits + free rays after downsampling (0 if dropped)
+  std::size_t hits_kept = 0;                 ///< of which hits
+  std::size_t free_rays_kept = 0;            ///< of which free rays (floor, cut at max_range_m, no return)
+  std::size_t points_invalid = 0;            ///< malformed (-Inf, partial Inf/NaN)
+  std::size_t points_no_measurement = 0;     ///< NaN pixels
+  std::size_t points_no_return = 0;          ///< +Inf pixels used as free rays
+  std::size_t points_no_return_unused = 0;   ///< +Inf pixels not used (camera model mismatch, or off)
+  std::size_t points_no_return_skipped = 0;  ///< +Inf pixels off this cloud's no_return_pixel_stride sub-grid
   std::size_t points_ground = 0;
   /// width x height is not camera_width_px x camera_height_px (the message says so when +Inf
   /// pixels were lost to it; a cloud without any, e.g. an unorganised one, is fine as it is).

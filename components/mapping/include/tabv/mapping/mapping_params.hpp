@@ -37,8 +37,14 @@ struct MappingParams {
   /// A pixel without a return (+Inf in all three coordinates: nothing within the camera's maximum
   /// depth) clears its ray from the sensor this far (cut at max_range_m), with no hit; 0 = such
   /// pixels are ignored. The camera's limit is a depth along its optical axis, and a pixel's range
-  /// is at least its depth, so the camera's max depth (8 m) is never more than the ray knows.
-  double no_return_range_m = 8.0;
+  /// is at least its depth, so up to the camera's max depth (8 m) is known free. 3 m keeps the
+  /// insertion within its 5 ms: the far voxels of long rays are new to the octree each frame
+  /// (mapping README, "No-return rays").
+  double no_return_range_m = 3.0;
+  /// No-return pixels are used on every no_return_pixel_stride-th row and column only, the
+  /// sub-grid moving by one pixel each cloud (every pixel once in stride^2 clouds): free space needs
+  /// no full-resolution rays, and at 8 m each one visits about 80 voxels (1 = every pixel).
+  int no_return_pixel_stride = 4;
 
   // ---- ground ----------------------------------------------------------------------------------
   /// Height of the floor in W.
@@ -83,6 +89,8 @@ struct MappingParams {
     v("camera_vertical_fov_rad", camera_vertical_fov_rad, {"rad", 1e-3, 3.1, "camera vertical field of view"});
     v("no_return_range_m", no_return_range_m,
       {"m", 0.0, 100.0, "a no-return (+Inf) pixel clears its ray this far (<= max_range_m); 0 = off"});
+    v("no_return_pixel_stride", no_return_pixel_stride,
+      {"px", 1.0, 64.0, "no-return rays on every n-th row and column (moving each cloud)"});
     v("ground_height_m", ground_height_m, {"m", -100.0, 100.0, "floor height in the world frame"});
     v("ground_height_tolerance_m", ground_height_tolerance_m,
       {"m", 0.0, 2.0, "points below floor + this never become obstacles"});

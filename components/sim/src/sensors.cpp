@@ -32,28 +32,18 @@ void ImuNoiseModel::sample(const Eigen::Vector3d& true_gyro_B, const Eigen::Vect
 
 // ---- depth camera --------------------------------------------------------------------------------
 
-DepthCamera::DepthCamera(const DepthCameraParams& p, std::uint64_t seed) : params_(p), rng_(seed) {
-  // Optical frame C (z forward, x right, y down) to B (x forward, y left, z up), then the tilt:
-  // a downward tilt is a positive rotation about y_B.
-  Eigen::Matrix3d R_B_opt;
-  // clang-format off
-  R_B_opt << 0,  0, 1,
-            -1,  0, 0,
-             0, -1, 0;
-  // clang-format on
-  R_BC_ = Eigen::AngleAxisd(p.tilt_down_rad, Eigen::Vector3d::UnitY()).toRotationMatrix() * R_B_opt;
-
+DepthCamera::DepthCamera(const DepthCameraParams& p, std::uint64_t seed)
+    : params_(p),
+      R_BC_(optical_rotation_BC(p.tilt_down_rad)),
+      pinhole_(PinholeModel::from_fov(p.width_px, p.height_px, p.horizontal_fov_rad, p.vertical_fov_rad)),
+      rng_(seed) {
   const int w = p.width_px;
   const int h = p.height_px;
-  const double fx = 0.5 * w / std::tan(0.5 * p.horizontal_fov_rad);
-  const double fy = 0.5 * h / std::tan(0.5 * p.vertical_fov_rad);
-  const double cx = 0.5 * w;
-  const double cy = 0.5 * h;
   rays_C_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   range_per_depth_.resize(rays_C_.size());
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
-      const Eigen::Vector3d d((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0);
+      const Eigen::Vector3d d = pinhole_.ray_C(u, v);
       const std::size_t k = static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
       range_per_depth_[k] = d.norm();
       rays_C_[k] = d / range_per_depth_[k];
@@ -78,17 +68,25 @@ void DepthCamera::render(const World& world, const Eigen::Vector3d& p_WB, const 
   frame->p_WC = p_WC;
   frame->q_WC = Eigen::Quaterniond(R_WC);
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
   int valid = 0;
+  int no_return = 0;
   float* out = frame->xyz.data();
   for (std::size_t k = 0; k < rays_C_.size(); ++k, out += 3) {
     const Eigen::Vector3d d_W = R_WC * rays_C_[k];
     const double max_range = params_.max_depth_m * range_per_depth_[k];
     const RayHit hit = world.cast_ray(p_WC, d_W, max_range, params_.see_ground);
-    double depth = hit.hit ? hit.distance_m / range_per_depth_[k] : 0.0;
-    if (hit.hit && params_.depth_noise_coeff_per_m > 0.0) {
-      depth += rng_.normal(params_.depth_noise_coeff_per_m * depth * depth);
+    if (!hit.hit) {
+      // Nothing within max_depth_m: the ray is known free that far (the mapping clears it).
+      out[0] = out[1] = out[2] = inf;
+      ++no_return;
+      continue;
     }
-    if (!hit.hit || depth < params_.min_depth_m || depth > params_.max_depth_m) {
+    double depth = hit.distance_m / range_per_depth_[k];
+    if (params_.depth_noise_coeff_per_m > 0.0) depth += rng_.normal(params_.depth_noise_coeff_per_m * depth * depth);
+    if (depth < params_.min_depth_m || depth > params_.max_depth_m) {
+      // Something is there but out of the measurable depths (too near, or noise beyond the far
+      // limit): no measurement, which says nothing about free space.
       out[0] = out[1] = out[2] = nan;
       continue;
     }
@@ -101,6 +99,7 @@ void DepthCamera::render(const World& world, const Eigen::Vector3d& p_WB, const 
     ++valid;
   }
   frame->valid_points = valid;
+  frame->no_return_points = no_return;
 }
 
 }  // namespace tabv::sim

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "tabv/sim/pinhole.hpp"
 #include "tabv/sim/random.hpp"
 #include "tabv/sim/sim_params.hpp"
 #include "tabv/sim/world.hpp"
@@ -45,8 +46,14 @@ class ImuNoiseModel {
   Rng rng_;
 };
 
-/// A depth frame as an organised point cloud (width x height, row-major from the top-left pixel).
-/// Pixels without a return (nothing within the depth limits) hold NaN.
+/// A depth frame as an organised point cloud (width x height, row-major from the top-left pixel:
+/// index v * width + u). Each pixel holds one of
+///   * a point (finite xyz): the measured return;
+///   * +Inf in all three coordinates: no return, nothing within max_depth_m along the pixel's ray
+///     (open sky, a far wall); the ray is free that far, and the mapping rebuilds it from the
+///     pixel index with the same PinholeModel (pinhole.hpp);
+///   * NaN in all three coordinates: no measurement, something nearer than min_depth_m (or,
+///     with depth noise, a return pushed beyond max_depth_m); it says nothing about free space.
 struct DepthFrame {
   std::int64_t stamp_ns = 0;
   int width = 0;
@@ -55,7 +62,8 @@ struct DepthFrame {
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();            ///< camera position in W
   Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity();  ///< optical frame C in W
   std::vector<float> xyz;                                    ///< 3 * width * height floats, m
-  int valid_points = 0;
+  int valid_points = 0;                                      ///< finite points
+  int no_return_points = 0;                                  ///< +Inf pixels
 };
 
 /// Pinhole depth camera by ray casting against a World. The optical frame C has z along the
@@ -66,6 +74,8 @@ class DepthCamera {
 
   /// Rotation from the optical frame C to the body frame B (includes the mount tilt).
   const Eigen::Matrix3d& R_BC() const { return R_BC_; }
+  /// The pixel -> ray model (pinhole.hpp).
+  const PinholeModel& pinhole() const { return pinhole_; }
 
   /// Renders the frame for a body pose into *frame (whose buffer is reused).
   void render(const World& world, const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB, std::int64_t stamp_ns,
@@ -77,6 +87,7 @@ class DepthCamera {
  private:
   DepthCameraParams params_;
   Eigen::Matrix3d R_BC_;
+  PinholeModel pinhole_;
   // Per pixel: unit ray direction in C and the ray length per metre of depth (1 / cos).
   std::vector<Eigen::Vector3d> rays_C_;
   std::vector<double> range_per_depth_;

@@ -19,6 +19,20 @@ set(CMAKE_BUILD_RPATH ${PROJECT_BINARY_DIR}/lib)
 
 option(TABV_BUILD_TESTS "Build the gtest suites" ON)
 option(TABV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+# libFuzzer targets of the file parsers (fuzz/, run by tools/fuzz.sh). Clang only: every library of
+# the build gets ASan + UBSan + coverage instrumentation, so use a build directory of its own.
+option(TABV_FUZZ "Build the libFuzzer targets (clang; instruments the whole build dir)" OFF)
+if(TABV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TABV_FUZZ=ON needs clang (libFuzzer): configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (tools/fuzz.sh does)")
+  endif()
+  # One set of flags for every target of this build dir (the libraries under the fuzzers must be
+  # instrumented too); the fuzz targets add -fsanitize=fuzzer at link time (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
 
 include(CTest)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -70,4 +84,7 @@ endforeach()
 add_subdirectory(tools)
 if(TABV_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
+endif()
+if(TABV_FUZZ)
+  add_subdirectory(fuzz)
 endif()

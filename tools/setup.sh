@@ -22,6 +22,7 @@ PACKAGES=(
   libceres-dev libmujoco-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   chromium  # test side: renders the navigation report headless (tests/test_report.cpp)
+  clang libclang-rt-dev  # test side: libFuzzer + ASan/UBSan runtimes for tools/fuzz.sh
 )
 
 case "$ACTION" in

@@ -1,0 +1,50 @@
+# Autonomous navigation in an unknown forest (the paper's Sec. VI-C): the map starts empty; the
+# depth camera's clouds build it as the vehicle goes, and the planner drives where it can and flies
+# over what it cannot drive around (the fence across the map).
+#   sim -> cloud, odom -> mapping -> occupancy -> planner -> trajectory -> nmpc -> indi -> sim
+#   mission (goal sequencer) -> goal -> planner
+#   build/bin/tabv run config/navigation.yaml [--seed S] [--realtime]
+graph: navigation
+clock: sim
+components:
+  - name: sim
+    library: tabv_sim_component
+    params:
+      world_file: config/worlds/forest20.yaml
+      start_x_m: -8.0
+      start_y_m: 0.0
+      wait_control_command: true
+      wait_mapping: true             # each cloud is mapped, and each planner check done, before the
+      wait_planner: true             # next step: perception and planning take no sim time, runs repeat
+      wait_mission: true
+      planner_period_s: 0.1          # = the planner's 1 / check_rate_hz and the mission's check_period_s
+      lockstep_timeout_s: 10.0       # the most the simulator allows: planning on a loaded machine (CI)
+  - name: mapping
+    library: tabv_mapping_component
+    params:
+      publish_rate_hz: 4.0
+  - name: planner
+    library: tabv_planner_component
+    params:
+      # Iteration budgets, not wall-time ones, so that a loaded machine plans the same trajectories
+      # (the simulator waits for the planner; see wait_planner above).
+      search: {max_time_s: 10.0}
+      refiner: {max_solver_time_s: 10.0}
+      # Gentler than the planner's defaults. On the ground the thrust pitches by sin(theta) =
+      # m a_l / T (eq. 9; 0.91 kg, about 4.5 N): at 1.5 m/s^2 that is 18 deg, and braking with the
+      # tracking error on top tipped the rotor tips (0.23 m out, 0.12 m up) onto the floor
+      # (fence20, seed 1); 1.0 m/s^2 keeps about 12 deg. 0.6 m from obstacles leaves room for a
+      # map that is only as good as the last frames.
+      limits: {max_speed_mps: 1.5, max_accel_mps2: 1.0, safety_distance_m: 0.6}
+  - name: mission
+    library: tabv_mission_component
+    params:
+      goals_file: config/goals/forest20.yaml
+      start_delay_s: 0.5
+  - name: nmpc
+    library: tabv_nmpc_component
+  - name: indi
+    library: tabv_indi_component
+    params:
+      lockstep_control_period_s: 0.005
+      lockstep_timeout_s: 5.0        # a loaded machine can hold the NMPC thread for longer than 0.5 s

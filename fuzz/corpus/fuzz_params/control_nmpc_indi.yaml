@@ -1,0 +1,1 @@
+{lockstep_control_period_s: 0.005, lockstep_timeout_s: 0.5}

@@ -1,0 +1,1 @@
+{start_delay_s: 0.5}

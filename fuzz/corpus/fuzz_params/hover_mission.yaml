@@ -1,0 +1,1 @@
+{trajectory_file: config/trajectories/hover_1m.yaml, start_delay_s: 0.0}

@@ -1,0 +1,1 @@
+{publish_rate_hz: 2.0}

@@ -1,0 +1,1 @@
+{publish_rate_hz: 4.0}

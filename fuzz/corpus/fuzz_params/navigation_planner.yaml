@@ -1,0 +1,3 @@
+search: {max_time_s: 10.0}
+refiner: {max_solver_time_s: 10.0}
+limits: {max_speed_mps: 1.5, max_accel_mps2: 1.0, safety_distance_m: 0.6}

@@ -1,0 +1,1 @@
+{log_each: true}

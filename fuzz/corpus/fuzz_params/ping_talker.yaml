@@ -1,0 +1,1 @@
+{rate_hz: 10, text: hello, samples: 4}

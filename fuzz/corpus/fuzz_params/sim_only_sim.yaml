@@ -1,0 +1,1 @@
+{vehicle_file: config/vehicle.yaml, world_file: config/worlds/pillars.yaml, lockstep: false}

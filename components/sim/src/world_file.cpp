@@ -1,6 +1,9 @@
 #include "tabv/sim/world_file.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +14,14 @@ namespace tabv::sim {
 namespace {
 
 constexpr std::uint64_t kForestStream = 101;
+/// The generator's bounds on work: pillars per forest, and distance checks between candidates and
+/// the pillars near them (a dense forest that cannot be placed would otherwise take hours to give
+/// up; shipped worlds need well under 10^6).
+constexpr double kMaxPillars = 10000;
+constexpr long kMaxSpacingChecks = 20'000'000;
+/// Coordinates of world files (bounds, start, goal, obstacle centres), m: far enough for any map,
+/// small enough that areas and extents stay finite and exact enough.
+constexpr double kMaxCoordinate_m = 1e5;
 
 bool valid_range(const Range& r) { return std::isfinite(r.min) && std::isfinite(r.max) && r.min <= r.max; }
 
@@ -83,6 +94,11 @@ std::string validate(const ForestParams& p, const WorldInfo& info) {
   if (p.pillar_width_m.max * std::sqrt(2.0) >= (hi - lo).minCoeff()) {
     return "pillar_width_m: pillars do not fit in bounds_m";
   }
+  if (!((hi - lo).allFinite() && p.pillar_density_per_m2 * (hi - lo).prod() <= kMaxPillars)) {
+    e << "pillar_density_per_m2: " << p.pillar_density_per_m2 << " per m^2 on the " << (hi - lo).prod()
+      << " m^2 of bounds_m is more than " << kMaxPillars << " pillars";
+    return e.str();
+  }
   for (int k = 0; k < p.fence_count; ++k) {
     const double x = fence_x(p, info, k);
     const double need = p.clear_radius_m + 0.5 * p.fence_thickness_m;
@@ -117,12 +133,22 @@ World generate_forest(const WorldInfo& info, const ForestParams& p, std::optiona
   };
   std::vector<Circle> placed;
   placed.reserve(static_cast<std::size_t>(n_pillars));
+  // The placed pillars in square cells as wide as the largest spacing a pair can need (two widest
+  // half-widths plus the gap): a candidate needs checking only against its cell's 3 x 3
+  // neighbourhood, which decides as the check against every placed pillar did.
+  const double cell_m = p.pillar_width_m.max + p.min_gap_m;
+  auto cell_of = [&](const Eigen::Vector2d& c) {
+    return std::pair<std::int64_t, std::int64_t>(static_cast<std::int64_t>(std::floor((c.x() - lo.x()) / cell_m)),
+                                                 static_cast<std::int64_t>(std::floor((c.y() - lo.y()) / cell_m)));
+  };
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<int>> cells;
   const long max_attempts = 200L * n_pillars + 1000;
   long attempts = 0;
+  long checks = 0;
   while (static_cast<int>(placed.size()) < n_pillars) {
-    if (++attempts > max_attempts) {
+    if (++attempts > max_attempts || checks > kMaxSpacingChecks) {
       std::ostringstream os;
-      os << "forest: placed only " << placed.size() << " of " << n_pillars << " pillars after " << max_attempts
+      os << "forest: placed only " << placed.size() << " of " << n_pillars << " pillars after " << attempts - 1
          << " attempts: lower pillar_density_per_m2 or min_gap_m";
       throw std::invalid_argument(os.str());
     }
@@ -139,14 +165,24 @@ World generate_forest(const WorldInfo& info, const ForestParams& p, std::optiona
     if ((c - *info.goal_xy_m).norm() < p.clear_radius_m + r) continue;
     // Spacing uses the half-width circle (a box's corners may come up to 0.21 w closer).
     const double r_gap = 0.5 * width;
+    const auto [cx, cy] = cell_of(c);
     bool too_close = false;
-    for (const Circle& q : placed) {
-      if ((q.c - c).norm() < q.r + r_gap + p.min_gap_m) {
-        too_close = true;
-        break;
+    for (std::int64_t ix = cx - 1; ix <= cx + 1 && !too_close; ++ix) {
+      for (std::int64_t iy = cy - 1; iy <= cy + 1 && !too_close; ++iy) {
+        const auto it = cells.find({ix, iy});
+        if (it == cells.end()) continue;
+        for (int k : it->second) {
+          ++checks;
+          const Circle& q = placed[static_cast<std::size_t>(k)];
+          if ((q.c - c).norm() < q.r + r_gap + p.min_gap_m) {
+            too_close = true;
+            break;
+          }
+        }
       }
     }
     if (too_close) continue;
+    cells[{cx, cy}].push_back(static_cast<int>(placed.size()));
     placed.push_back({c, r_gap});
     const Obstacle::Kind kind = low ? Obstacle::Kind::kLowPillar : Obstacle::Kind::kTallPillar;
     obstacles.push_back(cylinder ? Obstacle::cylinder(c, 0.5 * width, height, 0.0, kind)
@@ -165,8 +201,8 @@ struct BoundsSpec {
   Eigen::Vector2d max_xy = Eigen::Vector2d::Zero();
   template <class V>
   void visit(V& v) {
-    v("min_xy", min_xy, {"m", {}, {}, "lower corner (x, y)", config::kRequired});
-    v("max_xy", max_xy, {"m", {}, {}, "upper corner (x, y)", config::kRequired});
+    v("min_xy", min_xy, {"m", -kMaxCoordinate_m, kMaxCoordinate_m, "lower corner (x, y)", config::kRequired});
+    v("max_xy", max_xy, {"m", -kMaxCoordinate_m, kMaxCoordinate_m, "upper corner (x, y)", config::kRequired});
   }
   bool check_consistency(std::string* error) const {
     if ((max_xy - min_xy).minCoeff() > 0.0) return true;
@@ -183,7 +219,7 @@ struct BoxSpec {
   double base_z_m = 0.0;
   template <class V>
   void visit(V& v) {
-    v("center_xy_m", center_xy_m, {"m", {}, {}, "centre (x, y)", config::kRequired});
+    v("center_xy_m", center_xy_m, {"m", -kMaxCoordinate_m, kMaxCoordinate_m, "centre (x, y)", config::kRequired});
     v("size_xy_m", size_xy_m, {"m", 1e-3, 1e4, "full size along its own x and y", config::kRequired});
     v("height_m", height_m, {"m", 1e-3, 1e4, "height above base_z_m", config::kRequired});
     v("yaw_rad", yaw_rad, {"rad", -100.0, 100.0, "rotation about z"});
@@ -198,7 +234,7 @@ struct CylinderSpec {
   double base_z_m = 0.0;
   template <class V>
   void visit(V& v) {
-    v("center_xy_m", center_xy_m, {"m", {}, {}, "centre (x, y)", config::kRequired});
+    v("center_xy_m", center_xy_m, {"m", -kMaxCoordinate_m, kMaxCoordinate_m, "centre (x, y)", config::kRequired});
     v("radius_m", radius_m, {"m", 1e-3, 1e4, "radius", config::kRequired});
     v("height_m", height_m, {"m", 1e-3, 1e4, "height above base_z_m", config::kRequired});
     v("base_z_m", base_z_m, {"m", 0.0, 1e4, "bottom above the ground"});
@@ -220,8 +256,8 @@ struct WorldFileSpec {
     v("name", name, {"", {}, {}, "world name (default: the file stem)"});
     v("bounds_m", bounds_m, {"", {}, {}, "the map rectangle", config::kRequired});
     v("ceiling_m", ceiling_m, {"m", 1e-3, 1e4, "flight ceiling"});
-    v("start_xy_m", start_xy_m, {"m", {}, {}, "start (required with forest)"});
-    v("goal_xy_m", goal_xy_m, {"m", {}, {}, "goal (required with forest)"});
+    v("start_xy_m", start_xy_m, {"m", -kMaxCoordinate_m, kMaxCoordinate_m, "start (required with forest)"});
+    v("goal_xy_m", goal_xy_m, {"m", -kMaxCoordinate_m, kMaxCoordinate_m, "goal (required with forest)"});
     v("grid_cell_m", grid_cell_m, {"m", 1e-3, 1e4, "cell of the obstacle query index"});
     v("boxes", boxes, {"", {}, {}, "box obstacles"});
     v("cylinders", cylinders, {"", {}, {}, "vertical cylinder obstacles"});

@@ -2,6 +2,7 @@
 // each of its parameters (checked geometrically); bad files fail with the file and key named.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -156,6 +157,32 @@ TEST(WorldFile, ImpossibleValuesAreErrorsNamingTheKey) {
   expect_error("bounds_m: {min_xy: [-10, -10], max_xy: [10, 10]}\nforest: {}\n", {"start_xy_m"});
   expect_error("ceiling_m: 2\n", {"bounds_m", "required"});
   expect_error("bounds_m: [1, 2\n", {"YAML"});
+}
+
+// Found by fuzz/fuzz_world (corpus: regression_forest_too_many_pillars.yaml): density x area
+// overflowed the pillar count (std::length_error from reserve, escaping as no documented error),
+// and a dense forest that cannot be placed took hours of quadratic spacing checks to give up.
+TEST(WorldFile, HugeOrUnplaceableForestsFailQuickly) {
+  expect_error(
+      "bounds_m: {min_xy: [-1e4, -1e4], max_xy: [1e4, 1e4]}\nstart_xy_m: [-9000, 0]\ngoal_xy_m: [9000, 0]\n"
+      "forest: {pillar_density_per_m2: 10, pillar_width_m: [0.001, 0.002]}\n",
+      {"forest.pillar_density_per_m2", "more than 10000 pillars"});
+  expect_error("bounds_m: {min_xy: [-1e300, 0], max_xy: [1e300, 1]}\n", {"bounds_m.min_xy[0]", "below its minimum"});
+  expect_error(
+      "bounds_m: {min_xy: [0, 0], max_xy: [1, 1]}\nboxes: [{center_xy_m: [1e6, 0], size_xy_m: [1, 1], height_m: 1}]\n",
+      {"boxes[0].center_xy_m[0]", "above its maximum"});
+  // 10000 pillars asked for where a few hundred fit, and 1000 on 50 x 50 m (found as a timeout):
+  // errors after at most 2 x 10^7 checks, not hours.
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_error(
+      "bounds_m: {min_xy: [-50, -50], max_xy: [50, 50]}\nstart_xy_m: [-45, 0]\ngoal_xy_m: [45, 0]\n"
+      "forest: {pillar_density_per_m2: 1, min_gap_m: 2}\n",
+      {"placed only", "pillar_density_per_m2"});
+  expect_error(
+      "bounds_m: {min_xy: [-25, -25], max_xy: [25, 25]}\nstart_xy_m: [-23, -23]\ngoal_xy_m: [23, 23]\n"
+      "forest: {pillar_density_per_m2: 0.4, fence_count: 0, clear_radius_m: 2.9}\n",
+      {"placed only", "pillar_density_per_m2"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }
 
 TEST(WorldFile, MissingFileIsNamed) {

@@ -246,9 +246,20 @@ World::World(WorldInfo info, std::vector<Obstacle> obstacles, double grid_cell_m
 void World::build_grid(double cell_m) {
   Eigen::AlignedBox2d box(info_.bounds.min_xy_m, info_.bounds.max_xy_m);
   for (const Obstacle& o : obstacles_) box.extend(o.footprint_aabb());
-  // Keep the index small for huge sparse worlds: at most ~4 M cells.
+  // Keep the index small for huge sparse worlds: at most ~4 M cells, and at most ~16 M entries
+  // (obstacle x cell), so that many large obstacles cannot make it quadratic (an int overflow and
+  // hours of filling before, found by fuzz/fuzz_world). The queries are exact at any cell size.
   const Eigen::Vector2d extent = box.sizes();
   while ((extent.x() / cell_m + 1.0) * (extent.y() / cell_m + 1.0) > 4.0e6) cell_m *= 2.0;
+  auto entries = [&](double c) {
+    double n = 0.0;
+    for (const Obstacle& o : obstacles_) {
+      const Eigen::Vector2d size = o.footprint_aabb().sizes();
+      n += (std::min(size.x(), extent.x()) / c + 2.0) * (std::min(size.y(), extent.y()) / c + 2.0);
+    }
+    return n;
+  };
+  while (entries(cell_m) > 1.6e7 && cell_m < extent.maxCoeff()) cell_m *= 2.0;
   grid_.cell_m = cell_m;
   grid_.origin_xy_m = box.min();
   grid_.nx = std::max(1, static_cast<int>(std::ceil(extent.x() / cell_m)));

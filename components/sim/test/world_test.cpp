@@ -2,7 +2,10 @@
 // grid-accelerated queries against brute force over every obstacle.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "tabv/sim/random.hpp"
 #include "tabv/sim/world.hpp"
@@ -213,6 +216,27 @@ TEST(World, RejectsInvalidObstacle) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("obstacle 1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("radius_m"), std::string::npos) << e.what();
+  }
+}
+
+// Found by fuzz/fuzz_world (corpus: regression_many_large_boxes.yaml): 700 boxes of 10 km over a
+// 4 M-cell index made 2.8e9 index entries (an int overflow, over 10 s of filling). The index now
+// grows its cells; the queries stay exact.
+TEST(World, ManyLargeObstaclesBuildQuicklyAndStayExact) {
+  WorldInfo info;
+  info.name = "many_large";
+  info.bounds.min_xy_m = {0.0, 0.0};
+  info.bounds.max_xy_m = {1.0, 1.0};
+  std::vector<Obstacle> boxes;
+  for (int i = 0; i < 700; ++i) boxes.push_back(Obstacle::box({0.01 * i, 0.0}, {1e4, 1e4}, 1.0 + 0.001 * i));
+  const auto t0 = std::chrono::steady_clock::now();
+  const World w(info, boxes, 0.001);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(3e3, -2e3, 1.5),
+                                   Eigen::Vector3d(-6e3, 6e3, 2.0)}) {
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Obstacle& o : boxes) brute = std::min(brute, obstacle_signed_distance(o, p));
+    EXPECT_DOUBLE_EQ(w.signed_distance(p), brute) << p.transpose();
   }
 }
 

@@ -2,8 +2,11 @@
 // (ComponentLibrary::check_params: the Params struct's types, ranges, unknown keys and consistency
 // checks), and as the vehicle file (model::VehicleParams) and the simulator params file
 // (sim::SimParams). Documented error: tabv::Error.
+#include <dlfcn.h>
+
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +27,14 @@ std::vector<std::unique_ptr<tabv::ComponentLibrary>>& libraries() {
 
 // The libraries are loaded once, before the first input (build-fuzz/lib, beside bin/).
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  // libFuzzer keeps the coverage counters of every instrumented library that was ever loaded;
+  // installed_component_libraries() opens and closes each library to look at it, which would
+  // leave libFuzzer writing into unmapped counters. RTLD_NODELETE keeps them all mapped.
+  std::error_code ec;
+  const std::filesystem::path lib_dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path() / ".." / "lib";
+  for (const auto& entry : std::filesystem::directory_iterator(lib_dir, ec)) {
+    if (entry.path().extension() == ".so") (void)dlopen(entry.path().c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  }
   for (const std::string& name : tabv::installed_component_libraries()) {
     try {
       auto lib = std::make_unique<tabv::ComponentLibrary>(name);

@@ -13,6 +13,9 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 constexpr double kTableStep_s = 0.002;
 constexpr int kMaxSamplesPerPiece = 20000;  // bounds the table for absurdly long pieces
+// ... and for many long pieces: each piece gets at most kMaxTableSamples / n samples (short pieces,
+// as planned, are far below either bound and keep kTableStep_s).
+constexpr int kMaxTableSamples = 1000000;
 
 // t clamped to [0, duration]; NaN maps to 0.
 double ClampTime(double t_s, double duration_s) { return std::isnan(t_s) ? 0.0 : std::clamp(t_s, 0.0, duration_s); }
@@ -206,9 +209,10 @@ void Trajectory::build_heading_table() {
   first_sample_.resize(n);
   sample_dt_.resize(n);
   int total = 0;
+  const double max_intervals =
+      std::clamp(static_cast<double>(kMaxTableSamples) / static_cast<double>(n), 2.0, double{kMaxSamplesPerPiece});
   for (std::size_t i = 0; i < n; ++i) {
-    const int intervals = static_cast<int>(
-        std::clamp(std::ceil(pieces_[i].duration_s / kTableStep_s), 2.0, static_cast<double>(kMaxSamplesPerPiece)));
+    const int intervals = static_cast<int>(std::clamp(std::ceil(pieces_[i].duration_s / kTableStep_s), 2.0, max_intervals));
     first_sample_[i] = total;
     sample_dt_[i] = pieces_[i].duration_s / intervals;
     total += intervals + 1;

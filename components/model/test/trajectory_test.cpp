@@ -1,5 +1,6 @@
 #include "tabv/model/trajectory.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -321,6 +322,22 @@ TEST_F(TrajectoryTest, ConstantYawInTheAir) {
   EXPECT_NEAR(s.ref.psi_rad, 0.7, 1e-15);
   EXPECT_LT((s.ref.R_WB - Eigen::AngleAxisd(0.7, Vec3::UnitZ()).toRotationMatrix()).norm(), 1e-12);
   EXPECT_NEAR(s.ref.u[kThrust], vp_.hover_thrust_N(), 1e-12);
+}
+
+// Found by fuzz/fuzz_trajectory (corpus: regression_many_long_pieces.yaml): 901 pieces of 1e6 s
+// made a heading table of 1.8e7 samples (1.5 s, 160 MB from a 4 KB file; the int sample count
+// overflows from about 110000 such pieces). The table is bounded in total now.
+TEST_F(TrajectoryTest, ManyLongPiecesBuildQuicklyWithTheirHeading) {
+  TrajectoryPiece p;
+  p.duration_s = 1e6;
+  p.coeffs[0] = Vec3(0, 0, 1);
+  p.coeffs[1] = Vec3(1, 1, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Trajectory traj(std::vector<TrajectoryPiece>(901, p), YawPolicy::kAlongVelocity, 0.0, vp_);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  for (double t : {0.0, 123456.7, 4.5e8, traj.duration_s()}) {
+    EXPECT_NEAR(traj.evaluate(t).ref.psi_rad, 0.25 * kPi, 1e-9) << t;
+  }
 }
 
 }  // namespace

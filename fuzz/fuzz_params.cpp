@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // installed_component_libraries() opens and closes each library to look at it, which would
   // leave libFuzzer writing into unmapped counters. RTLD_NODELETE keeps them all mapped.
   std::error_code ec;
-  const std::filesystem::path lib_dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path() / ".." / "lib";
+  const std::filesystem::path lib_dir =
+      std::filesystem::read_symlink("/proc/self/exe", ec).parent_path() / ".." / "lib";
   for (const auto& entry : std::filesystem::directory_iterator(lib_dir, ec)) {
     if (entry.path().extension() == ".so") (void)dlopen(entry.path().c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
   }

@@ -212,7 +212,8 @@ void Trajectory::build_heading_table() {
   const double max_intervals =
       std::clamp(static_cast<double>(kMaxTableSamples) / static_cast<double>(n), 2.0, double{kMaxSamplesPerPiece});
   for (std::size_t i = 0; i < n; ++i) {
-    const int intervals = static_cast<int>(std::clamp(std::ceil(pieces_[i].duration_s / kTableStep_s), 2.0, max_intervals));
+    const int intervals =
+        static_cast<int>(std::clamp(std::ceil(pieces_[i].duration_s / kTableStep_s), 2.0, max_intervals));
     first_sample_[i] = total;
     sample_dt_[i] = pieces_[i].duration_s / intervals;
     total += intervals + 1;

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
-#include <utility>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "tabv/config/config.hpp"
 #include "tabv/sim/random.hpp"

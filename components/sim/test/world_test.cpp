@@ -232,8 +232,8 @@ TEST(World, ManyLargeObstaclesBuildQuicklyAndStayExact) {
   const auto t0 = std::chrono::steady_clock::now();
   const World w(info, boxes, 0.001);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(3e3, -2e3, 1.5),
-                                   Eigen::Vector3d(-6e3, 6e3, 2.0)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(3e3, -2e3, 1.5), Eigen::Vector3d(-6e3, 6e3, 2.0)}) {
     double brute = std::numeric_limits<double>::infinity();
     for (const Obstacle& o : boxes) brute = std::min(brute, obstacle_signed_distance(o, p));
     EXPECT_DOUBLE_EQ(w.signed_distance(p), brute) << p.transpose();

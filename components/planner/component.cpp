@@ -255,8 +255,8 @@ class PlannerComponent final : public Component {
       if (moving && field_ && replanner_.collision_ahead(t_s, *field_)) {
         const BrakingResult brake = braking_trajectory(from, p_.limits, p_.refiner.rest_accel_mps2, vehicle_);
         if (brake.trajectory && publish_trajectory(*brake.trajectory, stop_time_s, t_s)) {
+          // Still a failed plan (plan_failed above, same t_s): the retries go on from the stop.
           replanner_.set_trajectory(brake.trajectory, stop_time_s, t_s);
-          replanner_.plan_failed(t_s);
           ++brakes_;
           ctx_.log().warn("braking: trajectory %llu stops in %.1f s (the one in force runs into the map)",
                           static_cast<unsigned long long>(trajectory_id_), brake.duration_s);

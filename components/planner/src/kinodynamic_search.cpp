@@ -446,12 +446,12 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     if (current.mode == Mode::kAerial) ++summary.expanded_aerial_nodes;
     const int parent = top.index;
     // The clearance a node's primitives keep. From the start: the radius, so that a start moving
-    // towards an obstacle can turn away, or 1 cm less than the start's own if that is less (the
+    // towards an obstacle can turn away, or the start's own less kEscapeToleranceM if that is less (the
     // escape of a start closer than the radius). From any other node: d_s, or the node's own
     // clearance if that is less (a node that left a start inside d_s): a path inside d_s may not
     // close in, and need not be out of it after one primitive.
     const double d_current = field->distance(current.p);
-    const double clearance = parent == 0 ? std::min(limits_.vehicle_radius_m, d_current - 0.01)
+    const double clearance = parent == 0 ? std::min(limits_.vehicle_radius_m, d_current - kEscapeToleranceM)
                                          : std::min(limits_.safety_distance_m, d_current);
     const Walk at_current{current.p, d_current - clearance};
     if (current.mode == Mode::kTerrestrial) {

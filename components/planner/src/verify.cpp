@@ -55,13 +55,13 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
     if (a.norm() > tol * limits.max_accel_mps2) fail(t, "acceleration", a.norm(), tol * limits.max_accel_mps2);
 
     // Clearance at least the radius; a trajectory that starts closer (the search's escape,
-    // PlannerLimits::escape_min_clearance_m) may not come closer than its start (less 1 cm) until
+    // PlannerLimits::escape_min_clearance_m) may not come closer than its start (less kEscapeToleranceM) until
     // it is clear by the radius.
     const double clearance = field.distance(d[0]);
     r.min_clearance_m = std::min(r.min_clearance_m, clearance);
     if (k == 0 && clearance < limits.vehicle_radius_m) {
       escaping = true;
-      escape_floor = std::max(limits.escape_min_clearance_m, clearance) - 0.01;
+      escape_floor = std::max(limits.escape_min_clearance_m, clearance) - kEscapeToleranceM;
     }
     if (escaping && clearance >= limits.vehicle_radius_m) escaping = false;
     const double least = escaping ? escape_floor : limits.vehicle_radius_m;

@@ -150,7 +150,7 @@ TEST(ScenarioTest, StartInsideTheSafetyDistanceGetsAway) {
 
 // Escape (PlannerLimits::escape_min_clearance_m = 0.2 m): a start 0.25 m from a pillar, closer than
 // the radius, is planned from, and until the trajectory is clear by the radius its clearance does
-// not fall below the start's (less 1 cm, verify's tolerance); a start at 0.15 m is refused.
+// not fall below the start's (less kEscapeToleranceM, 1 cm); a start at 0.15 m is refused.
 TEST(ScenarioTest, StartCloserThanTheRadiusEscapesWithoutClosingIn) {
   const double radius = 0.5;
   PrimitiveField world(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -4, 0), Eigen::Vector3d(12, 4, 3.5)));

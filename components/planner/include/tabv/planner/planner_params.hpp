@@ -14,6 +14,10 @@ namespace tabv::planner {
 /// a_max = 2 m/s^2 keeps the terrestrial pitch of eq. 9 (sin theta = m a_l / T) at most 0.4 with the
 /// model's 4.5 N ground thrust (flatness needs m a_l < T), and v_max * Omega_max = 3 m/s^2 of lateral
 /// acceleration needs m v Omega = 2.7 N of lateral wheel force, below mu F_n = 0.8 (m g - T) = 3.5 N.
+/// How much closer than its start an escape (PlannerLimits::escape_min_clearance_m) may come: the
+/// search's first primitives and verify() allow the same, for the field's variation between samples.
+inline constexpr double kEscapeToleranceM = 0.01;
+
 struct PlannerLimits {
   double max_speed_mps = 2.0;             ///< v_max of eq. 22 (paper Sec. VI-B: 2.0 m/s)
   double max_accel_mps2 = 2.0;            ///< a_max of eq. 23

@@ -84,8 +84,12 @@ class IndiComponent final : public Component {
     if (lockstep_period_ns_ > 0) {
       ctx.add_wall_timer(0.001, [this] {
         if (imu_waiting_ && steady_ns() - imu_wait_since_ns_ > lockstep_timeout_ns_) {
-          if (timeouts_ == 0) ctx_.fail_run("lockstep timeout: no control command for an IMU sample");
-          if (timeouts_++ < 10) ctx_.log().warn("lockstep: no control command for the IMU sample; going on without");
+          if (timeouts_ == 0) {
+            ctx_.fail_run("lockstep timeout: no control command for an IMU sample");  // logs it as an error
+          } else if (timeouts_ < 10) {
+            ctx_.log().warn("lockstep: no control command for the IMU sample; going on without");
+          }
+          ++timeouts_;
           answer_imu();
         }
       });

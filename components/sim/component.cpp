@@ -243,7 +243,7 @@ class SimComponent final : public Component {
                         p_.lockstep_timeout_s * 1e3);
           ctx_.fail_run(text);
         }
-        if (timeouts_ < 10 || timeouts_ % 1000 == 0) {
+        if (timeouts_ > 1 && (timeouts_ < 10 || timeouts_ % 1000 == 0)) {  // the first one: fail_run's error
           ctx_.log().warn("lockstep: no answer for tick %.3f s within %.0f ms; stepping with the last command",
                           sim_->time_s(), p_.lockstep_timeout_s * 1e3);
         }

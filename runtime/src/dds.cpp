@@ -65,7 +65,7 @@ dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override) {
   const bool have_uri = uri != nullptr && *uri != '\0';
   if (xml.empty()) xml = have_uri ? std::string(uri) : default_config_xml();
   if (const char* tag = std::getenv("TABV_DDS_TAG"); tag != nullptr && *tag != '\0') {
-    xml += std::string(xml.empty() ? "" : ",") + "<Discovery><Tag>" + tag + "</Tag></Discovery>";
+    xml += std::string(",<Discovery><Tag>") + tag + "</Tag></Discovery>";  // xml is never empty here
   }
   created.insert(id);
   dds_entity_t dom = dds_create_domain(id, xml.c_str());

@@ -350,6 +350,11 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         result.failure = "stopped before the mission ended";
         break;
       }
+      // A component's Context::fail_run (a lockstep timeout of the simulator or of INDI): not a valid run.
+      if (const std::vector<std::string> failed = graph.run_failures(); !failed.empty()) {
+        result.failure = "the run failed: " + failed.front();
+        break;
+      }
       if (sim_t > options.max_sim_time_s) {
         result.failure = "mission not over after " + std::to_string(options.max_sim_time_s) + " s of sim time";
         break;
@@ -382,8 +387,6 @@ NavigationResult run_navigation(const NavigationOptions& options) {
       result.failure = std::to_string(result.goals_total - result.goals_reached) + " goal(s) not reached";
     } else if (result.collisions > 0) {
       result.failure = std::to_string(result.collisions) + " collision(s)";
-    } else if (result.lockstep_timeouts > 0) {
-      result.failure = std::to_string(result.lockstep_timeouts) + " lockstep timeout(s): the run is not valid";
     }
   }
   result.success = result.failure.empty() && result.goals_total > 0;

@@ -1,11 +1,15 @@
 // bench_navigation (tabv bench navigation): the paper's navigation test in simulation. Per trial a
 // seeded unknown forest with a fence (the world file's forest drawn with the trial's seed), the map
 // starting empty; a trial succeeds when every goal is reached with no collision and no lockstep
-// timeout. Prints a table and writes the JSON of issue 13.
+// timeout. Prints a table and writes the JSON of issue 13. Its graphs run in a discovery scope of
+// their own (TABV_DDS_TAG, unless set): a second benchmark or a `tabv run` on the same machine and
+// domain would otherwise exchange clock, cloud and odometry samples with its graph.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -45,6 +49,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (const char* tag = std::getenv("TABV_DDS_TAG"); tag == nullptr || *tag == '\0') {
+    const std::string own = "bench-navigation-" + std::to_string(getpid());
+    setenv("TABV_DDS_TAG", own.c_str(), 1);
   }
   std::vector<nlohmann::json> per_trial;
   std::vector<double> energy, speed, rtf, replans;

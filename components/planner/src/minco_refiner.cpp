@@ -90,6 +90,7 @@ TrajectoryCost::TrajectoryCost(const RefinerOptions& options, const PlannerLimit
     : options_(options),
       limits_(limits),
       ground_z_(ground_body_height_m),
+      z_top_(limits.ground_height_m + limits.max_flight_height_m),
       field_(field),
       modes_(problem.modes),
       mask_(mask),
@@ -160,6 +161,15 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
           gp.z() += options_.weight_state * options_.ground_height_weight_per_m2 * 2.0 * dz;
           j.state += options_.ground_vertical_accel_weight_s4pm2 * a.z() * a.z();
           ga.z() += options_.weight_state * options_.ground_vertical_accel_weight_s4pm2 * 2.0 * a.z();
+        } else {
+          // The flight band [ground body height, band top] (the search's height limits, Sec. IV-A).
+          const double above = p.z() - z_top_;
+          const double below = ground_z_ - p.z();
+          const double dz = above > 0.0 ? above : (below > 0.0 ? -below : 0.0);
+          if (dz != 0.0) {
+            j.state += options_.flight_band_weight_per_m2 * dz * dz;
+            gp.z() += options_.weight_state * options_.flight_band_weight_per_m2 * 2.0 * dz;
+          }
         }
       }
       if (mask_.collision && field_ != nullptr) {  // eq. 24

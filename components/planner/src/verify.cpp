@@ -30,6 +30,10 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
   const double duration = trajectory.duration_s();
   const int n = std::max(2, static_cast<int>(std::ceil(duration / params.sample_period_s)) + 1);
   Eigen::Vector3d d[5];
+  // Top of the flight band; a start above it (SearchParams::start_band_tolerance_m) raises it to the start.
+  trajectory.flat_derivatives(0.0, d);
+  const double band_top =
+      std::max(limits.ground_height_m + limits.max_flight_height_m, d[0].z()) + params.flight_band_tolerance_m;
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
   model::TrajectorySample sample;
   bool escaping = false;
@@ -69,6 +73,7 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
     if (!terrestrial && d[0].z() < ground_body_height_m - params.ground_height_tolerance_m) {
       fail(t, "aerial height below the ground", d[0].z(), ground_body_height_m - params.ground_height_tolerance_m);
     }
+    if (!terrestrial && d[0].z() > band_top) fail(t, "aerial height above the flight band", d[0].z(), band_top);
 
     if (terrestrial) {
       const double dev = std::abs(d[0].z() - ground_body_height_m);

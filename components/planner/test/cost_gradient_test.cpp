@@ -53,8 +53,9 @@ Fixture MakeFixture() {
   return f;
 }
 
-void CheckGradient(const CostMask& mask, const char* name) {
+void CheckGradient(const CostMask& mask, const char* name, double max_flight_height_m = 3.0) {
   Fixture f = MakeFixture();
+  f.limits.max_flight_height_m = max_flight_height_m;
   TrajectoryCost cost(f.options, f.limits, 0.12, &f.field, f.problem, mask);
   Eigen::Matrix3Xd gq;
   Eigen::VectorXd gT;
@@ -91,6 +92,19 @@ CostMask Only(bool t, bool s, bool c, bool n, bool e) { return CostMask{t, s, c,
 
 TEST(CostGradientTest, TimeTerm) { CheckGradient(Only(true, false, false, false, false), "J_t"); }
 TEST(CostGradientTest, StateTerm) { CheckGradient(Only(false, true, false, false, false), "J_s"); }
+// The aerial pieces' waypoints are at 0.3 +- 0.4 m: with the band's top at 0.35 m the flight-band
+// part of J_s is active above it (and below the ground body height, 0.12 m).
+TEST(CostGradientTest, StateTermWithFlightBand) {
+  Fixture f = MakeFixture();
+  CostMask state_only = Only(false, true, false, false, false);
+  TrajectoryCost wide(f.options, f.limits, 0.12, &f.field, f.problem, state_only);
+  f.limits.max_flight_height_m = 0.35;
+  TrajectoryCost low(f.options, f.limits, 0.12, &f.field, f.problem, state_only);
+  ASSERT_GT(low.evaluate(f.problem.waypoints, f.problem.durations, nullptr, nullptr),
+            wide.evaluate(f.problem.waypoints, f.problem.durations, nullptr, nullptr) + 1.0)
+      << "the band's top must be crossed for the check to mean anything";
+  CheckGradient(state_only, "J_s with the flight band", 0.35);
+}
 TEST(CostGradientTest, CollisionTerm) { CheckGradient(Only(false, false, true, false, false), "J_c"); }
 TEST(CostGradientTest, NonholonomicTerm) { CheckGradient(Only(false, false, false, true, false), "J_n"); }
 TEST(CostGradientTest, EnergyTerm) { CheckGradient(Only(false, false, false, false, true), "J_e"); }

@@ -76,6 +76,24 @@ TEST(VerifyTest, ThroughAnObstacle) {
   EXPECT_LT(r.min_clearance_m, 0.0);
 }
 
+// The flight band's top is ground_height_m + max_flight_height_m = 3 m (+ 0.1 m tolerance): a climb
+// to 3.5 m is refused where it crosses 3.1 m; a start above the band (a hover just over it) may
+// descend from there.
+TEST(VerifyTest, AboveTheFlightBand) {
+  const PrimitiveField world = open_world();
+  const auto climb =
+      Make(MinimumJerkPiece(Eigen::Vector3d(0, 0, 2.0), Eigen::Vector3d(3, 0, 1.5), 6.0, model::Mode::kAerial));
+  const VerifyReport r = verify(climb, world, PlannerLimits(), kGroundZ);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("above the flight band"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("beyond 3.1"), std::string::npos) << r.reason;
+
+  const auto descent =
+      Make(MinimumJerkPiece(Eigen::Vector3d(0, 0, 3.15), Eigen::Vector3d(3, 0, -0.6), 6.0, model::Mode::kAerial));
+  const VerifyReport d = verify(descent, world, PlannerLimits(), kGroundZ);
+  EXPECT_TRUE(d.ok) << d.reason;
+}
+
 // Flatness: a vertical climb of 4 m in 1.2 s needs a_z = 5.77 * 4 / 1.44 = 16 m/s^2, i.e. a thrust of
 // m (g + a_z) = 23.5 N > 4 x 5.13 N, even with the acceleration limit itself out of the way.
 TEST(VerifyTest, ThrustBeyondTheRotors) {

@@ -109,6 +109,7 @@ class TrajectoryCost {
   RefinerOptions options_;
   PlannerLimits limits_;
   double ground_z_;
+  double z_top_;  ///< top of the flight band, limits.ground_height_m + limits.max_flight_height_m
   const DistanceField* field_;
   std::vector<Mode> modes_;
   CostMask mask_;

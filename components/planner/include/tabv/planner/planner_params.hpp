@@ -133,6 +133,11 @@ struct RefinerOptions {
   /// acceleration is continuous, and a_z > 0 on the ground side would mean F_n < 0 (lift-off before
   /// the mode change); this keeps a_z ~ 0 there so the climb starts in the air.
   double ground_vertical_accel_weight_s4pm2 = 1000.0;
+  /// Flight-band term inside J_s on aerial pieces: the height outside [ground body height,
+  /// ground_height_m + max_flight_height_m], squared, times this. The search keeps its nodes inside
+  /// the band, but the collision term pushes the polynomial away from obstacles, also upwards, and
+  /// above the band the map has no data (a tall pillar's top there is unseen).
+  double flight_band_weight_per_m2 = 1000.0;
   /// The penalties aim at this fraction of v_max, a_max, Omega_max and alpha_max: the sums only see
   /// the samples, and an exact penalty settles on the bound, so between samples it would be exceeded.
   double limit_margin = 0.85;
@@ -161,6 +166,8 @@ struct RefinerOptions {
     v("limit_margin", limit_margin, {"", 0.1, 1.0, "fraction of the limits the penalties aim at"});
     v("ground_vertical_accel_weight_s4pm2", ground_vertical_accel_weight_s4pm2,
       {"s^4/m^2", 0.0, 1.0e9, "terrestrial vertical acceleration weight inside J_s"});
+    v("flight_band_weight_per_m2", flight_band_weight_per_m2,
+      {"1/m^2", 0.0, 1.0e9, "aerial height outside the flight band, weight inside J_s"});
     v("samples_per_piece", samples_per_piece, {"", 2, 1000, "kappa: penalty samples per piece"});
     v("min_heading_speed_mps", min_heading_speed_mps, {"m/s", 0.0, 5.0, "no heading terms below this speed"});
     v("rest_accel_mps2", rest_accel_mps2, {"m/s^2", 0.0, 10.0, "acceleration along the heading at rest ends"});
@@ -177,8 +184,11 @@ struct RefinerOptions {
 struct VerifyParams {
   double limit_tolerance = 1.05;            ///< limits are checked at this multiple (the benchmark's 1.05)
   double ground_height_tolerance_m = 0.05;  ///< |p_z - z_ground| on terrestrial pieces
-  double sample_period_s = 0.01;            ///< sampling of the check
-  double min_heading_speed_mps = 0.1;       ///< heading rate and acceleration are checked above this speed
+  /// Aerial height accepted up to the band's top (ground_height_m + max_flight_height_m, or the start
+  /// height when the start is above it) plus this.
+  double flight_band_tolerance_m = 0.1;
+  double sample_period_s = 0.01;       ///< sampling of the check
+  double min_heading_speed_mps = 0.1;  ///< heading rate and acceleration are checked above this speed
   /// Terrestrial normal force accepted down to -this: the model's thrust blend (model/trajectory.hpp)
   /// meets the aerial thrust m |a + g| exactly at a takeoff, so F_n crosses 0 there by construction.
   double normal_force_tolerance_N = 0.1;
@@ -187,6 +197,7 @@ struct VerifyParams {
   void visit(V& v) {
     v("limit_tolerance", limit_tolerance, {"", 1.0, 10.0, "factor on the limits"});
     v("ground_height_tolerance_m", ground_height_tolerance_m, {"m", 0.0, 1.0, "terrestrial height tolerance"});
+    v("flight_band_tolerance_m", flight_band_tolerance_m, {"m", 0.0, 10.0, "aerial height tolerance above the band"});
     v("sample_period_s", sample_period_s, {"s", 1e-4, 1.0, "check sampling period"});
     v("min_heading_speed_mps", min_heading_speed_mps, {"m/s", 0.0, 5.0, "heading checks above this speed"});
     v("normal_force_tolerance_N", normal_force_tolerance_N,

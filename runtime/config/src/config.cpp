@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -249,11 +250,26 @@ YAML::Node parse_text(const std::string& text, const std::string& name) {
 }
 
 YAML::Node parse_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
+  // A regular file of bounded size only: /dev/zero or a FIFO would be read for ever.
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw Error(path + ": cannot open " + what);
+  if (!std::filesystem::is_regular_file(st)) throw Error(path + ": " + what + " is not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes) {
+    throw Error(path + ": " + what + " is " + std::to_string(size) + " bytes, more than the " +
+                std::to_string(kMaxFileBytes) + " a configuration file may have");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open " + what);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_text(ss.str(), path);
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxFileBytes)
+      throw Error(path + ": " + what + " grew beyond " + std::to_string(kMaxFileBytes) + " bytes while read");
+  }
+  return parse_text(text, path);
 }
 
 std::string range_text(const Spec& spec) {

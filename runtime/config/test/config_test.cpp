@@ -205,6 +205,10 @@ TEST(Config, EveryErrorKindWithItsExactText) {
   EXPECT_EQ(error_of([] { load_text<Forest>("seed: [1\n", "f.yaml"); }).rfind("f.yaml:2: YAML syntax error: ", 0), 0u);
   EXPECT_EQ(error_of([] { load_file<Forest>("/nonexistent/forest.yaml", "forest file"); }),
             "/nonexistent/forest.yaml: cannot open forest file");
+  // A device or a directory is refused before it is read (/dev/zero would never end).
+  EXPECT_EQ(error_of([] { load_file<Forest>("/dev/zero", "forest file"); }),
+            "/dev/zero: forest file is not a regular file");
+  EXPECT_EQ(error_of([] { load_file<Forest>("/tmp", "forest file"); }), "/tmp: forest file is not a regular file");
 }
 
 TEST(Config, CustomKeyNamingAndFileOfKey) {

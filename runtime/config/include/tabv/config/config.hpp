@@ -41,6 +41,7 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -653,7 +654,10 @@ YAML::Node to_node(const F& field) {
 
 /// Parses YAML text; a syntax error is "<name>:<line>: YAML syntax error: <what>".
 YAML::Node parse_text(const std::string& text, const std::string& name);
-/// Reads and parses a file; "<path>: cannot open <what>" when it cannot be read.
+/// Largest configuration file parse_file() reads (graph, params, world, goal, trajectory files).
+inline constexpr std::size_t kMaxFileBytes = 64u << 20;
+/// Reads and parses a regular file of at most kMaxFileBytes; "<path>: cannot open <what>" when it
+/// cannot be read, "<path>: <what> is not a regular file" for a device, FIFO or directory.
 YAML::Node parse_file(const std::string& path, const std::string& what = "file");
 
 /// Loads a struct from a YAML map (a null or absent node gives the defaults). `prefix` is the key

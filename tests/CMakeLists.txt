@@ -41,6 +41,16 @@ tabv_add_gtest(test_cli_live LABEL tools TIMEOUT 180
 target_compile_definitions(test_cli_live PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
 add_dependencies(test_cli_live tabv tabv_components)
 
+# TABV_DDS_INTERFACE against an application with Cyclone's default configuration.
+add_executable(tabv_cyclone_default_publisher cyclone_default_publisher.cpp)
+target_link_libraries(tabv_cyclone_default_publisher PRIVATE tabv::msgs CycloneDDS::ddsc tabv::warnings)
+tabv_add_gtest(test_dds_interface LABEL tools TIMEOUT 180
+  SOURCES test_dds_interface.cpp
+  LIBS tabv::test_support)
+target_compile_definitions(test_dds_interface PRIVATE TABV_EXE="$<TARGET_FILE:tabv>"
+  PUBLISHER_EXE="$<TARGET_FILE:tabv_cyclone_default_publisher>")
+add_dependencies(test_dds_interface tabv tabv_cyclone_default_publisher)
+
 # Every config file loads through the one loader; a typo in each kind of file names file and line.
 if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi_component AND TARGET tabv_trajectory_player)
   tabv_add_gtest(test_config_files LABEL config

@@ -1,5 +1,9 @@
 #include "tabv/runtime/dds.hpp"
 
+#include <net/if.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <mutex>
 #include <set>
@@ -17,9 +21,27 @@ LoanedSamples::~LoanedSamples() {
   if (n_ > 0) dds_return_loan(reader_, samples_, n_);
 }
 
+std::string interfaces_xml() {
+  const char* env = std::getenv("TABV_DDS_INTERFACE");
+  const std::string name = env == nullptr ? "" : env;
+  if (name.empty() || name == "lo")
+    return "<Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces>";
+  if (name == "auto") return "";  // Cyclone's own choice, as an application with its default configuration
+  // A Linux interface name (IFNAMSIZ - 1 characters at most) that exists here; checked here so that
+  // a typo names the variable, not an XML error of Cyclone's.
+  const bool well_formed = name.size() < IF_NAMESIZE && std::all_of(name.begin(), name.end(), [](char c) {
+                             return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' ||
+                                    c == '.' || c == ':' || c == '@';
+                           });
+  if (!well_formed) throw Error("TABV_DDS_INTERFACE: '" + name + "' is not a network interface name");
+  if (if_nametoindex(name.c_str()) == 0) {
+    throw Error("TABV_DDS_INTERFACE: no network interface '" + name + "' on this machine (see `ip link`), or use auto");
+  }
+  return "<Interfaces><NetworkInterface name=\"" + name + "\"/></Interfaces>";
+}
+
 std::string default_config_xml() {
-  return "<General>"
-         "<Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces>"
+  return "<General>" + interfaces_xml() +
          "<MaxMessageSize>65500B</MaxMessageSize>"
          "<FragmentSize>62000B</FragmentSize>"
          "</General>"
@@ -63,6 +85,11 @@ dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override) {
   std::string xml = xml_override;
   const char* uri = std::getenv("CYCLONEDDS_URI");
   const bool have_uri = uri != nullptr && *uri != '\0';
+  if (have_uri && xml.empty() && std::getenv("TABV_DDS_INTERFACE") != nullptr && *std::getenv("TABV_DDS_INTERFACE")) {
+    throw Error(
+        "TABV_DDS_INTERFACE and CYCLONEDDS_URI are both set: CYCLONEDDS_URI replaces the default "
+        "configuration, so name the interface in it (<General><Interfaces>)");
+  }
   if (xml.empty()) xml = have_uri ? std::string(uri) : default_config_xml();
   if (const char* tag = std::getenv("TABV_DDS_TAG"); tag != nullptr && *tag != '\0') {
     xml += std::string(",<Discovery><Tag>") + tag + "</Tag></Discovery>";  // xml is never empty here

@@ -51,6 +51,9 @@ class LoanedSamples {
 /// The default configuration: loopback with multicast enabled on lo (plain `lo` switches to unicast
 /// discovery and fails at the 11th process), shared memory off (no RouDi here), and larger
 /// messages and socket buffers so that 230 kB point clouds pass without loss.
+/// $TABV_DDS_INTERFACE replaces the loopback: a network interface's name (eth0: other hosts, and
+/// applications with Cyclone's default configuration, which picks such an interface), or `auto`
+/// for Cyclone's own choice. Throws tabv::Error for a name that is no interface here.
 std::string default_config_xml();
 
 /// The domain id to use: `cli` if given, else `graph` if given, else $TABV_DOMAIN_ID, else 0.

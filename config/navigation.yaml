@@ -40,6 +40,11 @@ components:
       # waits for the planner, so planning takes no sim time and the lookahead need not cover it
       # (the default 0.6 s is for the wall clock); until the new one starts the NMPC tracks the old.
       replan: {lookahead_s: 0.2}
+      # The camera sees a pillar's front face; unknown voxels within 0.3 m of an occupied one are
+      # obstacles, so that plans keep clear of the unseen sides (with it, 42 of the first 47
+      # benchmark worlds against 34; collisions were the cause of every failure). When no plan is
+      # found with it, the planner plans on the map as seen.
+      unknown_near_occupied_m: 0.3
   - name: mission
     library: tabv_mission_component
     params:

@@ -28,6 +28,7 @@ if(TABV_BUILD_TESTS)
       test/pose_buffer_test.cpp
       test/mapping_params_test.cpp
       test/mapper_test.cpp
+      test/occupancy_grid_test.cpp
     LIBS tabv::mapping tabv::sim dynamicedt3d
     TIMEOUT 300)
   # The component in a graph with the simulator and the control loop (needs those components;

@@ -40,6 +40,9 @@ struct PlannerComponentParams {
   double status_period_s = 1.0;
   double esdf_max_distance_m = 2.0;
   bool unknown_is_occupied = false;
+  /// Unknown voxels this close to an occupied one are obstacles (mapping::occupy_unknown_near_occupied):
+  /// the unseen sides and back of a pillar whose front face the camera saw. 0: off.
+  double unknown_near_occupied_m = 0.0;
   /// "proposed" (the paper's planner) or "previous" (the RA-L 2022-style baseline of
   /// components/baseline: no heading terms, a curvature limit), for the paper's Fig. 5 comparison.
   std::string planner = "proposed";
@@ -60,6 +63,8 @@ struct PlannerComponentParams {
     v("status_period_s", status_period_s, {"s", 0.01, 3600.0, "status period"});
     v("esdf_max_distance_m", esdf_max_distance_m, {"m", 0.2, 20.0, "ESDF truncation"});
     v("unknown_is_occupied", unknown_is_occupied, {"", {}, {}, "plan around unseen space (else through it)"});
+    v("unknown_near_occupied_m", unknown_near_occupied_m,
+      {"m", 0.0, 2.0, "unknown voxels this close to an occupied one are obstacles (0: off)"});
     v("planner", planner, {"", {}, {}, "proposed | previous (the RA-L 2022-style baseline)"});
     v("limits", limits, {"", {}, {}, "motion limits and geometry (PlannerLimits)"});
     v("search", search, {"", {}, {}, "front end (SearchParams)"});
@@ -169,13 +174,17 @@ class PlannerComponent final : public Component {
     return true;
   }
 
-  // The ESDF over the planning window from the latest map (free space without one).
-  std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, double* build_ms) {
+  // The ESDF over the planning window from the latest map (free space without one); with
+  // unseen_margin, unknown voxels within unknown_near_occupied_m of an occupied one are obstacles.
+  std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, bool unseen_margin, double* build_ms) {
     const auto t0 = std::chrono::steady_clock::now();
     mapping::OccupancyGrid grid =
         mapping::OccupancyGrid::aligned(window.min(), window.max(), p_.replan.esdf_resolution_m,
                                         map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
-    if (map_) map_->rasterise(&grid);
+    if (map_) {
+      map_->rasterise(&grid);
+      if (unseen_margin) mapping::occupy_unknown_near_occupied(p_.unknown_near_occupied_m, &grid);
+    }
     last_occupied_voxels_ = grid.count(mapping::CellState::kOccupied);
     auto esdf = std::make_shared<mapping::Esdf>(esdf_options_);
     esdf->build(grid);
@@ -206,7 +215,7 @@ class PlannerComponent final : public Component {
     // The collision check runs on the field of the last plan, refreshed with each new map.
     if (map_changed_ && field_ && replanner_.goal()) {
       double ms = 0.0;
-      field_ = field_for(field_->bounds(), &ms);
+      field_ = field_for(field_->bounds(), field_unseen_margin_, &ms);
       map_changed_ = false;
     }
     const ReplanReason reason = replanner_.should_replan(t_s, p, field_.get());
@@ -231,9 +240,28 @@ class PlannerComponent final : public Component {
         replanner_.window(start.p_W, goal.p_W, p_.limits.ground_height_m,
                           p_.limits.max_flight_height_m + p_.limits.vehicle_radius_m + p_.limits.safety_distance_m);
     double esdf_ms = 0.0;
-    field_ = field_for(window, &esdf_ms);
+    field_unseen_margin_ = p_.unknown_near_occupied_m > 0.0;
+    field_ = field_for(window, field_unseen_margin_, &esdf_ms);
     map_changed_ = false;
-    const PlanResult r = planner_.Plan(start, goal, field_.get());
+    PlanResult r = planner_.Plan(start, goal, field_.get());
+    if (!r.ok() && field_unseen_margin_) {
+      // The margin around what the camera saw is a guess about unseen space; a vehicle that
+      // stopped with it closing every way out (the view does not change at rest) would wait for
+      // ever. Plan on the map as seen; the collision checks follow that field until the next plan.
+      double plain_ms = 0.0;
+      std::shared_ptr<EsdfField> plain = field_for(window, false, &plain_ms);
+      esdf_ms += plain_ms;
+      PlanResult without = planner_.Plan(start, goal, plain.get());
+      if (without.ok()) {
+        without.frontend_s += r.frontend_s;  // the times of both attempts
+        without.backend_s += r.backend_s;
+        ctx_.log().info("no plan with unknown_near_occupied_m (%s): planned on the map as seen", r.message.c_str());
+        r = std::move(without);
+        field_ = std::move(plain);
+        field_unseen_margin_ = false;
+        ++unseen_margin_fallbacks_;
+      }
+    }
     ++plans_;
     last_reason_ = ToString(reason);
     last_frontend_ms_ = 1e3 * r.frontend_s;
@@ -304,6 +332,7 @@ class PlannerComponent final : public Component {
                     {{"plans", static_cast<double>(plans_)},
                      {"failures", static_cast<double>(failures_)},
                      {"brakes", static_cast<double>(brakes_)},
+                     {"unseen_margin_fallbacks", static_cast<double>(unseen_margin_fallbacks_)},
                      {"trajectory_id", static_cast<double>(trajectory_id_)},
                      {"goal_id", static_cast<double>(replanner_.goal_id())},
                      {"frontend_ms", last_frontend_ms_},
@@ -337,6 +366,9 @@ class PlannerComponent final : public Component {
   int plans_ = 0;
   int failures_ = 0;
   int brakes_ = 0;  ///< stopping trajectories published after a failed plan
+  /// Plans made on the map without unknown_near_occupied_m after the search failed with it.
+  int unseen_margin_fallbacks_ = 0;
+  bool field_unseen_margin_ = false;  ///< field_ has the unseen-side margin
   std::string last_reason_ = "none";
   double last_frontend_ms_ = 0.0;
   double last_backend_ms_ = 0.0;

@@ -70,6 +70,46 @@ std::size_t OccupancyGrid::count(CellState s) const {
   return static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), s));
 }
 
+std::size_t occupy_unknown_near_occupied(double radius_m, OccupancyGrid* grid) {
+  if (!(radius_m > 0.0)) return 0;
+  const double h = grid->resolution_m();
+  // Offsets (in voxels) of the centres within radius_m: |offset| h <= radius_m (with a rounding
+  // allowance, so that 0.3 m at 0.1 m reaches 3 voxels).
+  const double r = radius_m + 1e-9;
+  const int reach = static_cast<int>(std::floor(r / h));
+  std::vector<Eigen::Vector3i> offsets;
+  for (int dk = -reach; dk <= reach; ++dk) {
+    for (int dj = -reach; dj <= reach; ++dj) {
+      for (int di = -reach; di <= reach; ++di) {
+        if ((di != 0 || dj != 0 || dk != 0) && h * std::sqrt(static_cast<double>(di * di + dj * dj + dk * dk)) <= r)
+          offsets.emplace_back(di, dj, dk);
+      }
+    }
+  }
+  const Eigen::Vector3i n = grid->size();
+  std::vector<Eigen::Vector3i> seeds;
+  for (int k = 0; k < n.z(); ++k) {
+    for (int j = 0; j < n.y(); ++j) {
+      for (int i = 0; i < n.x(); ++i) {
+        if (grid->at(i, j, k) == CellState::kOccupied) seeds.emplace_back(i, j, k);
+      }
+    }
+  }
+  std::size_t changed = 0;
+  for (const Eigen::Vector3i& s : seeds) {
+    for (const Eigen::Vector3i& o : offsets) {
+      const Eigen::Vector3i v = s + o;
+      if (!grid->in_bounds(v.x(), v.y(), v.z())) continue;
+      CellState& c = grid->cells()[grid->index(v.x(), v.y(), v.z())];
+      if (c == CellState::kUnknown) {
+        c = CellState::kOccupied;
+        ++changed;
+      }
+    }
+  }
+  return changed;
+}
+
 void rasterise_world(const sim::World& world, OccupancyGrid* grid) {
   std::fill(grid->cells().begin(), grid->cells().end(), CellState::kFree);
   const double h = grid->resolution_m();

@@ -67,6 +67,13 @@ class OccupancyGrid {
   std::vector<CellState> cells_;
 };
 
+/// Unknown voxels whose centre lies within radius_m of an occupied voxel's centre become occupied;
+/// free and occupied voxels keep their state, and only the voxels occupied on entry seed (no
+/// chain). A depth camera sees a pillar's front face; its sides and back stay unknown, and a
+/// planner that takes unknown space as free would otherwise cut around the unseen part. Returns
+/// the number of voxels changed.
+std::size_t occupy_unknown_near_occupied(double radius_m, OccupancyGrid* grid);
+
 /// The known map of a world: every voxel whose centre lies inside an obstacle (box or cylinder)
 /// is occupied, every other voxel free. The ground plane is not an obstacle (as in
 /// World::signed_distance: the vehicle drives on it). grid keeps its geometry; its cells are

@@ -14,6 +14,7 @@ add_library(tabv_runtime SHARED
   src/graph.cpp
   src/elf_exports.cpp
   src/status.cpp
+  src/rate_stats.cpp
 )
 add_library(tabv::runtime ALIAS tabv_runtime)
 target_include_directories(tabv_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,6 @@
 #include "component_runtime.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -23,6 +24,12 @@ void Context::add_timer(double period_s, std::function<void()> callback) {
 }
 void Context::add_wall_timer(double period_s, std::function<void()> callback) {
   runtime_->add_timer(period_s, std::move(callback), true);
+}
+RateMonitor Context::declare_rate(const std::string& name, double rate_hz) {
+  return RateMonitor(runtime_->declare_rate(name, rate_hz));
+}
+void RateMonitor::tick(int64_t due_ns) const {
+  if (loop_ != nullptr) loop_->runtime->tick_loop(loop_, due_ns);
 }
 bool Context::realtime() const { return runtime_->config().realtime; }
 void Context::fail_run(const std::string& message) {
@@ -56,10 +63,6 @@ void Context::add_subscription(const std::string& port, const dds_topic_descript
 namespace detail {
 
 namespace {
-int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 std::string type_name_of(const dds_topic_descriptor_t* desc) { return desc->m_typename; }
 }  // namespace
 
@@ -167,8 +170,48 @@ void ComponentRuntime::add_timer(double period_s, std::function<void()> callback
                 std::to_string(period_s) + " s");
   }
   TABV_CHECK(!running_, "timers are declared in the constructor, before the executor starts");
-  timers_.push_back({static_cast<int64_t>(std::llround(period_s * 1e9)), -1, std::move(callback),
-                     wall || clock.type() == ClockType::kWall});
+  const int64_t period_ns = std::max<int64_t>(1, std::llround(period_s * 1e9));
+  const bool on_wall = wall || clock.type() == ClockType::kWall;
+  loops_.push_back(std::make_unique<LoopRecord>(this, "timer " + std::to_string(timers_.size()), false, on_wall,
+                                                on_wall || config_.realtime, period_ns));
+  timers_.push_back({period_ns, -1, std::move(callback), on_wall, loops_.back().get()});
+}
+
+LoopRecord* ComponentRuntime::declare_rate(const std::string& name, double rate_hz) {
+  if (running_)
+    throw Error("component " + full_name_ + ": rate '" + name +
+                "' declared after the start (declare rates in the constructor)");
+  if (name.empty()) throw Error("component " + full_name_ + ": a declared rate needs a name");
+  if (!(rate_hz > 0.0) || !(rate_hz <= 1e6)) {
+    throw Error("component " + full_name_ + ": rate '" + name + "' must be in (0, 1e6] Hz, got " +
+                std::to_string(rate_hz) + " Hz");
+  }
+  for (const auto& l : loops_) {
+    if (l->declared && l->name == name) throw Error("component " + full_name_ + ": rate '" + name + "' declared twice");
+  }
+  const bool on_wall = clock.type() == ClockType::kWall;
+  loops_.push_back(std::make_unique<LoopRecord>(this, name, true, on_wall, on_wall || config_.realtime,
+                                                std::max<int64_t>(1, std::llround(1e9 / rate_hz))));
+  return loops_.back().get();
+}
+
+void ComponentRuntime::tick_loop(LoopRecord* loop, int64_t due_ns) {
+  if (!loop->measured) return;
+  const int64_t start_ns = steady_now_ns();
+  int64_t due_wall_ns = start_ns;  // the sim clock has not reached due_ns yet: on time
+  if (loop->wall) {
+    due_wall_ns = due_ns - (clock.now_ns() - start_ns);  // system clock -> steady clock
+  } else if (const int64_t crossed = static_cast<const SimClock&>(clock).crossing_wall_ns(due_ns); crossed >= 0) {
+    due_wall_ns = crossed;
+  }
+  // Periods with no execution: gaps in the due times longer than one period (rounded to periods).
+  int64_t missed = 0;
+  const int64_t period_ns = loop->stats.period_ns();
+  if (loop->last_due_ns >= 0 && due_ns > loop->last_due_ns) {
+    missed = std::max<int64_t>(0, (due_ns - loop->last_due_ns + period_ns / 2) / period_ns - 1);
+  }
+  loop->last_due_ns = std::max(loop->last_due_ns, due_ns);
+  loop->stats.record(due_wall_ns, start_ns, missed);
 }
 
 int64_t ComponentRuntime::timer_now(bool wall) const {
@@ -190,13 +233,26 @@ void ComponentRuntime::run_due_timers() {
       continue;
     }
     if (now < t.next_ns) continue;
+    const int64_t due_ns = t.next_ns;
+    // Wall time of the start and of the due time (LoopRecord has the definitions).
+    const int64_t start_ns = t.loop->measured ? steady_now_ns() : 0;
+    int64_t due_wall_ns = due_ns;
+    if (t.loop->measured && !t.wall) {
+      const int64_t crossed = static_cast<const SimClock&>(clock).crossing_wall_ns(due_ns);
+      due_wall_ns = crossed >= 0 ? crossed : start_ns;
+    }
     try {
       t.callback();
     } catch (const std::exception& e) {
       logger.error("timer callback failed: %s", e.what());
     }
     t.next_ns += t.period_ns;
-    if (t.next_ns <= now) t.next_ns = now + t.period_ns;  // fell behind: skip missed periods
+    int64_t skipped = 0;
+    if (t.next_ns <= now) {  // fell behind: skip missed periods (due_ns + k period <= now, k >= 1)
+      skipped = (now - due_ns) / t.period_ns;
+      t.next_ns = now + t.period_ns;
+    }
+    if (t.loop->measured) t.loop->stats.record(due_wall_ns, start_ns, skipped);
   }
 }
 

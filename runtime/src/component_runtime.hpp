@@ -10,6 +10,7 @@
 
 #include "tabv/runtime/component.hpp"
 #include "tabv/runtime/names.hpp"
+#include "tabv/runtime/rate_stats.hpp"
 
 namespace tabv::detail {
 
@@ -43,6 +44,36 @@ struct ComponentConfig {
   RunFailures* failures = nullptr;  ///< the graph's; null: Context::fail_run only logs
 };
 
+/// One measured loop of a component: a timer, or a rate declared with Context::declare_rate.
+/// Written by the component's executor thread only; read once the executor has stopped.
+///
+/// Due time in wall time (what lateness is measured from):
+///   - a wall timer: the steady-clock time it was scheduled for;
+///   - a sim-time timer, or a declared loop of a sim-clock graph given a due time t (the stamp of
+///     the sample it answers): the wall time at which this process's sim clock crossed t
+///     (SimClock::crossing_wall_ns: the arrival of the first /clock value >= t). If the clock has
+///     not reached t yet when the execution starts, it is on time (lateness 0). So lateness is how
+///     long after its tick existed in the running simulation the loop began; how far that
+///     simulation fell behind the wall clock is measured apart (Graph::realtime_report's clock lag);
+///   - a declared loop of a wall-clock graph: its due time (system clock) moved to the steady clock.
+struct LoopRecord {
+  LoopRecord(ComponentRuntime* rt, std::string loop_name, bool is_declared, bool is_wall, bool is_measured,
+             int64_t period_ns)
+      : runtime(rt),
+        name(std::move(loop_name)),
+        declared(is_declared),
+        wall(is_wall),
+        measured(is_measured),
+        stats(period_ns) {}
+  ComponentRuntime* runtime;
+  std::string name;  ///< "control"; timers: "timer 0", "timer 1", ...
+  bool declared;     ///< by declare_rate (a verdict); false: a timer (figures only)
+  bool wall;         ///< due times on the wall clock (a wall timer, or any loop of a wall-clock graph)
+  bool measured;     ///< wall time, or sim time paced to it by --realtime: else nothing is recorded
+  RateStats stats;
+  int64_t last_due_ns = -1;  ///< declared loops: the previous due time, on the component's clock
+};
+
 class ComponentRuntime {
  public:
   ComponentRuntime(ComponentConfig config, dds_domainid_t domain, Clock& clock);
@@ -60,6 +91,11 @@ class ComponentRuntime {
   void add_subscription(const std::string& port, const dds_topic_descriptor_t* desc, const QosProfile& qos,
                         const SubscribeOptions& options, std::unique_ptr<SubscriptionBase> sub);
   void add_timer(double period_s, std::function<void()> callback, bool wall);
+  LoopRecord* declare_rate(const std::string& name, double rate_hz);
+  /// RateMonitor::tick: one execution of `loop` starts now, due at `due_ns` on the component's clock.
+  void tick_loop(LoopRecord* loop, int64_t due_ns);
+  /// The measured loops, in the order of declaration (read them once the executor has stopped).
+  const std::vector<std::unique_ptr<LoopRecord>>& loops() const { return loops_; }
 
   /// Starts the executor thread.
   void start();
@@ -80,7 +116,8 @@ class ComponentRuntime {
     int64_t period_ns;
     int64_t next_ns;  // in timer_now(wall) time; < 0 until the clock has started
     std::function<void()> callback;
-    bool wall;  // steady clock even when the graph runs on sim time
+    bool wall;         // steady clock even when the graph runs on sim time
+    LoopRecord* loop;  // its statistics, in loops_
   };
   int64_t timer_now(bool wall) const;
   dds_entity_t create_topic(const std::string& topic, const dds_topic_descriptor_t* desc);
@@ -98,6 +135,7 @@ class ComponentRuntime {
   std::vector<PortInfo> ports_;
   std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
   std::vector<Timer> timers_;
+  std::vector<std::unique_ptr<LoopRecord>> loops_;  // unique_ptr: RateMonitor handles point into it
   std::atomic<bool> running_{false};
   std::thread thread_;
   int clock_observer_ = -1;

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -229,7 +230,9 @@ struct Graph::Instance {
   }
 };
 
-// Receives /clock in sim mode and advances the SimClock.
+// Receives /clock in sim mode and advances the SimClock. With --realtime it also measures, between
+// Graph::start and Graph::stop (measure_lag), how far the clock falls behind the wall clock (lag,
+// under lag_mutex: the report reads it while the thread still runs).
 struct Graph::ClockSource {
   dds_entity_t participant = 0;
   dds_entity_t reader = 0;
@@ -237,6 +240,9 @@ struct Graph::ClockSource {
   dds_entity_t guard = 0;
   std::atomic<bool> running{true};
   std::thread thread;
+  std::atomic<bool> measure_lag{false};
+  std::mutex lag_mutex;
+  ClockLagStats lag;
   ~ClockSource() {
     running = false;
     if (guard > 0) dds_set_guardcondition(guard, true);
@@ -502,7 +508,13 @@ void Graph::start_clock_source() {
           }
         }
       }
-      if (latest >= 0) sim->set(latest);
+      if (latest < 0) continue;
+      const int64_t wall_ns = steady_now_ns();
+      const int64_t before_ns = sim->started() ? sim->now_ns() : -1;
+      if (sim->set(latest, wall_ns) && latest > before_ns && raw->measure_lag) {
+        std::lock_guard<std::mutex> lock(raw->lag_mutex);
+        raw->lag.record(latest, wall_ns);
+      }
     }
   });
   clock_source_ = std::move(src);
@@ -510,14 +522,69 @@ void Graph::start_clock_source() {
 
 void Graph::start() {
   if (started_) return;
+  start_wall_ns_ = steady_now_ns();
+  if (clock_source_) clock_source_->measure_lag = options_.realtime;
   for (auto& inst : instances_) inst->runtime->start();
   started_ = true;
 }
 
 void Graph::stop() {
   if (!started_) return;
+  stop_wall_ns_ = steady_now_ns();  // the end of the rate windows: every executor still ran until here
+  if (clock_source_) clock_source_->measure_lag = false;
   for (auto& inst : instances_) inst->runtime->stop();
   started_ = false;
+}
+
+RateVerdict RealtimeReport::verdict() const {
+  bool any_declared = false;
+  bool any_failed = sim_clock && clock_verdict == RateVerdict::kNotKept;
+  bool all_kept = !sim_clock || clock_verdict == RateVerdict::kKept;
+  for (const LoopReport& l : loops) {
+    if (!l.declared) continue;
+    any_declared = true;
+    any_failed = any_failed || l.stats.verdict == RateVerdict::kNotKept;
+    all_kept = all_kept && l.stats.verdict == RateVerdict::kKept;
+  }
+  if (any_failed) return RateVerdict::kNotKept;
+  return any_declared && all_kept ? RateVerdict::kKept : RateVerdict::kNoFullWindow;
+}
+
+RealtimeReport Graph::realtime_report(const RateCriteria& criteria) const {
+  TABV_CHECK(!started_, "Graph::realtime_report is read after stop(): the executors write the statistics");
+  RealtimeReport r;
+  r.measured = spec_.clock == ClockType::kWall || options_.realtime;
+  r.criteria = criteria;
+  if (!r.measured) return r;
+  r.measured_s = static_cast<double>(stop_wall_ns_ - start_wall_ns_) * 1e-9;
+  double shortest_period_s = 0.0;
+  for (const auto& inst : instances_) {
+    for (const auto& loop : inst->runtime->loops()) {
+      LoopReport l;
+      l.component = inst->spec.full_name();
+      l.loop = loop->name;
+      l.declared = loop->declared;
+      l.wall = loop->wall;
+      l.stats = loop->stats.summary(start_wall_ns_, stop_wall_ns_, criteria);
+      if (l.declared) {
+        const double period_s = static_cast<double>(loop->stats.period_ns()) * 1e-9;
+        shortest_period_s = shortest_period_s == 0.0 ? period_s : std::min(shortest_period_s, period_s);
+      }
+      r.loops.push_back(std::move(l));
+    }
+  }
+  r.sim_clock = clock_source_ != nullptr;
+  if (r.sim_clock) {
+    {
+      std::lock_guard<std::mutex> lock(clock_source_->lag_mutex);
+      r.clock_lag = clock_source_->lag.summary();
+    }
+    r.max_clock_lag_s = shortest_period_s;
+    if (r.clock_lag.ticks > 0 && shortest_period_s > 0.0) {
+      r.clock_verdict = r.clock_lag.worst_lag_s < shortest_period_s ? RateVerdict::kKept : RateVerdict::kNotKept;
+    }
+  }
+  return r;
 }
 
 std::vector<std::string> Graph::component_names() const {

@@ -10,6 +10,6 @@ add_dependencies(tabv_components tabv_test_no_symbol tabv_test_bad_abi)
 
 tabv_add_gtest(test_runtime LABEL runtime
   SOURCES test_params.cpp test_names.cpp test_qos.cpp test_clock.cpp test_graph_load.cpp
-          test_executor.cpp test_message.cpp test_dds_config.cpp
+          test_executor.cpp test_message.cpp test_dds_config.cpp test_rate_stats.cpp
   LIBS tabv::runtime tabv::test_support)
 add_dependencies(test_runtime tabv_components)

@@ -1,4 +1,5 @@
-// Test component: subscribes to "in" (Ping) on two ports and has a fast timer; records, per callback,
+// Test component: subscribes to "in" (Ping) on two ports and has a fast timer (optionally a declared
+// rate, ticked by the timer); records, per callback,
 // whether another callback of the same component was running (it must never be), and the order of
 // the sequence numbers it received. Tests reach it through Graph::component().
 #include <atomic>
@@ -40,10 +41,17 @@ Probe::Probe(Context& ctx) : ctx_(ctx) {
   data_ = ctx.subscribe<tabv_msgs_Ping>(
       "data", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { last_data_seq = static_cast<int64_t>(m.seq); },
       optional);
+  const double rate_hz = ctx.params().get("rate_hz", 0.0, {"Hz", 0.0, 1e7, "declared rate of the timer; 0: none"});
+  if (rate_hz > 0.0) rate_ = ctx.declare_rate("probe", rate_hz);
+  if (ctx.params().get("declare_twice", false, {"", {}, {}, "declare the rate 'probe' a second time"})) {
+    ctx.declare_rate("probe", rate_hz);
+  }
   ctx.add_timer(timer_period_s, [this] {
+    rate_.tick(ctx_.clock().now_ns());
     enter();
     timer_times_ns.push_back(ctx_.clock().now_ns());
     leave();
+    timer_calls.fetch_add(1);
   });
 }
 

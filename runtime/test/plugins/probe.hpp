@@ -14,6 +14,7 @@ class Probe final : public Component {
   std::vector<uint64_t> received[2];
   std::vector<int64_t> timer_times_ns;  // written on the executor thread; read after stop
   std::atomic<int> wall_timer_calls{0};
+  std::atomic<int> timer_calls{0};
   int64_t last_data_seq = -1;
   std::vector<std::pair<int64_t, int64_t>> trigger_pairs;  // (trigger seq, newest data seq then)
 
@@ -25,5 +26,6 @@ class Probe final : public Component {
   std::atomic<int> inside_{0};
   int64_t work_ns_ = 0;
   Subscription data_;
+  RateMonitor rate_;  // param rate_hz > 0: the loop "probe", ticked by the timer, due at the clock's now
 };
 }  // namespace tabv::test

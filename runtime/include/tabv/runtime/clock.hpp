@@ -1,6 +1,7 @@
 #pragma once
 /// The clock abstraction. Components read time only through their Clock, so a graph runs the same
 /// against the wall clock or against simulated time published on the clock topic.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -27,6 +28,10 @@ class WallClock final : public Clock {
   ClockType type() const override { return ClockType::kWall; }
 };
 
+/// The steady clock (std::chrono::steady_clock), ns: the runtime's wall time for timers and rate
+/// statistics.
+int64_t steady_now_ns();
+
 /// Simulated time: advanced by whoever owns simulation time (the clock topic, or a test). Time never
 /// goes backwards: an older value is ignored. Observers are called after each advance (the
 /// executors use this to wake and run due timers).
@@ -35,7 +40,16 @@ class SimClock final : public Clock {
   int64_t now_ns() const override { return now_ns_.load(std::memory_order_acquire); }
   ClockType type() const override { return ClockType::kSim; }
   /// Sets the time; returns false (and changes nothing) if `t_ns` is older than the current time.
-  bool set(int64_t t_ns);
+  /// `wall_ns` is the steady-clock time of the advance (steady_now_ns(); a test may pass its own),
+  /// kept for crossing_wall_ns.
+  bool set(int64_t t_ns, int64_t wall_ns);
+  bool set(int64_t t_ns) { return set(t_ns, steady_now_ns()); }
+  /// The wall time (as given to set) of the first advance that took the clock to `t_ns` or beyond:
+  /// when simulated time crossed `t_ns` in this process. -1 while the clock is still before it.
+  /// Only the last kCrossings advances are kept: for an older time it returns the oldest kept,
+  /// which is later than the true crossing. Thread-safe; never allocates.
+  int64_t crossing_wall_ns(int64_t t_ns) const;
+  static constexpr int kCrossings = 1024;
   /// True once a time has been set.
   bool started() const { return started_.load(std::memory_order_acquire); }
   using Observer = std::function<void()>;
@@ -49,6 +63,14 @@ class SimClock final : public Clock {
   std::mutex mutex_;
   std::vector<std::pair<int, Observer>> observers_;
   int next_id_ = 0;
+  struct Crossing {
+    int64_t t_ns;
+    int64_t wall_ns;
+  };
+  mutable std::mutex crossings_mutex_;
+  std::array<Crossing, kCrossings> crossings_{};  // a ring: the newest at newest_
+  int newest_ = -1;
+  int kept_ = 0;
 };
 
 }  // namespace tabv

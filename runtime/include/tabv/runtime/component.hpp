@@ -95,6 +95,7 @@ struct SubscribeOptions {
 
 namespace detail {
 class ComponentRuntime;
+struct LoopRecord;
 struct SubscriptionBase {
   virtual ~SubscriptionBase() = default;
   /// Takes available samples and runs the callback on each. Returns the number delivered.
@@ -127,6 +128,23 @@ class Subscription {
   friend class Context;
   explicit Subscription(detail::SubscriptionBase* base) : base_(base) {}
   detail::SubscriptionBase* base_ = nullptr;
+};
+
+/// Handle of a loop declared with Context::declare_rate.
+class RateMonitor {
+ public:
+  RateMonitor() = default;
+  /// Records one execution of the loop, starting now: call it where the loop's work begins, from
+  /// the component's own callbacks. `due_ns` is when this execution was due, on the component's
+  /// clock: the stamp of the sample it answers, or the time it was scheduled for. Cheap (a few
+  /// clock reads) and never allocates; does nothing when the run does not measure rates (a sim
+  /// clock without `--realtime`) or for a default-constructed handle.
+  void tick(int64_t due_ns) const;
+
+ private:
+  friend class Context;
+  explicit RateMonitor(detail::LoopRecord* loop) : loop_(loop) {}
+  detail::LoopRecord* loop_ = nullptr;
 };
 
 /// Everything a component gets from the runtime. Valid for the component's whole life.
@@ -162,11 +180,18 @@ class Context {
   }
 
   /// A periodic timer on the component's clock (sim or wall time). The first call comes one period
-  /// after the executor starts. A timer that falls behind skips missed periods.
+  /// after the executor starts. A timer that falls behind skips missed periods. Its calls are
+  /// measured like a declared loop's (as "timer N", in the order of declaration), without a verdict.
   void add_timer(double period_s, std::function<void()> callback);
   /// A periodic timer on the wall clock whatever the graph's clock (the simulator, which makes
   /// simulated time, paces itself with one).
   void add_wall_timer(double period_s, std::function<void()> callback);
+  /// Declares a loop the component must run at `rate_hz` whatever drives it (a timer, or one input
+  /// sample per execution: INDI runs once per IMU sample); its executions are recorded with
+  /// RateMonitor::tick. `tabv run --realtime` reports for each declared loop whether it kept its
+  /// rate (Graph::realtime_report). `name` ("control") is unique within the component; `rate_hz`
+  /// in (0, 1e6]. Declared in the constructor; throws tabv::Error naming the component otherwise.
+  RateMonitor declare_rate(const std::string& name, double rate_hz);
   /// True when `tabv run --realtime` asked to pace simulated time to the wall clock.
   bool realtime() const;
   /// Reports that the run has failed although the component goes on: a lockstep timeout (the

@@ -49,6 +49,7 @@
 #include "tabv/runtime/clock.hpp"
 #include "tabv/runtime/component.hpp"
 #include "tabv/runtime/qos.hpp"
+#include "tabv/runtime/rate_stats.hpp"
 
 namespace tabv {
 
@@ -107,6 +108,40 @@ struct RunOptions {
   bool check_unconnected = true;
 };
 
+/// One measured loop of a component (RealtimeReport).
+struct LoopReport {
+  std::string component;  ///< full name, "/indi"
+  std::string loop;       ///< the name given to Context::declare_rate ("control"), or "timer N"
+  bool declared = false;  ///< by declare_rate: it has a verdict; a timer's figures are for diagnosis only
+  bool wall = false;      ///< due times on the wall clock; else on sim time (see below)
+  RateSummary stats;
+};
+
+/// Whether the loops of a run kept their rates against the wall clock (`tabv run --realtime`).
+/// Each loop's lateness is measured from when its execution was due in wall time: for a loop on
+/// sim time, the wall time at which this process's sim clock crossed the due time (the lag of that
+/// clock behind the wall clock is `clock_lag`, apart). See detail::LoopRecord for the definitions
+/// and RateStats for the figures.
+struct RealtimeReport {
+  /// The figures mean something: the graph runs on the wall clock, or on sim time paced to it
+  /// (RunOptions::realtime). Without it nothing is recorded and the rest is empty.
+  bool measured = false;
+  double measured_s = 0.0;        ///< wall time from Graph::start to Graph::stop
+  RateCriteria criteria;          ///< what every declared loop was judged by
+  std::vector<LoopReport> loops;  ///< per component in file order, loops in declaration order
+  /// Sim time only: how far the sim clock fell behind the wall clock (from its first advance on).
+  bool sim_clock = false;
+  ClockLagSummary clock_lag;
+  /// The clock kept real time when its worst lag is below this: the shortest period of the
+  /// declared loops, since a lag that long alone delays that loop by a whole period. 0: no loop is
+  /// declared, the clock has no verdict.
+  double max_clock_lag_s = 0.0;
+  RateVerdict clock_verdict = RateVerdict::kNoFullWindow;
+  /// kNotKept when a declared loop or the sim clock did not keep its rate; kKept when every
+  /// declared loop and the clock did; else kNoFullWindow (too short, or nothing declared).
+  RateVerdict verdict() const;
+};
+
 namespace detail {
 class ComponentRuntime;
 class RunFailures;
@@ -139,6 +174,9 @@ class Graph {
   /// What the components reported with Context::fail_run so far ("/sim: lockstep: ..."), in order;
   /// empty while the run is valid. Thread-safe.
   std::vector<std::string> run_failures() const;
+  /// The rate statistics of every component's timers and declared loops between start() and
+  /// stop(), and the sim clock's lag (RealtimeReport). Call it after stop().
+  RealtimeReport realtime_report(const RateCriteria& criteria = {}) const;
   const GraphSpec& spec() const { return spec_; }
 
  private:
@@ -157,6 +195,8 @@ class Graph {
   struct ClockSource;
   std::unique_ptr<ClockSource> clock_source_;
   bool started_ = false;
+  int64_t start_wall_ns_ = 0;  ///< steady clock, at the last start()
+  int64_t stop_wall_ns_ = 0;   ///< steady clock, at the beginning of the last stop()
 };
 
 /// The seed a component of a run gets (Context::seed()): the run's seed mixed with the component's

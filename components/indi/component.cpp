@@ -21,6 +21,11 @@
 // stamped floor(t / period) * period is here (at most `lockstep_timeout_s` of wall time later),
 // so that a run does not depend on which of two threads was faster. A timeout fails the run
 // (Context::fail_run: `tabv run` stops and exits with status 1).
+//
+// The 1 kHz loop is the answer to each IMU sample (answer_imu), not a timer: it is declared as the
+// loop "control" at `rate_hz` (Context::declare_rate), each answer due at its IMU sample's stamp,
+// and `tabv run --realtime` reports whether it kept the rate. The wall timer below is only the
+// lockstep timeout's watchdog.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -70,6 +75,7 @@ class IndiComponent final : public Component {
         lockstep_period_ns_(static_cast<int64_t>(1e9 * p_.lockstep_control_period_s)),
         lockstep_timeout_ns_(static_cast<int64_t>(1e9 * p_.lockstep_timeout_s)),
         indi_(make_indi(vehicle_, params_)),
+        rate_(ctx.declare_rate("control", params_.rate_hz)),
         cmd_pub_(ctx.advertise<tabv_msgs_RotorThrustCommand>("rotor_thrust_cmd")),
         status_(ctx) {
     set_string(cmd_->header.frame_id, "body");
@@ -160,6 +166,7 @@ class IndiComponent final : public Component {
   void answer_imu() {
     imu_waiting_ = false;
     const tabv_msgs_Imu& m = *imu_;
+    rate_.tick(m.header.stamp_ns);
     control_sub_.poll();
     speed_sub_.poll();
     apply_commands_up_to(m.header.stamp_ns);
@@ -192,6 +199,7 @@ class IndiComponent final : public Component {
   int64_t lockstep_period_ns_;
   int64_t lockstep_timeout_ns_;
   Indi indi_;
+  RateMonitor rate_;
   Publisher<tabv_msgs_RotorThrustCommand> cmd_pub_;
   StatusPublisher status_;
   Subscription control_sub_;

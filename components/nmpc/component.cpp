@@ -14,6 +14,10 @@
 // tick. A trajectory that arrived with the state is taken first. On the wall clock a watchdog timer at the control rate
 // keeps commands coming when odometry stops, and the controller's stale-state fallback takes over (the command says so
 // in the status).
+//
+// The ticks are the loop "control", declared at control_rate_hz (Context::declare_rate): each is due
+// at the stamp of the state it answers (the watchdog's at its own time), and `tabv run --realtime`
+// reports whether they kept the rate.
 #include <Eigen/Core>
 #include <cmath>
 #include <memory>
@@ -71,6 +75,7 @@ class NmpcComponent final : public Component {
         status_period_s_(p_.status_period_s),
         controller_(params_, vehicle_),
         period_s_(1.0 / params_.control_rate_hz),
+        rate_(ctx.declare_rate("control", params_.control_rate_hz)),
         cmd_pub_(ctx.advertise<tabv_msgs_ControlCommand>("control_cmd")),
         status_(ctx) {
     flatness_.terrestrial_thrust_N = p_.terrestrial_thrust_N;
@@ -125,6 +130,7 @@ class NmpcComponent final : public Component {
   }
 
   void tick(double t_now_s, int64_t stamp_ns = -1) {
+    rate_.tick(stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9)));
     last_tick_s_ = t_now_s;
     const Command c = controller_.compute(estimate_, t_now_s, &summary_);
     cmd_->header.stamp_ns = stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9));
@@ -159,6 +165,7 @@ class NmpcComponent final : public Component {
   double status_period_s_;
   Controller controller_;
   double period_s_;
+  RateMonitor rate_;
   Publisher<tabv_msgs_ControlCommand> cmd_pub_;
   StatusPublisher status_;
   Subscription trajectory_sub_;

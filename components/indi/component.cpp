@@ -23,9 +23,9 @@
 // (Context::fail_run: `tabv run` stops and exits with status 1).
 //
 // The 1 kHz loop is the answer to each IMU sample (answer_imu), not a timer: it is declared as the
-// loop "control" at `rate_hz` (Context::declare_rate), each answer due at its IMU sample's stamp,
-// and `tabv run --realtime` reports whether it kept the rate. The wall timer below is only the
-// lockstep timeout's watchdog.
+// loop "control" at `rate_hz` (Context::declare_rate), each answer due when its IMU sample was
+// written (so a wait for the control command counts as lateness), and `tabv run --realtime`
+// reports whether it kept the rate. The wall timer below is only the lockstep timeout's watchdog.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -86,7 +86,8 @@ class IndiComponent final : public Component {
           for (int i = 0; i < 4; ++i) measurement_.rotor_speed_rpm[static_cast<size_t>(i)] = m.speed_rpm[i];
           measurement_.rotor_speed_stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
         });
-    ctx.subscribe<tabv_msgs_Imu>("imu", QosProfile::reliable(), [this](const tabv_msgs_Imu& m) { on_imu(m); });
+    imu_sub_ =
+        ctx.subscribe<tabv_msgs_Imu>("imu", QosProfile::reliable(), [this](const tabv_msgs_Imu& m) { on_imu(m); });
     if (lockstep_period_ns_ > 0) {
       ctx.add_wall_timer(0.001, [this] {
         if (imu_waiting_ && steady_ns() - imu_wait_since_ns_ > lockstep_timeout_ns_) {
@@ -156,6 +157,7 @@ class IndiComponent final : public Component {
   void on_imu(const tabv_msgs_Imu& m) {
     if (imu_waiting_) answer_imu();  // a newer sample: the older one is answered as it is
     imu_->header.stamp_ns = m.header.stamp_ns;
+    imu_written_ns_ = imu_sub_.source_time_ns();
     imu_->gyro_B = m.gyro_B;
     imu_waiting_ = true;
     imu_wait_since_ns_ = steady_ns();
@@ -166,7 +168,7 @@ class IndiComponent final : public Component {
   void answer_imu() {
     imu_waiting_ = false;
     const tabv_msgs_Imu& m = *imu_;
-    rate_.tick(m.header.stamp_ns);
+    rate_.tick(m.header.stamp_ns, imu_written_ns_);
     control_sub_.poll();
     speed_sub_.poll();
     apply_commands_up_to(m.header.stamp_ns);
@@ -204,8 +206,10 @@ class IndiComponent final : public Component {
   StatusPublisher status_;
   Subscription control_sub_;
   Subscription speed_sub_;
+  Subscription imu_sub_;
   Message<tabv_msgs_RotorThrustCommand> cmd_;
-  Message<tabv_msgs_Imu> imu_;  // the sample being answered
+  Message<tabv_msgs_Imu> imu_;   // the sample being answered
+  int64_t imu_written_ns_ = -1;  // when it was written (DDS source timestamp)
   bool imu_waiting_ = false;
   int64_t imu_wait_since_ns_ = 0;
   int64_t newest_command_ns_ = -1;

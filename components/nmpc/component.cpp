@@ -16,8 +16,8 @@
 // in the status).
 //
 // The ticks are the loop "control", declared at control_rate_hz (Context::declare_rate): each is due
-// at the stamp of the state it answers (the watchdog's at its own time), and `tabv run --realtime`
-// reports whether they kept the rate.
+// when the odometry sample it answers was written (the watchdog's at its own time), and
+// `tabv run --realtime` reports whether they kept the rate.
 #include <Eigen/Core>
 #include <cmath>
 #include <memory>
@@ -82,8 +82,8 @@ class NmpcComponent final : public Component {
     set_string(cmd_->header.frame_id, "body");
     trajectory_sub_ = ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
                                                           [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
-    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
-                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+    odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
+                                                  [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
     if (ctx.clock().type() == ClockType::kWall) {
       ctx.add_timer(period_s_, [this] {
         const double now = ctx_.clock().now_s();
@@ -126,11 +126,12 @@ class NmpcComponent final : public Component {
     have_state_ = true;
     // Sim time: the tick time is the sample's time (lockstep). Wall time: the clock's now.
     const double now = ctx_.clock().type() == ClockType::kSim ? estimate_.stamp_s : ctx_.clock().now_s();
-    if (now - last_tick_s_ >= period_s_ - 1e-6) tick(now, m.header.stamp_ns);
+    if (now - last_tick_s_ >= period_s_ - 1e-6) tick(now, m.header.stamp_ns, odom_sub_.source_time_ns());
   }
 
-  void tick(double t_now_s, int64_t stamp_ns = -1) {
-    rate_.tick(stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9)));
+  // `written_ns`: when the odometry sample answered was written (-1: a watchdog tick).
+  void tick(double t_now_s, int64_t stamp_ns = -1, int64_t written_ns = -1) {
+    rate_.tick(stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9)), written_ns);
     last_tick_s_ = t_now_s;
     const Command c = controller_.compute(estimate_, t_now_s, &summary_);
     cmd_->header.stamp_ns = stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9));
@@ -169,6 +170,7 @@ class NmpcComponent final : public Component {
   Publisher<tabv_msgs_ControlCommand> cmd_pub_;
   StatusPublisher status_;
   Subscription trajectory_sub_;
+  Subscription odom_sub_;
   Message<tabv_msgs_ControlCommand> cmd_;
   StateEstimate estimate_;
   ControlSummary summary_;

@@ -28,8 +28,8 @@ void Context::add_wall_timer(double period_s, std::function<void()> callback) {
 RateMonitor Context::declare_rate(const std::string& name, double rate_hz) {
   return RateMonitor(runtime_->declare_rate(name, rate_hz));
 }
-void RateMonitor::tick(int64_t due_ns) const {
-  if (loop_ != nullptr) loop_->runtime->tick_loop(loop_, due_ns);
+void RateMonitor::tick(int64_t stamp_ns, int64_t written_ns) const {
+  if (loop_ != nullptr) loop_->runtime->tick_loop(loop_, stamp_ns, written_ns);
 }
 bool Context::realtime() const { return runtime_->config().realtime; }
 void Context::fail_run(const std::string& message) {
@@ -195,22 +195,25 @@ LoopRecord* ComponentRuntime::declare_rate(const std::string& name, double rate_
   return loops_.back().get();
 }
 
-void ComponentRuntime::tick_loop(LoopRecord* loop, int64_t due_ns) {
+void ComponentRuntime::tick_loop(LoopRecord* loop, int64_t stamp_ns, int64_t written_ns) {
   if (!loop->measured) return;
+  // Wall time of the start and of the due time (LoopRecord has the definitions).
   const int64_t start_ns = steady_now_ns();
-  int64_t due_wall_ns = start_ns;  // the sim clock has not reached due_ns yet: on time
-  if (loop->wall) {
-    due_wall_ns = due_ns - (clock.now_ns() - start_ns);  // system clock -> steady clock
-  } else if (const int64_t crossed = static_cast<const SimClock&>(clock).crossing_wall_ns(due_ns); crossed >= 0) {
+  int64_t due_wall_ns = start_ns;  // the sim clock has not reached stamp_ns yet: on time
+  if (written_ns >= 0) {
+    due_wall_ns = written_ns - (WallClock().now_ns() - start_ns);  // system clock -> steady clock
+  } else if (loop->wall) {
+    due_wall_ns = stamp_ns - (clock.now_ns() - start_ns);
+  } else if (const int64_t crossed = static_cast<const SimClock&>(clock).crossing_wall_ns(stamp_ns); crossed >= 0) {
     due_wall_ns = crossed;
   }
-  // Periods with no execution: gaps in the due times longer than one period (rounded to periods).
+  // Periods with no execution: gaps between stamps of more than one period (rounded to periods).
   int64_t missed = 0;
   const int64_t period_ns = loop->stats.period_ns();
-  if (loop->last_due_ns >= 0 && due_ns > loop->last_due_ns) {
-    missed = std::max<int64_t>(0, (due_ns - loop->last_due_ns + period_ns / 2) / period_ns - 1);
+  if (loop->last_stamp_ns >= 0 && stamp_ns > loop->last_stamp_ns) {
+    missed = std::max<int64_t>(0, (stamp_ns - loop->last_stamp_ns + period_ns / 2) / period_ns - 1);
   }
-  loop->last_due_ns = std::max(loop->last_due_ns, due_ns);
+  loop->last_stamp_ns = std::max(loop->last_stamp_ns, stamp_ns);
   loop->stats.record(due_wall_ns, start_ns, missed);
 }
 

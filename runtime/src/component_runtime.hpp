@@ -49,13 +49,18 @@ struct ComponentConfig {
 ///
 /// Due time in wall time (what lateness is measured from):
 ///   - a wall timer: the steady-clock time it was scheduled for;
-///   - a sim-time timer, or a declared loop of a sim-clock graph given a due time t (the stamp of
-///     the sample it answers): the wall time at which this process's sim clock crossed t
-///     (SimClock::crossing_wall_ns: the arrival of the first /clock value >= t). If the clock has
-///     not reached t yet when the execution starts, it is on time (lateness 0). So lateness is how
-///     long after its tick existed in the running simulation the loop began; how far that
-///     simulation fell behind the wall clock is measured apart (Graph::realtime_report's clock lag);
-///   - a declared loop of a wall-clock graph: its due time (system clock) moved to the steady clock.
+///   - a sim-time timer: the wall time at which this process's sim clock crossed its scheduled
+///     time (SimClock::crossing_wall_ns: the arrival of the first /clock value >= it);
+///   - a declared loop ticked with the time its input was written (RateMonitor::tick's
+///     `written_ns`, the DDS source timestamp): that time, so its lateness is the time from the
+///     publication of the sample it answers to the start of its work. On sim time this is the right
+///     reference whatever the sample's stamp means (the simulator publishes an IMU sample stamped t
+///     in the step from t to t + dt, after the clock reached t + dt);
+///   - a declared loop ticked with a stamp only: on a wall-clock graph the stamp (system clock)
+///     moved to the steady clock; on sim time the wall time the sim clock crossed the stamp.
+/// If the sim clock has not reached the time yet when the execution starts, it is on time
+/// (lateness 0). How far the simulation itself fell behind the wall clock is measured apart
+/// (Graph::realtime_report's clock lag).
 struct LoopRecord {
   LoopRecord(ComponentRuntime* rt, std::string loop_name, bool is_declared, bool is_wall, bool is_measured,
              int64_t period_ns)
@@ -71,7 +76,7 @@ struct LoopRecord {
   bool wall;         ///< due times on the wall clock (a wall timer, or any loop of a wall-clock graph)
   bool measured;     ///< wall time, or sim time paced to it by --realtime: else nothing is recorded
   RateStats stats;
-  int64_t last_due_ns = -1;  ///< declared loops: the previous due time, on the component's clock
+  int64_t last_stamp_ns = -1;  ///< declared loops: the newest stamp so far, on the component's clock
 };
 
 class ComponentRuntime {
@@ -92,8 +97,9 @@ class ComponentRuntime {
                         const SubscribeOptions& options, std::unique_ptr<SubscriptionBase> sub);
   void add_timer(double period_s, std::function<void()> callback, bool wall);
   LoopRecord* declare_rate(const std::string& name, double rate_hz);
-  /// RateMonitor::tick: one execution of `loop` starts now, due at `due_ns` on the component's clock.
-  void tick_loop(LoopRecord* loop, int64_t due_ns);
+  /// RateMonitor::tick: one execution of `loop` starts now, for `stamp_ns` on the component's
+  /// clock, answering an input written at `written_ns` (system clock; -1: none).
+  void tick_loop(LoopRecord* loop, int64_t stamp_ns, int64_t written_ns);
   /// The measured loops, in the order of declaration (read them once the executor has stopped).
   const std::vector<std::unique_ptr<LoopRecord>>& loops() const { return loops_; }
 

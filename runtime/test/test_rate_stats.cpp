@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "plugins/probe.hpp"
+#include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/graph.hpp"
 #include "tabv/runtime/rate_stats.hpp"
@@ -300,6 +301,56 @@ components:
   EXPECT_EQ(r.loops[1].stats.executions, probe->timer_calls.load());
   EXPECT_EQ(r.loops[2].stats.executions, probe->timer_calls.load());
   EXPECT_GT(r.measured_s, 0.0);
+}
+
+TEST(RealtimeReport, ALoopAnsweringAnInputIsDueWhenTheInputWasWritten) {
+  // The probe ticks its loop "trigger" (100 Hz) with each sample's seq as the period index and the
+  // sample's source timestamp as its due time. Samples 1, 2 and 5, written with source timestamps
+  // 50 ms before the write: each is at least 50 ms late; 3 and 4 are missed periods.
+  auto g = make_graph(R"(
+components:
+  - name: probe
+    library: tabv_test_probe
+    params: {timer_period_s: 1, work_s: 0, required: false, trigger_rate_hz: 100}
+)",
+                      false);
+  auto* probe = static_cast<test::Probe*>(g->component("/probe"));
+  const dds_entity_t pp = dds::create_participant(g->domain(), "/test_trigger_pub", dds::kUserDataTool);
+  dds_qos_t* q = QosProfile::reliable().to_dds();
+  const dds_entity_t wr =
+      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/trigger", nullptr, nullptr), q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_TRUE(wait_for(
+      [&] {
+        dds_publication_matched_status_t st{};
+        dds_get_publication_matched_status(wr, &st);
+        return st.current_count > 0;
+      },
+      5s));
+  g->start();
+  const auto delivered = [&] {
+    std::lock_guard<std::mutex> lock(probe->mutex);
+    return probe->trigger_pairs.size();
+  };
+  size_t n = 0;
+  for (const uint64_t seq : {1u, 2u, 5u}) {
+    tabv_msgs_Ping msg{};
+    msg.seq = seq;
+    ASSERT_EQ(dds_write_ts(wr, &msg, WallClock().now_ns() - 50 * kMs), DDS_RETCODE_OK);
+    ++n;
+    ASSERT_TRUE(wait_for([&] { return delivered() == n; }, 5s));
+  }
+  g->stop();
+  dds_delete(pp);
+  const RealtimeReport r = g->realtime_report();
+  const LoopReport* trigger = find_loop(r, "/probe", "trigger");
+  ASSERT_NE(trigger, nullptr);
+  EXPECT_TRUE(trigger->declared);
+  EXPECT_EQ(trigger->stats.executions, 3);
+  EXPECT_EQ(trigger->stats.missed_periods, 2);
+  EXPECT_GE(trigger->stats.worst_lateness_s, 0.050);
+  EXPECT_GE(trigger->stats.p99_lateness_s, 0.050);
+  EXPECT_LT(trigger->stats.worst_lateness_s, 5.050);
 }
 
 TEST(RealtimeReport, BadDeclaredRatesNameTheComponent) {

@@ -1,5 +1,5 @@
-// Test component: subscribes to "in" (Ping) on two ports and has a fast timer (optionally a declared
-// rate, ticked by the timer); records, per callback,
+// Test component: subscribes to "in" (Ping) on two ports and has a fast timer (optionally declared
+// rates: "probe", ticked by the timer, and "trigger", by each "trigger" sample); records, per callback,
 // whether another callback of the same component was running (it must never be), and the order of
 // the sequence numbers it received. Tests reach it through Graph::component().
 #include <atomic>
@@ -22,9 +22,15 @@ Probe::Probe(Context& ctx) : ctx_(ctx) {
   SubscribeOptions optional;
   optional.required = false;
   const bool use_poll = ctx.params().get("poll", true, {"", {}, {}, "poll data before using it"});
-  ctx.subscribe<tabv_msgs_Ping>(
+  const double trigger_rate_hz =
+      ctx.params().get("trigger_rate_hz", 0.0, {"Hz", 0.0, 1e6, "declared rate 'trigger'; 0: none"});
+  if (trigger_rate_hz > 0.0) trigger_rate_ = ctx.declare_rate("trigger", trigger_rate_hz);
+  trigger_period_ns_ = trigger_rate_hz > 0.0 ? static_cast<int64_t>(1e9 / trigger_rate_hz) : 0;
+  trigger_ = ctx.subscribe<tabv_msgs_Ping>(
       "trigger", QosProfile::reliable(),
       [this, use_poll](const tabv_msgs_Ping& m) {
+        // Sample k is for time k periods, due when it was written.
+        trigger_rate_.tick(static_cast<int64_t>(m.seq) * trigger_period_ns_, trigger_.source_time_ns());
         if (use_poll) data_.poll();
         std::lock_guard<std::mutex> lock(mutex);
         trigger_pairs.emplace_back(static_cast<int64_t>(m.seq), last_data_seq);

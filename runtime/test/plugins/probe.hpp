@@ -27,5 +27,8 @@ class Probe final : public Component {
   int64_t work_ns_ = 0;
   Subscription data_;
   RateMonitor rate_;  // param rate_hz > 0: the loop "probe", ticked by the timer, due at the clock's now
+  Subscription trigger_;
+  RateMonitor trigger_rate_;  // param trigger_rate_hz > 0: the loop "trigger", one per "trigger" sample
+  int64_t trigger_period_ns_ = 0;
 };
 }  // namespace tabv::test

@@ -104,6 +104,10 @@ struct SubscriptionBase {
   dds_entity_t condition = 0;
   std::string topic;
   bool dispatching = false;  ///< inside take_and_dispatch (only the executor thread touches it)
+  /// DDS source timestamp (the writer's system clock, ns) of the sample being delivered or, after
+  /// the callback, of the last one; -1 before the first. Added last: the runtime's code never
+  /// touches it, so the layout the runtime uses is unchanged.
+  int64_t source_time_ns = -1;
 };
 }  // namespace detail
 
@@ -123,6 +127,10 @@ class Subscription {
     return static_cast<int>(st.current_count);
   }
   const std::string& topic() const;
+  /// When the sample being delivered (from inside its callback), or else the last one delivered,
+  /// was written: its DDS source timestamp, ns of the publisher's system clock (the WallClock of a
+  /// process on the same host); -1 before the first sample. For RateMonitor::tick.
+  int64_t source_time_ns() const { return base_ == nullptr ? -1 : base_->source_time_ns; }
 
  private:
   friend class Context;
@@ -135,11 +143,17 @@ class RateMonitor {
  public:
   RateMonitor() = default;
   /// Records one execution of the loop, starting now: call it where the loop's work begins, from
-  /// the component's own callbacks. `due_ns` is when this execution was due, on the component's
-  /// clock: the stamp of the sample it answers, or the time it was scheduled for. Cheap (a few
-  /// clock reads) and never allocates; does nothing when the run does not measure rates (a sim
-  /// clock without `--realtime`) or for a default-constructed handle.
-  void tick(int64_t due_ns) const;
+  /// the component's own callbacks.
+  ///   `stamp_ns`: the time this execution is for, on the component's clock: the stamp of the
+  ///   sample it answers, or the time it was scheduled for. Stamps further apart than one period
+  ///   (rounded to whole periods) count as missed periods.
+  ///   `written_ns`: for a loop that answers an input, when that input was written
+  ///   (Subscription::source_time_ns()): the execution is due then, so its lateness is the time
+  ///   from the input's publication to the start of its work. -1: due at `stamp_ns` itself (on a
+  ///   sim clock: when this process's sim clock crossed it).
+  /// Cheap (a few clock reads) and never allocates; does nothing when the run does not measure
+  /// rates (a sim clock without `--realtime`) or for a default-constructed handle.
+  void tick(int64_t stamp_ns, int64_t written_ns = -1) const;
 
  private:
   friend class Context;
@@ -229,6 +243,7 @@ class Context {
       int delivered = 0;
       for (int i = 0; i < batch.size(); ++i) {
         if (!batch.info(i).valid_data) continue;
+        source_time_ns = batch.info(i).source_timestamp;
         callback(*static_cast<const T*>(batch.sample(i)));
         ++delivered;
       }

@@ -118,10 +118,11 @@ struct LoopReport {
 };
 
 /// Whether the loops of a run kept their rates against the wall clock (`tabv run --realtime`).
-/// Each loop's lateness is measured from when its execution was due in wall time: for a loop on
-/// sim time, the wall time at which this process's sim clock crossed the due time (the lag of that
-/// clock behind the wall clock is `clock_lag`, apart). See detail::LoopRecord for the definitions
-/// and RateStats for the figures.
+/// Each loop's lateness is measured from when its execution was due in wall time: for a loop that
+/// answers an input, when that input was written; for a timer on sim time, when this process's sim
+/// clock crossed its time. So lateness is the loop's own delay; how far the sim clock fell behind
+/// the wall clock is `clock_lag`, apart, and shows in the rates. See detail::LoopRecord for the
+/// definitions and RateStats for the figures.
 struct RealtimeReport {
   /// The figures mean something: the graph runs on the wall clock, or on sim time paced to it
   /// (RunOptions::realtime). Without it nothing is recorded and the rest is empty.

@@ -21,7 +21,7 @@ const char* to_string(RateVerdict verdict) {
 }
 
 namespace {
-// The value at 0-based rank `rank` of the samples in `hist` (bin i holds the values of bin i).
+// The bin of the sample of 0-based rank `rank` in `hist`.
 int64_t bin_at_rank(const std::vector<int64_t>& hist, int64_t rank) {
   int64_t seen = 0;
   for (size_t i = 0; i < hist.size(); ++i) {
@@ -31,12 +31,6 @@ int64_t bin_at_rank(const std::vector<int64_t>& hist, int64_t rank) {
   return static_cast<int64_t>(hist.size()) - 1;
 }
 
-// 0-based rank of the p-quantile of n samples: the ceil(p n)-th smallest (nearest rank).
-int64_t quantile_rank(double p, int64_t n) {
-  const auto r = static_cast<int64_t>(std::ceil(p * static_cast<double>(n) - 1e-9));
-  return std::clamp<int64_t>(r - 1, 0, n - 1);
-}
-
 std::string format(const char* fmt, double a, double b) {
   char text[160];
   std::snprintf(text, sizeof text, fmt, a, b);
@@ -44,11 +38,48 @@ std::string format(const char* fmt, double a, double b) {
 }
 }  // namespace
 
+namespace detail {
+
+DurationHistogram::DurationHistogram(int64_t fine_ns, int fine_bins, int64_t coarse_ns, int coarse_bins)
+    : fine_ns_(fine_ns),
+      fine_bins_(fine_bins),
+      coarse_ns_(coarse_ns),
+      coarse_bins_(coarse_bins),
+      counts_(static_cast<size_t>(fine_bins + coarse_bins + 1), 0) {
+  TABV_CHECK(fine_ns > 0 && coarse_ns > 0 && fine_bins > 0 && coarse_bins >= 0, "bad histogram bins");
+}
+
+void DurationHistogram::add(int64_t duration_ns) {
+  const int64_t d = std::max<int64_t>(0, duration_ns);
+  const int64_t fine_end = fine_ns_ * fine_bins_;
+  int64_t bin = fine_bins_ + coarse_bins_;  // the rest
+  if (d < fine_end) {
+    bin = d / fine_ns_;
+  } else if ((d - fine_end) / coarse_ns_ < coarse_bins_) {
+    bin = fine_bins_ + (d - fine_end) / coarse_ns_;
+  }
+  ++counts_[static_cast<size_t>(bin)];
+}
+
+int64_t DurationHistogram::quantile_upper_ns(double p, int64_t n, int64_t largest_ns) const {
+  if (n <= 0) return 0;
+  // 0-based rank of the ceil(p n)-th smallest.
+  const auto rank =
+      std::clamp<int64_t>(static_cast<int64_t>(std::ceil(p * static_cast<double>(n) - 1e-9)) - 1, 0, n - 1);
+  const int64_t bin = bin_at_rank(counts_, rank);
+  if (bin >= fine_bins_ + coarse_bins_) return largest_ns;
+  const int64_t upper =
+      bin < fine_bins_ ? (bin + 1) * fine_ns_ : fine_ns_ * fine_bins_ + (bin - fine_bins_ + 1) * coarse_ns_;
+  return std::min(upper, largest_ns);
+}
+
+}  // namespace detail
+
 RateStats::RateStats(int64_t period_ns)
     : period_ns_(period_ns),
       window_ns_(std::max<int64_t>(1'000'000'000, 10 * period_ns)),
-      lateness_bin_ns_(std::max<int64_t>(1, period_ns / 100)),
-      lateness_hist_(kLatenessBins + 1, 0),
+      // 1 % of a period up to 10 periods, then one period up to 1000 periods.
+      lateness_hist_(std::max<int64_t>(1, period_ns / 100), 1000, std::max<int64_t>(1, period_ns), 990),
       window_rate_hist_(kWindowRateBins + 1, 0) {
   TABV_CHECK(period_ns > 0, "a rate's period must be positive");
 }
@@ -56,7 +87,7 @@ RateStats::RateStats(int64_t period_ns)
 void RateStats::record(int64_t due_ns, int64_t start_ns, int64_t missed_periods) {
   const int64_t lateness = std::max<int64_t>(0, start_ns - due_ns);
   worst_lateness_ns_ = std::max(worst_lateness_ns_, lateness);
-  ++lateness_hist_[static_cast<size_t>(std::min<int64_t>(lateness / lateness_bin_ns_, kLatenessBins))];
+  lateness_hist_.add(lateness);
   missed_ += std::max<int64_t>(0, missed_periods);
   if (executions_ == 0) {
     first_start_ns_ = start_ns;
@@ -117,11 +148,8 @@ RateSummary RateStats::summary(int64_t begin_ns, int64_t end_ns, const RateCrite
     r.worst_window_hz = static_cast<double>(s.worst_window_count_) / r.window_s;
   }
   r.worst_lateness_s = static_cast<double>(s.worst_lateness_ns_) * 1e-9;
-  if (s.executions_ > 0) {
-    const int64_t bin = bin_at_rank(s.lateness_hist_, quantile_rank(0.99, s.executions_));
-    const int64_t upper_ns = bin >= kLatenessBins ? s.worst_lateness_ns_ : (bin + 1) * lateness_bin_ns_;
-    r.p99_lateness_s = static_cast<double>(std::min(upper_ns, s.worst_lateness_ns_)) * 1e-9;
-  }
+  r.p99_lateness_s =
+      static_cast<double>(s.lateness_hist_.quantile_upper_ns(0.99, s.executions_, s.worst_lateness_ns_)) * 1e-9;
   if (s.executions_ == 0 && end_ns - begin_ns >= window_ns_) {
     r.verdict = RateVerdict::kNotKept;
     char text[80];
@@ -149,7 +177,7 @@ RateSummary RateStats::summary(int64_t begin_ns, int64_t end_ns, const RateCrite
   return r;
 }
 
-ClockLagStats::ClockLagStats() : lag_hist_(kBins + 1, 0) {}
+ClockLagStats::ClockLagStats() : lag_hist_(10'000, 100'000, 10'000'000, 9'900) {}
 
 void ClockLagStats::record(int64_t clock_ns, int64_t wall_ns) {
   if (ticks_ == 0) {
@@ -165,7 +193,7 @@ void ClockLagStats::record(int64_t clock_ns, int64_t wall_ns) {
     worst_lag_ns_ = lag;
     worst_lag_clock_ns_ = clock_ns;
   }
-  ++lag_hist_[static_cast<size_t>(std::clamp<int64_t>(lag / kBinNs, 0, kBins))];
+  lag_hist_.add(lag);
 }
 
 ClockLagSummary ClockLagStats::summary() const {
@@ -175,9 +203,7 @@ ClockLagSummary ClockLagStats::summary() const {
   r.worst_lag_s = static_cast<double>(worst_lag_ns_) * 1e-9;
   r.worst_lag_sim_time_s = static_cast<double>(worst_lag_clock_ns_) * 1e-9;
   r.final_lag_s = static_cast<double>(last_lag_ns_) * 1e-9;
-  const int64_t bin = bin_at_rank(lag_hist_, quantile_rank(0.99, ticks_));
-  const int64_t upper_ns = bin >= kBins ? worst_lag_ns_ : (bin + 1) * kBinNs;
-  r.p99_lag_s = static_cast<double>(std::min(upper_ns, worst_lag_ns_)) * 1e-9;
+  r.p99_lag_s = static_cast<double>(lag_hist_.quantile_upper_ns(0.99, ticks_, worst_lag_ns_)) * 1e-9;
   if (last_wall_ns_ > first_wall_ns_) {
     r.real_time_factor =
         static_cast<double>(last_clock_ns_ - first_clock_ns_) / static_cast<double>(last_wall_ns_ - first_wall_ns_);

@@ -99,11 +99,21 @@ TEST(RateStats, ALatenessOfOnePeriodFails) {
   EXPECT_EQ(s.summary(0, 2000 * kMs, RateCriteria{0.99, 1.5}).verdict, RateVerdict::kKept);
 }
 
-TEST(RateStats, BeyondTenPeriodsTheP99IsTheWorst) {
+TEST(RateStats, BeyondTenPeriodsTheP99HasBinsOfOnePeriodAndBeyondAThousandItIsTheWorst) {
+  // 1 kHz, 100 executions: 98 on time, the 99th smallest 25.5 ms late, the worst 500 ms. The p99
+  // (the 99th smallest) is in the bin [25, 26) ms of whole periods above 10 ms: 26 ms.
   RateStats s(1 * kMs);
-  for (int64_t k = 0; k < 10; ++k) s.record(k * kMs, k * kMs + 20 * kMs + k * kUs, 0);
-  EXPECT_DOUBLE_EQ(s.summary(0, 0).p99_lateness_s, 0.020009);  // 20 ms + 9 us
-  EXPECT_DOUBLE_EQ(s.summary(0, 0).worst_lateness_s, 0.020009);
+  for (int64_t k = 0; k < 100; ++k) {
+    const int64_t lateness = k == 40 ? 25 * kMs + 500 * kUs : k == 70 ? 500 * kMs : 0;
+    s.record(k * kMs, k * kMs + lateness, 0);
+  }
+  EXPECT_DOUBLE_EQ(s.summary(0, 0).p99_lateness_s, 0.026);
+  EXPECT_DOUBLE_EQ(s.summary(0, 0).worst_lateness_s, 0.5);
+  // All beyond 1000 periods (1 s): the p99 is the worst.
+  RateStats t(1 * kMs);
+  for (int64_t k = 0; k < 10; ++k) t.record(k * kMs, k * kMs + 2000 * kMs + k * kUs, 0);
+  EXPECT_DOUBLE_EQ(t.summary(0, 0).p99_lateness_s, 2.000009);  // 2 s + 9 us
+  EXPECT_DOUBLE_EQ(t.summary(0, 0).worst_lateness_s, 2.000009);
 }
 
 TEST(RateStats, NoExecutionAndShortRuns) {
@@ -143,6 +153,18 @@ TEST(ClockLagStats, LagFromTheFirstAdvance) {
   EXPECT_DOUBLE_EQ(s.final_lag_s, 0.0006);
   EXPECT_DOUBLE_EQ(s.p99_lag_s, 0.0015);  // the 4th smallest of 4; its bin's edge 1.51 ms is capped at the worst
   EXPECT_NEAR(s.real_time_factor, 3.0 / 3.6, 1e-12);
+}
+
+TEST(ClockLagStats, LagsBeyondOneSecondHaveBinsOfTenMilliseconds) {
+  // 200 advances of 1 ms: the first 197 on time, then 2.5 s, 2.6 s and 3 s behind. p99 = the 198th
+  // smallest, 2.5 s, in the bin [2.50, 2.51) s: 2.51 s.
+  ClockLagStats c;
+  for (int64_t k = 0; k < 200; ++k) {
+    const int64_t lag = k == 197 ? 2500 * kMs : k == 198 ? 2600 * kMs : k == 199 ? 3000 * kMs : 0;
+    c.record(k * kMs, k * kMs + lag);
+  }
+  EXPECT_DOUBLE_EQ(c.summary().p99_lag_s, 2.51);
+  EXPECT_DOUBLE_EQ(c.summary().worst_lag_s, 3.0);
 }
 
 TEST(ClockLagStats, AClockAheadOfTheWallHasNoLag) {

@@ -6,7 +6,8 @@
 /// once by its constructor (record() never allocates):
 ///   - the number of executions and of missed periods;
 ///   - lateness = start - due (an early start counts as 0): the worst exactly, the rest in a
-///     histogram of 1 % of a period per bin up to 10 periods (p99 from it, see RateSummary);
+///     histogram of 1 % of a period per bin up to 10 periods, then of one period per bin up to
+///     1000 periods (p99 from it, see RateSummary);
 ///   - the achieved rate per window of wall time: windows of max(1 s, 10 periods) laid end to end
 ///     from the first execution; a window counts once it is over (complete) before the end of the
 ///     measurement, so the first and the last partial stretch never count and a stall shows as
@@ -14,12 +15,32 @@
 ///     the nominal rate per bin up to 4 times the nominal rate (the median from it).
 /// ClockLagStats does the same for a simulated clock paced to the wall clock: how far it fell
 /// behind. Both are plain arithmetic on the times they are given, so tests feed them fake times.
-#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace tabv {
+
+namespace detail {
+/// Counts of durations: `fine_bins` bins of `fine_ns` from 0, then `coarse_bins` bins of
+/// `coarse_ns`, then one bin for the rest; a negative duration counts as 0. Allocated once.
+class DurationHistogram {
+ public:
+  DurationHistogram(int64_t fine_ns, int fine_bins, int64_t coarse_ns, int coarse_bins);
+  void add(int64_t duration_ns);  ///< never allocates
+  /// An upper bound of the p-quantile of the `n` durations added (nearest rank: the ceil(p n)-th
+  /// smallest): the upper edge of its bin, at most `largest_ns` (the largest added), and
+  /// `largest_ns` when it is in the last bin. 0 when `n` is 0.
+  int64_t quantile_upper_ns(double p, int64_t n, int64_t largest_ns) const;
+
+ private:
+  int64_t fine_ns_;
+  int fine_bins_;
+  int64_t coarse_ns_;
+  int coarse_bins_;
+  std::vector<int64_t> counts_;  // fine_bins + coarse_bins + 1
+};
+}  // namespace detail
 
 /// What "kept its rate" means. A loop keeps its rate when it has at least one complete window and
 ///   - every complete window achieved at least `min_window_rate_fraction` of the nominal rate,
@@ -46,8 +67,9 @@ struct RateSummary {
   double mean_hz = 0.0;           ///< (executions - 1) / (last start - first start); 0 below two executions
   double median_window_hz = 0.0;  ///< median over the complete windows, to 0.1 % of the nominal rate (below)
   double worst_window_hz = 0.0;   ///< the complete window with the fewest executions (exact)
-  double p99_lateness_s =
-      0.0;  ///< an upper bound at most 1 % of a period above the true p99; the worst beyond 10 periods
+  /// p99 (nearest rank): an upper bound at most 1 % of a period above the true one up to 10
+  /// periods, one period above up to 1000 periods, the worst beyond.
+  double p99_lateness_s = 0.0;
   double worst_lateness_s = 0.0;  ///< exact
   RateVerdict verdict = RateVerdict::kNoFullWindow;
   std::string reason;  ///< kNotKept: every failed criterion, "; "-separated; else empty
@@ -59,7 +81,7 @@ struct RateSummary {
 
 class RateStats {
  public:
-  /// `period_ns` > 0: the nominal period. Allocates the histograms (about 40 KB).
+  /// `period_ns` > 0: the nominal period. Allocates the histograms (about 48 KB).
   explicit RateStats(int64_t period_ns);
 
   /// One execution that was due at `due_ns` and started at `start_ns` (both wall time, one clock,
@@ -76,14 +98,12 @@ class RateStats {
   int64_t window_ns() const { return window_ns_; }
 
  private:
-  static constexpr int kLatenessBins = 1000;    // 1 % of a period each: up to 10 periods
   static constexpr int kWindowRateBins = 4000;  // 0.1 % of the nominal rate each: up to 4 times it
   void close_window(int64_t count, int64_t windows);
   void close_windows_until(int64_t end_ns);
 
   int64_t period_ns_;
   int64_t window_ns_;
-  int64_t lateness_bin_ns_;
   int64_t executions_ = 0;
   int64_t missed_ = 0;
   int64_t worst_lateness_ns_ = 0;
@@ -93,7 +113,7 @@ class RateStats {
   int64_t window_count_ = 0;  // executions in it so far
   int64_t full_windows_ = 0;
   int64_t worst_window_count_ = 0;
-  std::vector<int64_t> lateness_hist_;     // kLatenessBins + 1 (the last: beyond 10 periods)
+  detail::DurationHistogram lateness_hist_;
   std::vector<int64_t> window_rate_hist_;  // kWindowRateBins + 1 (the last: 4 times the nominal rate or more)
 };
 
@@ -101,9 +121,9 @@ struct ClockLagSummary {
   int64_t ticks = 0;         ///< clock advances seen
   double worst_lag_s = 0.0;  ///< how far the clock was behind the wall clock at worst (exact; 0 if never behind)
   double worst_lag_sim_time_s = 0.0;  ///< the clock's time then
-  double p99_lag_s = 0.0;             ///< an upper bound at most 10 us above the true p99; the worst beyond 1 s
-  double final_lag_s = 0.0;           ///< at the last advance (< 0: ahead)
-  double real_time_factor = 0.0;      ///< clock time per wall time between the first and the last advance
+  double p99_lag_s = 0.0;    ///< an upper bound: 10 us above the true p99 up to 1 s, 10 ms up to 100 s, else the worst
+  double final_lag_s = 0.0;  ///< at the last advance (< 0: ahead)
+  double real_time_factor = 0.0;  ///< clock time per wall time between the first and the last advance
 };
 
 /// How far a simulated clock paced to the wall clock fell behind it. The lag of an advance to
@@ -112,14 +132,12 @@ struct ClockLagSummary {
 /// waits for anything keeps the lag near 0; one that stops while the wall clock goes on builds it up.
 class ClockLagStats {
  public:
-  ClockLagStats();  ///< allocates the histogram (about 800 KB)
+  ClockLagStats();  ///< allocates the histogram (about 880 KB)
   /// An advance of the clock to `clock_ns`, seen at wall time `wall_ns`. Never allocates.
   void record(int64_t clock_ns, int64_t wall_ns);
   ClockLagSummary summary() const;
 
  private:
-  static constexpr int64_t kBinNs = 10'000;  // 10 us
-  static constexpr int kBins = 100'000;      // up to 1 s
   int64_t ticks_ = 0;
   int64_t first_clock_ns_ = 0;
   int64_t first_wall_ns_ = 0;
@@ -128,7 +146,7 @@ class ClockLagStats {
   int64_t last_lag_ns_ = 0;
   int64_t worst_lag_ns_ = 0;
   int64_t worst_lag_clock_ns_ = 0;
-  std::vector<int64_t> lag_hist_;  // kBins + 1 (the last: 1 s or more)
+  detail::DurationHistogram lag_hist_;  // 10 us bins up to 1 s, 10 ms bins up to 100 s
 };
 
 }  // namespace tabv

@@ -28,6 +28,15 @@ if(TARGET tabv_sim_component)
   add_dependencies(test_run_lockstep tabv tabv_components)
 endif()
 
+# `tabv run --realtime` reports the loops' rates of the hover graph (needs the control loop's components).
+if(TARGET tabv_sim_component AND TARGET tabv_nmpc_component AND TARGET tabv_indi_component AND TARGET tabv_trajectory_player)
+  tabv_add_gtest(test_run_realtime LABEL graph TIMEOUT 180
+    SOURCES test_run_realtime.cpp
+    LIBS tabv::test_support nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_run_realtime PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+  add_dependencies(test_run_realtime tabv tabv_components)
+endif()
+
 # Ctrl-C of `tabv run`: a hung constructor, a hung stop, a clean stop.
 tabv_add_gtest(test_run_signals LABEL tools TIMEOUT 120
   SOURCES test_run_signals.cpp

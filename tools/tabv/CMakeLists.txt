@@ -1,5 +1,5 @@
 # build/bin/tabv: the one command line tool.
-add_executable(tabv main.cpp run.cpp bench.cpp params.cpp)
+add_executable(tabv main.cpp run.cpp realtime_report.cpp bench.cpp params.cpp)
 target_link_libraries(tabv PRIVATE tabv::runtime CLI11::CLI11 nlohmann_json::nlohmann_json tabv::warnings)
 if(TARGET tabv::introspect)
   target_link_libraries(tabv PRIVATE tabv::introspect)

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "realtime_report.hpp"
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/graph.hpp"
 #ifdef TABV_HAVE_SYSTEM_BENCH
@@ -118,7 +119,12 @@ int run_navigation_graph(const RunArgs& args) {
                r.success ? "succeeded" : "failed", r.success ? "" : " - ", r.failure.c_str(), r.goals_reached,
                r.goals_total, r.distance_m, r.flight_distance_m, r.sim_time_s, r.wall_time_s, r.real_time_factor,
                r.replans, r.collisions, r.tracking_rmse_m, r.energy_J);
-  if (!args.json.empty()) write_file(args.json, bench::to_json(r).dump(2) + "\n", "--json");
+  if (args.realtime) print_realtime_report(r.realtime, stderr);
+  if (!args.json.empty()) {
+    nlohmann::json j = bench::to_json(r);
+    j["realtime"] = args.realtime ? realtime_json(r.realtime) : nlohmann::json{{"applicable", false}};
+    write_file(args.json, j.dump(2) + "\n", "--json");
+  }
   if (!args.report.empty()) {
     write_file(args.report, bench::html_report(r), "--report");
     std::fprintf(stderr, "tabv run: report in %s (open it in a browser)\n", args.report.c_str());
@@ -179,6 +185,8 @@ int run(const RunArgs& args) {
   graph.stop();
   std::fprintf(stderr, "tabv run: stopped (%s) after %.3f s wall time\n", reason.c_str(), wall_s);
   for (const std::string& f : failures) std::fprintf(stderr, "tabv run: error: %s\n", f.c_str());
+  const RealtimeReport realtime = graph.realtime_report();
+  if (args.realtime) print_realtime_report(realtime, stderr);
   if (!args.json.empty()) {
     nlohmann::json j;
     j["graph"] = args.graph;
@@ -188,6 +196,7 @@ int run(const RunArgs& args) {
     j["stop_reason"] = reason;
     j["errors"] = failures;
     j["seed"] = args.seed;
+    j["realtime"] = args.realtime ? realtime_json(realtime) : nlohmann::json{{"applicable", false}};
     std::ofstream out(args.json);
     if (!out) throw Error("--json: cannot write '" + args.json + "'");
     out << j.dump(2) << "\n";
@@ -206,7 +215,9 @@ void register_run_command(CLI::App& app, int* exit_code) {
   run_cmd->add_option("--seed", args->seed, "Seed for every component's random numbers");
   run_cmd->add_option("--duration", args->duration_s, "Stop after S seconds (sim time on a sim clock)")
       ->check(CLI::NonNegativeNumber);
-  run_cmd->add_flag("--realtime", args->realtime, "Pace simulated time to the wall clock");
+  run_cmd->add_flag("--realtime", args->realtime,
+                    "Pace simulated time to the wall clock; at the end, report whether every declared loop kept "
+                    "its rate (also in --json: 'realtime')");
   run_cmd->add_option("--json", args->json, "Write a run summary to FILE (a navigation graph: its metrics)");
   run_cmd->add_option("--report", args->report, "Navigation graphs: write an HTML run report to FILE");
   run_cmd->add_option("--world", args->world, "Navigation graphs: the simulator's world file")

@@ -366,6 +366,7 @@ NavigationResult run_navigation(const NavigationOptions& options) {
       if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     graph.stop();
+    result.realtime = graph.realtime_report();
   }
   result.sim_time_s = sim_t;
   result.real_time_factor = result.wall_time_s > 0.0 ? sim_t / result.wall_time_s : 0.0;

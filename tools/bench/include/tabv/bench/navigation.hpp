@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "tabv/runtime/graph.hpp"  // RealtimeReport
 #include "tabv/sim/world.hpp"
 
 namespace tabv::bench {
@@ -111,6 +112,9 @@ struct NavigationResult {
   std::vector<sim::Obstacle> obstacles;  ///< the true world (as the simulator built it)
   Eigen::Vector2d bounds_min_xy_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d bounds_max_xy_m = Eigen::Vector2d::Zero();
+  /// The loops' rates against the wall clock (Graph::realtime_report); `measured` only with
+  /// NavigationOptions::realtime (`tabv run --realtime` prints it and adds it to --json).
+  RealtimeReport realtime;
 };
 
 /// Runs one navigation. Throws tabv::Error for a bad graph or options.

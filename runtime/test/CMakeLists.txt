@@ -13,3 +13,8 @@ tabv_add_gtest(test_runtime LABEL runtime
           test_executor.cpp test_message.cpp test_dds_config.cpp test_rate_stats.cpp
   LIBS tabv::runtime tabv::test_support)
 add_dependencies(test_runtime tabv_components)
+
+# The rate statistics' recording does not allocate (its own binary: a counting operator new).
+tabv_add_gtest(test_rate_stats_no_allocation LABEL runtime
+  SOURCES test_rate_stats_no_allocation.cpp
+  LIBS tabv::runtime tabv::test_support)

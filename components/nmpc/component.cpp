@@ -14,6 +14,10 @@
 // tick. A trajectory that arrived with the state is taken first. On the wall clock a watchdog timer at the control rate
 // keeps commands coming when odometry stops, and the controller's stale-state fallback takes over (the command says so
 // in the status).
+//
+// The ticks are the loop "control", declared at control_rate_hz (Context::declare_rate): each is due
+// when the odometry sample it answers was written (the watchdog's at its own time), and
+// `tabv run --realtime` reports whether they kept the rate.
 #include <Eigen/Core>
 #include <cmath>
 #include <memory>
@@ -71,14 +75,15 @@ class NmpcComponent final : public Component {
         status_period_s_(p_.status_period_s),
         controller_(params_, vehicle_),
         period_s_(1.0 / params_.control_rate_hz),
+        rate_(ctx.declare_rate("control", params_.control_rate_hz)),
         cmd_pub_(ctx.advertise<tabv_msgs_ControlCommand>("control_cmd")),
         status_(ctx) {
     flatness_.terrestrial_thrust_N = p_.terrestrial_thrust_N;
     set_string(cmd_->header.frame_id, "body");
     trajectory_sub_ = ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
                                                           [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
-    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
-                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+    odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
+                                                  [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
     if (ctx.clock().type() == ClockType::kWall) {
       ctx.add_timer(period_s_, [this] {
         const double now = ctx_.clock().now_s();
@@ -121,10 +126,12 @@ class NmpcComponent final : public Component {
     have_state_ = true;
     // Sim time: the tick time is the sample's time (lockstep). Wall time: the clock's now.
     const double now = ctx_.clock().type() == ClockType::kSim ? estimate_.stamp_s : ctx_.clock().now_s();
-    if (now - last_tick_s_ >= period_s_ - 1e-6) tick(now, m.header.stamp_ns);
+    if (now - last_tick_s_ >= period_s_ - 1e-6) tick(now, m.header.stamp_ns, odom_sub_.source_time_ns());
   }
 
-  void tick(double t_now_s, int64_t stamp_ns = -1) {
+  // `written_ns`: when the odometry sample answered was written (-1: a watchdog tick).
+  void tick(double t_now_s, int64_t stamp_ns = -1, int64_t written_ns = -1) {
+    rate_.tick(stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9)), written_ns);
     last_tick_s_ = t_now_s;
     const Command c = controller_.compute(estimate_, t_now_s, &summary_);
     cmd_->header.stamp_ns = stamp_ns >= 0 ? stamp_ns : static_cast<int64_t>(std::llround(t_now_s * 1e9));
@@ -159,9 +166,11 @@ class NmpcComponent final : public Component {
   double status_period_s_;
   Controller controller_;
   double period_s_;
+  RateMonitor rate_;
   Publisher<tabv_msgs_ControlCommand> cmd_pub_;
   StatusPublisher status_;
   Subscription trajectory_sub_;
+  Subscription odom_sub_;
   Message<tabv_msgs_ControlCommand> cmd_;
   StateEstimate estimate_;
   ControlSummary summary_;

@@ -35,8 +35,8 @@
 
 /// Bumped whenever Context, Component or the registration entry change layout or meaning. The loader
 /// refuses a library built against another version (see TABV_REGISTER_COMPONENT). 3: the exported
-/// constant tabv_component_abi.
-#define TABV_COMPONENT_ABI_VERSION 3u
+/// constant tabv_component_abi. 4: SubscriptionBase's source time, Context::declare_rate.
+#define TABV_COMPONENT_ABI_VERSION 4u
 
 namespace tabv {
 

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "bench_components.hpp"
+#include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/graph.hpp"
 
@@ -140,8 +141,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (!role_source.empty()) return tabv::bench::run_source(role_source, count, rate);
-    const std::string tag = "bench-" + std::to_string(getpid());
-    setenv("TABV_DDS_TAG", tag.c_str(), 0);
+    tabv::dds::use_own_discovery_tag("bench");
     nlohmann::json j;
     j["message_bytes"] = 200;
     j["rate_hz"] = 1000;

@@ -1,6 +1,7 @@
 #include "tabv/runtime/dds.hpp"
 
 #include <net/if.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -21,9 +22,15 @@ LoanedSamples::~LoanedSamples() {
   if (n_ > 0) dds_return_loan(reader_, samples_, n_);
 }
 
-std::string interfaces_xml() {
+namespace {
+// $TABV_DDS_INTERFACE, "" when unset.
+std::string interface_env() {
   const char* env = std::getenv("TABV_DDS_INTERFACE");
-  const std::string name = env == nullptr ? "" : env;
+  return env == nullptr ? std::string() : std::string(env);
+}
+
+std::string interfaces_xml() {
+  const std::string name = interface_env();
   if (name.empty() || name == "lo")
     return "<Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces>";
   if (name == "auto") return "";  // Cyclone's own choice, as an application with its default configuration
@@ -39,6 +46,7 @@ std::string interfaces_xml() {
   }
   return "<Interfaces><NetworkInterface name=\"" + name + "\"/></Interfaces>";
 }
+}  // namespace
 
 std::string default_config_xml() {
   return "<General>" + interfaces_xml() +
@@ -85,7 +93,7 @@ dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override) {
   std::string xml = xml_override;
   const char* uri = std::getenv("CYCLONEDDS_URI");
   const bool have_uri = uri != nullptr && *uri != '\0';
-  if (have_uri && xml.empty() && std::getenv("TABV_DDS_INTERFACE") != nullptr && *std::getenv("TABV_DDS_INTERFACE")) {
+  if (have_uri && xml.empty() && !interface_env().empty()) {
     throw Error(
         "TABV_DDS_INTERFACE and CYCLONEDDS_URI are both set: CYCLONEDDS_URI replaces the default "
         "configuration, so name the interface in it (<General><Interfaces>)");
@@ -99,6 +107,11 @@ dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override) {
   if (dom == DDS_RETCODE_PRECONDITION_NOT_MET) return 0;  // already exists (created elsewhere)
   dds_check(dom, "create DDS domain " + std::to_string(id) + " with configuration " + xml);
   return dom;
+}
+
+void use_own_discovery_tag(const std::string& prefix) {
+  if (const char* tag = std::getenv("TABV_DDS_TAG"); tag != nullptr && *tag != '\0') return;
+  setenv("TABV_DDS_TAG", (prefix + "-" + std::to_string(getpid())).c_str(), 1);
 }
 
 dds_entity_t create_participant(dds_domainid_t id, const std::string& name, const char* userdata) {

@@ -4,7 +4,6 @@
 // timeout. Prints a table and writes the JSON of issue 13. Its graphs run in a discovery scope of
 // their own (TABV_DDS_TAG, unless set): a second benchmark or a `tabv run` on the same machine and
 // domain would otherwise exchange clock, cloud and odometry samples with its graph.
-#include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -15,6 +14,7 @@
 #include <numeric>
 
 #include "tabv/bench/navigation.hpp"
+#include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
 
 namespace {
@@ -50,10 +50,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (const char* tag = std::getenv("TABV_DDS_TAG"); tag == nullptr || *tag == '\0') {
-    const std::string own = "bench-navigation-" + std::to_string(getpid());
-    setenv("TABV_DDS_TAG", own.c_str(), 1);
-  }
+  tabv::dds::use_own_discovery_tag("bench-navigation");
   std::vector<nlohmann::json> per_trial;
   std::vector<double> energy, speed, rtf, replans;
   std::map<std::string, int> failures;

@@ -66,6 +66,10 @@ dds_domainid_t resolve_domain_id(std::optional<int> cli, std::optional<int> grap
 /// CYCLONEDDS_URI file that does not exist).
 dds_entity_t ensure_domain(dds_domainid_t id, const std::string& xml_override = "");
 
+/// Sets TABV_DDS_TAG to "<prefix>-<pid>" unless it is set, before the first domain is created, so
+/// that a benchmark's graphs never exchange samples with another graph on the same machine and domain.
+void use_own_discovery_tag(const std::string& prefix);
+
 /// Participant QoS user data that marks what a participant is: "tabv:component" for a component
 /// (its entity name is the component's full name), "tabv:runtime", "tabv:tool".
 constexpr const char* kUserDataComponent = "tabv:component";

@@ -255,11 +255,6 @@ YAML::Node parse_file(const std::string& path, const std::string& what) {
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(st)) throw Error(path + ": cannot open " + what);
   if (!std::filesystem::is_regular_file(st)) throw Error(path + ": " + what + " is not a regular file");
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxFileBytes) {
-    throw Error(path + ": " + what + " is " + std::to_string(size) + " bytes, more than the " +
-                std::to_string(kMaxFileBytes) + " a configuration file may have");
-  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open " + what);
   std::string text;
@@ -267,7 +262,8 @@ YAML::Node parse_file(const std::string& path, const std::string& what) {
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     text.append(buffer, static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxFileBytes)
-      throw Error(path + ": " + what + " grew beyond " + std::to_string(kMaxFileBytes) + " bytes while read");
+      throw Error(path + ": " + what + " is larger than the " + std::to_string(kMaxFileBytes) +
+                  " bytes a configuration file may have");
   }
   return parse_text(text, path);
 }

@@ -30,10 +30,9 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
   const double duration = trajectory.duration_s();
   const int n = std::max(2, static_cast<int>(std::ceil(duration / params.sample_period_s)) + 1);
   Eigen::Vector3d d[5];
-  // Top of the flight band; a start above it (SearchParams::start_band_tolerance_m) raises it to the start.
-  trajectory.flat_derivatives(0.0, d);
-  const double band_top =
-      std::max(limits.ground_height_m + limits.max_flight_height_m, d[0].z()) + params.flight_band_tolerance_m;
+  // Top of the flight band, set at the first sample: a start above it (SearchParams::start_band_tolerance_m)
+  // raises it to the start.
+  double band_top = 0.0;
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
   model::TrajectorySample sample;
   bool escaping = false;
@@ -42,6 +41,10 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
     const double t = duration * k / (n - 1);
     trajectory.flat_derivatives(t, d);
     const bool terrestrial = trajectory.mode_at(t) == model::Mode::kTerrestrial;
+    if (k == 0) {
+      band_top =
+          std::max(limits.ground_height_m + limits.max_flight_height_m, d[0].z()) + params.flight_band_tolerance_m;
+    }
     Eigen::Vector3d v = d[1], a = d[2];
     if (terrestrial) {
       v.z() = 0.0;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
@@ -80,9 +81,15 @@ ComponentRuntime::ComponentRuntime(ComponentConfig config, dds_domainid_t domain
     throw;
   }
   if (clock.type() == ClockType::kSim) {
+    // Sim time advances every physics step (1 kHz, and much faster than real time): waking every
+    // executor on each step only for it to find no timer due cost a thread wake-up per component
+    // and step. The observer wakes the executor when one of its sim-time timers is due.
     auto* sim = static_cast<SimClock*>(&clock);
     dds_entity_t guard = guard_;
-    clock_observer_ = sim->add_observer([guard] { dds_set_guardcondition(guard, true); });
+    std::atomic<int64_t>* wake_ns = &sim_wake_ns_;
+    clock_observer_ = sim->add_observer([guard, sim, wake_ns] {
+      if (sim->now_ns() >= wake_ns->load(std::memory_order_acquire)) dds_set_guardcondition(guard, true);
+    });
   }
 }
 
@@ -198,6 +205,13 @@ void ComponentRuntime::run_due_timers() {
     t.next_ns += t.period_ns;
     if (t.next_ns <= now) t.next_ns = now + t.period_ns;  // fell behind: skip missed periods
   }
+  // Next sim-time wake-up (see the clock observer). It never decreases, so an observer that read
+  // the older value wakes the executor at least as early as needed.
+  int64_t wake = std::numeric_limits<int64_t>::max();
+  for (const auto& t : timers_) {
+    if (!t.wall) wake = std::min(wake, t.next_ns < 0 ? 0 : t.next_ns);
+  }
+  sim_wake_ns_.store(wake, std::memory_order_release);
 }
 
 int64_t ComponentRuntime::wait_timeout_ns() const {

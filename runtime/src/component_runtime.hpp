@@ -101,6 +101,9 @@ class ComponentRuntime {
   std::atomic<bool> running_{false};
   std::thread thread_;
   int clock_observer_ = -1;
+  /// Sim time at which a sim-time timer is next due (0 until the timers have been set up on the
+  /// started clock, INT64_MAX with none): the clock's observer wakes the executor only from then.
+  std::atomic<int64_t> sim_wake_ns_{0};
 };
 
 }  // namespace tabv::detail

@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
@@ -13,7 +12,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "component_runtime.hpp"
 #include "elf_exports.hpp"
@@ -229,19 +227,29 @@ struct Graph::Instance {
   }
 };
 
-// Receives /clock in sim mode and advances the SimClock.
+// Receives /clock in sim mode and advances the SimClock. A listener, not a thread: a local writer
+// (the simulator in this process) delivers on its own thread, so the clock is set within its write,
+// without waking a thread for every physics step; remote samples arrive on a DDS receive thread.
 struct Graph::ClockSource {
   dds_entity_t participant = 0;
   dds_entity_t reader = 0;
-  dds_entity_t waitset = 0;
-  dds_entity_t guard = 0;
-  std::atomic<bool> running{true};
-  std::thread thread;
+  SimClock* sim = nullptr;
   ~ClockSource() {
-    running = false;
-    if (guard > 0) dds_set_guardcondition(guard, true);
-    if (thread.joinable()) thread.join();
-    if (participant > 0) dds_delete(participant);
+    if (participant > 0) dds_delete(participant);  // waits for a listener call in progress
+  }
+  static void on_data(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<ClockSource*>(arg);
+    int64_t latest = -1;
+    for (;;) {
+      dds::LoanedSamples batch(reader, 16);
+      if (batch.size() == 0) break;
+      for (int i = 0; i < batch.size(); ++i) {
+        if (batch.info(i).valid_data) {
+          latest = std::max(latest, static_cast<const tabv_msgs_Clock*>(batch.sample(i))->now_ns);
+        }
+      }
+    }
+    if (latest >= 0) self->sim->set(latest);
   }
 };
 
@@ -475,36 +483,18 @@ void Graph::check_wiring(bool check_unconnected) const {
 
 void Graph::start_clock_source() {
   auto src = std::make_unique<ClockSource>();
+  src->sim = sim_clock();
   src->participant = dds::create_participant(domain_, "/_tabv_clock", dds::kUserDataRuntime);
   dds_entity_t tp = dds_check(dds_create_topic(src->participant, &tabv_msgs_Clock_desc,
                                                dds::to_dds_topic_name("/clock").c_str(), nullptr, nullptr),
                               "create the /clock topic");
   dds_qos_t* q = QosProfile::reliable().to_dds();
-  src->reader = dds_check(dds_create_reader(src->participant, tp, q, nullptr), "create the /clock reader");
+  dds_listener_t* listener = dds_create_listener(src.get());
+  dds_lset_data_available(listener, &ClockSource::on_data);
+  src->reader = dds_create_reader(src->participant, tp, q, listener);
+  dds_delete_listener(listener);
   dds_delete_qos(q);
-  src->waitset = dds_check(dds_create_waitset(src->participant), "create the clock waitset");
-  src->guard = dds_check(dds_create_guardcondition(src->participant), "create the clock guard");
-  dds_entity_t rc = dds_check(dds_create_readcondition(src->reader, DDS_ANY_STATE), "create clock condition");
-  dds_check(dds_waitset_attach(src->waitset, src->guard, 0), "attach the clock guard to its waitset");
-  dds_check(dds_waitset_attach(src->waitset, rc, 1), "attach the clock condition to its waitset");
-  SimClock* sim = sim_clock();
-  ClockSource* raw = src.get();
-  src->thread = std::thread([raw, sim, rc] {
-    while (raw->running.load()) {
-      dds_attach_t xs[2];
-      dds_waitset_wait(raw->waitset, xs, 2, DDS_MSECS(200));
-      int64_t latest = -1;
-      {
-        dds::LoanedSamples batch(rc, raw->reader, 16);
-        for (int i = 0; i < batch.size(); ++i) {
-          if (batch.info(i).valid_data) {
-            latest = std::max(latest, static_cast<const tabv_msgs_Clock*>(batch.sample(i))->now_ns);
-          }
-        }
-      }
-      if (latest >= 0) sim->set(latest);
-    }
-  });
+  dds_check(src->reader, "create the /clock reader");
   clock_source_ = std::move(src);
 }
 

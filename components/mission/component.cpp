@@ -99,7 +99,8 @@ class MissionComponent final : public Component {
       const StatusLevel level =
           event == GoalEvent::kUnreachable || event == GoalEvent::kStopped ? StatusLevel::kWarn : StatusLevel::kInfo;
       status_.publish(level, std::string("mission ") + to_string(sequencer_.state()) + ", " + to_string(event),
-                      {{"goal_index", static_cast<double>(sequencer_.current())},
+                      {{"time_s", t_s},  // the check's time (the stamp is the clock's, which may be later)
+                       {"goal_index", static_cast<double>(sequencer_.current())},
                        {"goals_total", static_cast<double>(sequencer_.goals().size())},
                        {"goals_reached", static_cast<double>(sequencer_.reached())},
                        {"goals_unreachable", static_cast<double>(sequencer_.unreachable())},

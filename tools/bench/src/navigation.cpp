@@ -195,9 +195,132 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     graph.start();
     const auto wall_start = SteadyClock::now();
     auto next_progress = wall_start;
+    const auto on_truth = [&](const tabv_msgs_Odometry& m) {
+      const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
+      sim_t = std::max(sim_t, t);
+      const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
+      const bool aerial = m.mode == tabv_msgs_MODE_AERIAL;
+      if (pending.trajectory && t >= pending.start_time_s) {
+        active = pending;
+        pending = {};
+      }
+      double err = std::numeric_limits<double>::quiet_NaN();
+      if (active.trajectory) {
+        Eigen::Vector3d d[5];
+        active.trajectory->flat_derivatives(std::clamp(t - active.start_time_s, 0.0, active.trajectory->duration_s()),
+                                            d);
+        // On the ground the reference height is the contact height (the polynomial's z is not used).
+        Eigen::Vector3d ref = d[0];
+        if (active.trajectory->mode_at(t - active.start_time_s) == model::Mode::kTerrestrial) {
+          ref.z() = vehicle.contact_height_m();
+        }
+        err = (ref - p).norm();
+        sq_error_sum += err * err;
+        ++error_count;
+        if (world) {
+          const double c = world->signed_distance(ref, nullptr);
+          if (c < result.min_reference_clearance_m) {
+            result.min_reference_clearance_m = c;
+            result.min_reference_clearance_time_s = t;
+          }
+        }
+      }
+      if (world) {
+        const double c = world->signed_distance(p, nullptr);
+        if (c < result.min_clearance_m) {
+          result.min_clearance_m = c;
+          result.min_clearance_time_s = t;
+        }
+      }
+      if (have_prev) {
+        const double step = (p - prev_p).norm();
+        result.distance_m += step;
+        if (aerial || prev_aerial) result.flight_distance_m += step;
+      }
+      // A mode switch counts when the new contact state has lasted kModeDebounce_s (a wheel
+      // bouncing off the ground for a few milliseconds is not a takeoff).
+      if (!have_prev) {
+        stable_aerial = aerial;
+      } else if (aerial != stable_aerial) {
+        if (!std::isfinite(candidate_since_s)) candidate_since_s = t;
+        if (t - candidate_since_s >= kModeDebounce_s) {
+          stable_aerial = aerial;
+          ++result.mode_switches;
+          candidate_since_s = std::numeric_limits<double>::quiet_NaN();
+        }
+      } else {
+        candidate_since_s = std::numeric_limits<double>::quiet_NaN();
+      }
+      have_prev = true;
+      prev_p = p;
+      prev_aerial = aerial;
+      if (t - last_path_t >= 0.05 - 1e-9) {
+        last_path_t = t;
+        const Eigen::Vector3d v_W(m.v_W.x, m.v_W.y, m.v_W.z);
+        const Eigen::Matrix3d R_WB = Eigen::Quaterniond(m.q_WB.w, m.q_WB.x, m.q_WB.y, m.q_WB.z).toRotationMatrix();
+        const Eigen::Vector3d x_B = R_WB.col(0);
+        const double yaw = std::atan2(x_B.y(), x_B.x());
+        const Eigen::Vector2d side(-std::sin(yaw), std::cos(yaw));  // horizontal y_B
+        const double slip = side.dot(v_W.head<2>());
+        const double yaw_rate = (R_WB * Eigen::Vector3d(m.w_B.x, m.w_B.y, m.w_B.z)).z();
+        const double tilt = std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
+        result.path.push_back({t, p, v_W.norm(), aerial, err, yaw, slip, yaw_rate, tilt});
+      }
+    };
+    const auto on_thrust = [&](const tabv_msgs_RotorThrustCommand& m) {
+      const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
+      double power = 0.0;
+      for (double f : m.thrust_N)
+        power += std::pow(std::max(0.0, f), 1.5) / std::sqrt(2.0 * kAirDensity_kgpm3 * rotor_area_m2);
+      power /= kFigureOfMerit;
+      if (std::isfinite(last_thrust_t) && t > last_thrust_t) result.energy_J += last_power_W * (t - last_thrust_t);
+      last_thrust_t = t;
+      last_power_W = power;
+    };
+    // The run ends at the mission's check that ended it (end_ns): what the components wrote after
+    // it is not counted, so that the figures do not depend on how soon this loop sees the status
+    // (the simulator steps on meanwhile). The truth and thrust samples are used one round after
+    // they were taken: one stamped after end_ns was written after the mission's status, so that
+    // status has been taken by then. In lockstep every output up to end_ns has been written once the
+    // simulator has stepped past it, that is once a truth sample after end_ns has come.
+    std::vector<tabv_msgs_Odometry> truth_in;
+    std::vector<tabv_msgs_RotorThrustCommand> thrust_in;
+    int64_t end_ns = -1;
+    int64_t newest_truth_ns = -1;
+    SteadyClock::time_point ended_at;
+    const auto counts = [&](int64_t stamp_ns) { return end_ns < 0 || stamp_ns <= end_ns; };
     for (;;) {
       int n = 0;
+      n += mission_status.take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
+        if (mission_ended) return;
+        result.goals_total = static_cast<int>(value_of(m, "goals_total", result.goals_total));
+        result.goals_reached = static_cast<int>(value_of(m, "goals_reached", result.goals_reached));
+        result.goals_unreachable = static_cast<int>(value_of(m, "goals_unreachable", result.goals_unreachable));
+        const std::string text = m.message != nullptr ? m.message : "";
+        if (value_of(m, "done", 0.0) > 0.5) mission_ended = true;
+        if (text.rfind("mission stopped", 0) == 0) {
+          mission_ended = true;
+          mission_stopped = true;
+        }
+        if (mission_ended) {
+          const double time_s = value_of(m, "time_s", std::numeric_limits<double>::quiet_NaN());
+          end_ns = std::isfinite(time_s) ? std::llround(time_s * 1e9) : m.header.stamp_ns;
+          ended_at = SteadyClock::now();
+        }
+      });
+      for (const tabv_msgs_Odometry& m : truth_in) {
+        if (counts(m.header.stamp_ns)) on_truth(m);
+      }
+      for (const tabv_msgs_RotorThrustCommand& m : thrust_in) {
+        if (counts(m.header.stamp_ns)) on_thrust(m);
+      }
+      truth_in.clear();
+      thrust_in.clear();
+      if (mission_ended && (newest_truth_ns > end_ns || SteadyClock::now() - ended_at > std::chrono::seconds(2))) {
+        break;
+      }
       n += trajectory.take<tabv_msgs_Trajectory>([&](const tabv_msgs_Trajectory& m) {
+        if (!counts(m.header.stamp_ns)) return;
         ActiveTrajectory a;
         try {
           a.trajectory = std::make_shared<const model::Trajectory>(model::trajectory_from_msg(m, vehicle));
@@ -230,111 +353,30 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         pending = a;  // in force from its start time on
       });
       n += truth.take<tabv_msgs_Odometry>([&](const tabv_msgs_Odometry& m) {
-        const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
-        sim_t = std::max(sim_t, t);
-        const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
-        const bool aerial = m.mode == tabv_msgs_MODE_AERIAL;
-        if (pending.trajectory && t >= pending.start_time_s) {
-          active = pending;
-          pending = {};
-        }
-        double err = std::numeric_limits<double>::quiet_NaN();
-        if (active.trajectory) {
-          Eigen::Vector3d d[5];
-          active.trajectory->flat_derivatives(std::clamp(t - active.start_time_s, 0.0, active.trajectory->duration_s()),
-                                              d);
-          // On the ground the reference height is the contact height (the polynomial's z is not used).
-          Eigen::Vector3d ref = d[0];
-          if (active.trajectory->mode_at(t - active.start_time_s) == model::Mode::kTerrestrial) {
-            ref.z() = vehicle.contact_height_m();
-          }
-          err = (ref - p).norm();
-          sq_error_sum += err * err;
-          ++error_count;
-          if (world) {
-            const double c = world->signed_distance(ref, nullptr);
-            if (c < result.min_reference_clearance_m) {
-              result.min_reference_clearance_m = c;
-              result.min_reference_clearance_time_s = t;
-            }
-          }
-        }
-        if (world) {
-          const double c = world->signed_distance(p, nullptr);
-          if (c < result.min_clearance_m) {
-            result.min_clearance_m = c;
-            result.min_clearance_time_s = t;
-          }
-        }
-        if (have_prev) {
-          const double step = (p - prev_p).norm();
-          result.distance_m += step;
-          if (aerial || prev_aerial) result.flight_distance_m += step;
-        }
-        // A mode switch counts when the new contact state has lasted kModeDebounce_s (a wheel
-        // bouncing off the ground for a few milliseconds is not a takeoff).
-        if (!have_prev) {
-          stable_aerial = aerial;
-        } else if (aerial != stable_aerial) {
-          if (!std::isfinite(candidate_since_s)) candidate_since_s = t;
-          if (t - candidate_since_s >= kModeDebounce_s) {
-            stable_aerial = aerial;
-            ++result.mode_switches;
-            candidate_since_s = std::numeric_limits<double>::quiet_NaN();
-          }
-        } else {
-          candidate_since_s = std::numeric_limits<double>::quiet_NaN();
-        }
-        have_prev = true;
-        prev_p = p;
-        prev_aerial = aerial;
-        if (t - last_path_t >= 0.05 - 1e-9) {
-          last_path_t = t;
-          const Eigen::Vector3d v_W(m.v_W.x, m.v_W.y, m.v_W.z);
-          const Eigen::Matrix3d R_WB = Eigen::Quaterniond(m.q_WB.w, m.q_WB.x, m.q_WB.y, m.q_WB.z).toRotationMatrix();
-          const Eigen::Vector3d x_B = R_WB.col(0);
-          const double yaw = std::atan2(x_B.y(), x_B.x());
-          const Eigen::Vector2d side(-std::sin(yaw), std::cos(yaw));  // horizontal y_B
-          const double slip = side.dot(v_W.head<2>());
-          const double yaw_rate = (R_WB * Eigen::Vector3d(m.w_B.x, m.w_B.y, m.w_B.z)).z();
-          const double tilt = std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
-          result.path.push_back({t, p, v_W.norm(), aerial, err, yaw, slip, yaw_rate, tilt});
-        }
+        newest_truth_ns = std::max(newest_truth_ns, m.header.stamp_ns);
+        truth_in.push_back(m);
+        truth_in.back().header.frame_id = nullptr;  // the loaned string goes back with the sample
       });
       n += thrust.take<tabv_msgs_RotorThrustCommand>([&](const tabv_msgs_RotorThrustCommand& m) {
-        const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
-        double power = 0.0;
-        for (double f : m.thrust_N)
-          power += std::pow(std::max(0.0, f), 1.5) / std::sqrt(2.0 * kAirDensity_kgpm3 * rotor_area_m2);
-        power /= kFigureOfMerit;
-        if (std::isfinite(last_thrust_t) && t > last_thrust_t) result.energy_J += last_power_W * (t - last_thrust_t);
-        last_thrust_t = t;
-        last_power_W = power;
+        thrust_in.push_back(m);
+        thrust_in.back().header.frame_id = nullptr;
       });
       n += sim_status.take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
+        if (!counts(m.header.stamp_ns)) return;
         result.collisions = std::max(result.collisions, static_cast<int>(value_of(m, "collisions", 0.0)));
         result.lockstep_timeouts =
             std::max(result.lockstep_timeouts, static_cast<int>(value_of(m, "lockstep_timeouts", 0.0)));
       });
-      n += mission_status.take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
-        result.goals_total = static_cast<int>(value_of(m, "goals_total", result.goals_total));
-        result.goals_reached = static_cast<int>(value_of(m, "goals_reached", result.goals_reached));
-        result.goals_unreachable = static_cast<int>(value_of(m, "goals_unreachable", result.goals_unreachable));
-        const std::string text = m.message != nullptr ? m.message : "";
-        if (value_of(m, "done", 0.0) > 0.5) mission_ended = true;
-        if (text.rfind("mission stopped", 0) == 0) {
-          mission_ended = true;
-          mission_stopped = true;
-        }
-      });
       if (planner_status) {
         n += planner_status->take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
+          if (!counts(m.header.stamp_ns)) return;
           result.replans = std::max(result.replans, static_cast<int>(value_of(m, "plans", 0.0)));
           result.plan_failures = std::max(result.plan_failures, static_cast<int>(value_of(m, "failures", 0.0)));
           result.late_plans = std::max(result.late_plans, static_cast<int>(value_of(m, "late_plans", 0.0)));
         });
       }
       occupancy.take<tabv_msgs_OccupancyMap>([&](const tabv_msgs_OccupancyMap& m) {
+        if (!counts(m.header.stamp_ns)) return;
         last_map.assign(m.octomap_binary._buffer, m.octomap_binary._buffer + m.octomap_binary._length);
         last_map_resolution = m.resolution_m;
       });
@@ -345,7 +387,6 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         options.progress({sim_t, result.wall_time_s, result.distance_m, result.goals_reached, result.goals_total,
                           prev_aerial, result.replans, result.collisions});
       }
-      if (mission_ended) break;
       if (options.should_stop && options.should_stop()) {
         result.failure = "stopped before the mission ended";
         break;

@@ -26,6 +26,11 @@
 // failed: the first timeout is reported to the runtime (Context::fail_run: `tabv run` stops and
 // exits with status 1), the status turns to level error and counts them (`lockstep_timeouts`, which
 // the benchmark harnesses read and report).
+// In navigation graphs it also waits for the mapping's ack of each cloud (`wait_mapping`) and for the
+// planner's and mission's ack of each check (`wait_planner`, `wait_mission`). The map matters only
+// at those checks, so with either of the latter a cloud's ack is awaited only before the step to
+// the next check tick or to the next depth frame: the mapping inserts the cloud while the physics
+// and the controllers run on, and every check still sees the same map.
 // With `tabv run --realtime` simulated time is also held back to the wall clock. Before the first
 // step the component waits `startup_wait_s` (wall) for discovery and latched data to settle, so that
 // the same seed gives the same run.
@@ -82,7 +87,11 @@ struct SimComponentParams {
     v("lockstep_timeout_s", lockstep_timeout_s, {"s", 1e-4, 10.0, "longest wait for an answer (wall time)"});
     v("wait_control_command", wait_control_command, {"", {}, {}, "lockstep also on control_cmd (NMPC)"});
     v("wait_mapping", wait_mapping,
-      {"", {}, {}, "lockstep also on mapping_ack: each cloud is mapped before the next step"});
+      {"",
+       {},
+       {},
+       "lockstep also on mapping_ack: each cloud is mapped before the next step (with wait_planner or "
+       "wait_mission: before the next check tick or depth frame)"});
     v("wait_planner", wait_planner,
       {"", {}, {}, "lockstep also on planner_ack every planner_period_s: planning takes no sim time"});
     v("wait_mission", wait_mission,
@@ -186,6 +195,7 @@ class SimComponent final : public Component {
         },
         optional);
     planner_period_ns_ = static_cast<int64_t>(std::llround(p_.planner_period_s * 1e9));
+    dt_ns_ = static_cast<int64_t>(std::llround(sim_->timestep_s() * 1e9));
     ctx.add_wall_timer(0.001, [this] { pump(); });
   }
 
@@ -215,11 +225,25 @@ class SimComponent final : public Component {
         !p_.wait_control_command || expect_control_ns_ < 0 || last_control_stamp_ns_ >= expect_control_ns_;
     if (p_.wait_mapping && expect_mapping_ns_ >= 0) mapping_ack_sub_.poll();
     if (p_.wait_planner && expect_planner_ns_ >= 0) planner_ack_sub_.poll();
-    const bool mapping_ok = !p_.wait_mapping || expect_mapping_ns_ < 0 || last_mapping_ack_ns_ >= expect_mapping_ns_;
+    const bool mapping_ok =
+        !p_.wait_mapping || expect_mapping_ns_ < 0 || last_mapping_ack_ns_ >= expect_mapping_ns_ || !mapping_ack_due();
     const bool planner_ok = !p_.wait_planner || expect_planner_ns_ < 0 || last_planner_ack_ns_ >= expect_planner_ns_;
     if (p_.wait_mission && expect_planner_ns_ >= 0) mission_ack_sub_.poll();
     const bool mission_ok = !p_.wait_mission || expect_planner_ns_ < 0 || last_mission_ack_ns_ >= expect_planner_ns_;
     return rotor_ok && control_ok && mapping_ok && planner_ok && mission_ok;
+  }
+
+  // Whether the mapping's ack of the cloud in expect_mapping_ns_ must be in before the next step.
+  // With the planner's and mission's checks in lockstep the map is used only at them (the planner
+  // takes the newest map at each check; the mapping's output depends on the cloud stamps alone), so
+  // the ack can wait until the step to the next check tick, or to the next depth frame (one cloud
+  // at a time in the mapping: its inputs never overflow). At a check tick itself it is due at once,
+  // as without the overlap. Without those checks: before the next step.
+  bool mapping_ack_due() const {
+    if (!(p_.wait_planner || p_.wait_mission) || planner_period_ns_ <= 0) return true;
+    const int64_t now = sim_->time_ns();
+    const int64_t next = now + dt_ns_;
+    return now % planner_period_ns_ == 0 || next % planner_period_ns_ == 0 || next >= sim_->next_depth_ns();
   }
 
   // Steps while nothing is awaited, up to a bound per call so that callbacks keep flowing.
@@ -286,8 +310,7 @@ class SimComponent final : public Component {
     clock_pub_.publish(clock_msg_);
     expect_rotor_ns_ = -1;
     expect_control_ns_ = -1;
-    expect_mapping_ns_ = -1;
-    expect_planner_ns_ = -1;
+    expect_planner_ns_ = -1;  // expect_mapping_ns_ stays until acknowledged (mapping_ack_due)
     if (out.rotor_speeds) {
       const RotorSpeedSample& s = sim_->rotor_speeds();
       speed_->header.stamp_ns = s.stamp_ns;
@@ -327,8 +350,8 @@ class SimComponent final : public Component {
       cloud_->height = static_cast<uint32_t>(f.height);
       borrow_sequence(cloud_->xyz, f.xyz.data(), f.xyz.size());
       cloud_pub_.publish(*cloud_);
-      // The mapping inserts a cloud once the pose after it has arrived: wait for its ack at the
-      // next odometry sample (below), not now.
+      // The mapping inserts a cloud once the pose after it has arrived: its ack is owed from the
+      // next odometry sample on (above), not now.
       if (p_.wait_mapping) pending_mapping_ns_ = f.stamp_ns;
     }
     // IMU last: it triggers the INDI step, which must find this step's rotor speeds already there.
@@ -394,8 +417,9 @@ class SimComponent final : public Component {
   int64_t last_mission_ack_ns_ = -1;
   int64_t last_mapping_ack_ns_ = -1;
   int64_t last_planner_ack_ns_ = -1;
-  int64_t expect_mapping_ns_ = -1;
-  int64_t pending_mapping_ns_ = -1;
+  int64_t expect_mapping_ns_ = -1;   ///< newest cloud owed a mapping ack (its pose is out)
+  int64_t pending_mapping_ns_ = -1;  ///< cloud published, the odometry after it not yet
+  int64_t dt_ns_ = 0;
   int64_t expect_planner_ns_ = -1;
   int64_t planner_period_ns_ = 0;
   bool started_ = false;

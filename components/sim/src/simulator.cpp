@@ -702,6 +702,9 @@ const StepOutputs& Simulator::step() {
 
 std::int64_t Simulator::time_ns() const { return impl_->time_ns; }
 double Simulator::time_s() const { return static_cast<double>(impl_->time_ns) * 1e-9; }
+std::int64_t Simulator::next_depth_ns() const {
+  return impl_->params.depth.enabled ? impl_->next_depth : std::numeric_limits<std::int64_t>::max();
+}
 std::int64_t Simulator::step_count() const { return impl_->steps; }
 double Simulator::timestep_s() const { return impl_->params.timestep_s; }
 const TrueState& Simulator::true_state() const { return impl_->truth; }

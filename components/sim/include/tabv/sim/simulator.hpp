@@ -165,6 +165,9 @@ class Simulator {
 
   std::int64_t time_ns() const;
   double time_s() const;
+  /// When the next depth frame is due: the step that ends at or after this time renders it
+  /// (std::numeric_limits<std::int64_t>::max() with the camera disabled).
+  std::int64_t next_depth_ns() const;
   std::int64_t step_count() const;
   double timestep_s() const;
 

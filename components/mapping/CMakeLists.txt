@@ -28,7 +28,8 @@ if(TABV_BUILD_TESTS)
       test/pose_buffer_test.cpp
       test/mapping_params_test.cpp
       test/mapper_test.cpp
-    LIBS tabv::mapping tabv::sim dynamicedt3d
+      test/occupancy_map_test.cpp
+    LIBS tabv::mapping tabv::sim dynamicedt3d octomap octomath
     TIMEOUT 300)
   # The component in a graph with the simulator and the control loop (needs those components;
   # nmpc, indi and mission are added after this folder, so their targets are checked by name).

@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -19,48 +20,55 @@ octomap::point3d to_om(const Eigen::Vector3d& p) {
 }
 octomap::point3d to_om(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
 
-// A set of OcTree keys for one scan: open addressing on the packed 48-bit key, cleared in O(1)
-// by a generation counter and reused from scan to scan (octomap::KeySet, an unordered_set,
-// allocates a node per key: a third of the insertion time).
-class KeyTable {
+std::uint64_t pack(const octomap::OcTreeKey& k) {
+  return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) | k[2];
+}
+octomap::OcTreeKey unpack(std::uint64_t p) {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32), static_cast<octomap::key_type>(p >> 16),
+                            static_cast<octomap::key_type>(p));
+}
+
+// The voxels of one scan, each once, with what the scan does to it (hit, or passed by a ray):
+// open addressing on the packed 48-bit key, one probe per voxel of a ray, a slot holding key,
+// generation and kind in one cache line (octomap::KeySet, an unordered_set, allocates a node per
+// key: a third of the insertion time; two tables, hits and passed, took four cache misses per ray
+// voxel). Cleared in O(1) by a generation counter and reused from scan to scan. The hits and the
+// free voxels (passed, not hit) are listed in the order they were first added.
+class ScanKeys {
  public:
-  static std::uint64_t pack(const octomap::OcTreeKey& k) {
-    return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) | k[2];
-  }
-  static octomap::OcTreeKey unpack(std::uint64_t p) {
-    return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32), static_cast<octomap::key_type>(p >> 16),
-                              static_cast<octomap::key_type>(p));
-  }
   void clear() {
-    keys_.clear();
+    hits_.clear();
+    free_.clear();
     if (++generation_ == 0) {  // wrapped: forget every slot
-      std::fill(gen_.begin(), gen_.end(), 0u);
+      for (Slot& s : slots_) s.generation = 0;
       generation_ = 1;
     }
   }
-  bool contains(std::uint64_t key) const {
-    if (slots_.empty()) return false;
-    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-      if (gen_[i] != generation_) return false;
-      if (slots_[i] == key) return true;
-    }
-  }
-  /// True if the key was not there yet.
-  bool insert(std::uint64_t key) {
-    if (2 * (keys_.size() + 1) > slots_.size()) grow();
-    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-      if (gen_[i] != generation_) {
-        gen_[i] = generation_;
-        slots_[i] = key;
-        keys_.push_back(key);
-        return true;
-      }
-      if (slots_[i] == key) return false;
-    }
-  }
-  const std::vector<std::uint64_t>& keys() const { return keys_; }
+  void add_hit(std::uint64_t key) { add(key, kHit); }
+  /// A voxel a ray passes: free, unless it is (or was already) a hit.
+  void add_passed(std::uint64_t key) { add(key, kFree); }
+  const std::vector<std::uint64_t>& hits() const { return hits_; }
+  const std::vector<std::uint64_t>& free() const { return free_; }
 
  private:
+  enum Kind : std::uint32_t { kHit, kFree };
+  struct Slot {
+    std::uint64_t key = 0;
+    std::uint32_t generation = 0;
+    std::uint32_t kind = kHit;
+  };
+  void add(std::uint64_t key, Kind kind) {
+    if (2 * (hits_.size() + free_.size() + 1) > slots_.size()) grow();
+    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.generation != generation_) {
+        s = {key, generation_, kind};
+        (kind == kHit ? hits_ : free_).push_back(key);
+        return;
+      }
+      if (s.key == key) return;  // hits come first: a passed voxel that is a hit stays one
+    }
+  }
   static std::size_t hash(std::uint64_t k) {
     k ^= k >> 29;
     k *= 0xbf58476d1ce4e5b9ull;
@@ -69,19 +77,70 @@ class KeyTable {
   }
   void grow() {
     const std::size_t size = std::max<std::size_t>(1u << 12, 2 * slots_.size());
-    slots_.assign(size, 0);
-    gen_.assign(size, 0u);
+    slots_.assign(size, Slot{});
     mask_ = size - 1;
     generation_ = 1;
-    const std::vector<std::uint64_t> keys = std::move(keys_);
-    keys_.clear();
-    for (std::uint64_t k : keys) insert(k);
+    const std::vector<std::uint64_t> hits = std::move(hits_);
+    const std::vector<std::uint64_t> free = std::move(free_);
+    hits_.clear();
+    free_.clear();
+    for (std::uint64_t k : hits) add(k, kHit);
+    for (std::uint64_t k : free) add(k, kFree);
   }
-  std::vector<std::uint64_t> slots_;
-  std::vector<std::uint32_t> gen_;
-  std::vector<std::uint64_t> keys_;
+  std::vector<Slot> slots_;
+  std::vector<std::uint64_t> hits_;
+  std::vector<std::uint64_t> free_;
   std::size_t mask_ = 0;
   std::uint32_t generation_ = 1;
+};
+
+// OcTree::search(key) (the same steps and result) that starts where the previous key's path and
+// this key's part: the voxels of a scan come ray by ray, so consecutive keys share most of their
+// 16 levels. Valid while the tree is unchanged: reset() after every update.
+class PathSearch {
+ public:
+  void reset() { valid_ = false; }
+  const octomap::OcTreeNode* find(const octomap::OcTree& tree, const octomap::OcTreeKey& key) {
+    const int depth_max = static_cast<int>(tree.getTreeDepth());
+    int depth = 0;
+    if (valid_) {
+      const unsigned diff =
+          static_cast<unsigned>((key[0] ^ last_key_[0]) | (key[1] ^ last_key_[1]) | (key[2] ^ last_key_[2]));
+      if (diff == 0) return last_;
+      int level = 0;  // the highest level (bit) at which the keys choose different children
+      while ((diff >> (level + 1)) != 0) ++level;
+      depth = depth_max - 1 - level;  // the node of that level
+      last_key_ = key;
+      // The previous search ended on a level the keys share: so does this one, the same way.
+      if (end_depth_ < depth) return last_;
+    } else {
+      if (tree.getRoot() == nullptr) return nullptr;
+      path_[0] = tree.getRoot();
+      last_key_ = key;
+      valid_ = true;
+    }
+    const octomap::OcTreeNode* node = path_[depth];
+    for (int level = depth_max - 1 - depth; level >= 0; --level, ++depth) {
+      const unsigned pos = octomap::computeChildIdx(key, level);
+      if (!tree.nodeChildExists(node, pos)) {
+        end_depth_ = depth;  // as OcTree::search: a leaf (pruned) covers the key, else unknown
+        last_ = tree.nodeHasChildren(node) ? nullptr : node;
+        return last_;
+      }
+      node = tree.getNodeChild(node, pos);
+      path_[depth + 1] = node;
+    }
+    end_depth_ = depth;
+    last_ = node;
+    return last_;
+  }
+
+ private:
+  bool valid_ = false;
+  octomap::OcTreeKey last_key_;
+  const octomap::OcTreeNode* last_ = nullptr;
+  int end_depth_ = 0;                                  ///< depth at which the previous search ended
+  std::array<const octomap::OcTreeNode*, 17> path_{};  ///< its nodes from the root (16 levels)
 };
 
 std::unique_ptr<octomap::OcTree> make_tree(const OccupancyMapOptions& o) {
@@ -97,8 +156,8 @@ std::unique_ptr<octomap::OcTree> make_tree(const OccupancyMapOptions& o) {
 }  // namespace
 
 struct OccupancyMap::Scratch {
-  KeyTable hits;
-  KeyTable free;
+  ScanKeys keys;
+  PathSearch search;
   octomap::KeyRay ray;
 };
 
@@ -124,22 +183,17 @@ InsertSummary OccupancyMap::insert(const Eigen::Vector3d& origin_W, const std::v
   const auto t0 = std::chrono::steady_clock::now();
   // Keys are collected first so that each voxel is updated once per scan, and a voxel both hit
   // and passed is a hit (a ray grazing an obstacle's surface voxel must not erase it).
-  KeyTable& hit_cells = scratch_->hits;
-  KeyTable& free_cells = scratch_->free;
-  hit_cells.clear();
-  free_cells.clear();
+  ScanKeys& keys = scratch_->keys;
+  keys.clear();
   octomap::KeyRay& ray = scratch_->ray;
   const octomap::point3d origin = to_om(origin_W);
   for (const Eigen::Vector3f& p : hits_W) {
     octomap::OcTreeKey key;
-    if (tree_->coordToKeyChecked(to_om(p), key)) hit_cells.insert(KeyTable::pack(key));
+    if (tree_->coordToKeyChecked(to_om(p), key)) keys.add_hit(pack(key));
   }
   const auto add_ray = [&](const Eigen::Vector3f& p) {
     if (!tree_->computeRayKeys(origin, to_om(p), ray)) return;
-    for (const octomap::OcTreeKey& key : ray) {
-      const std::uint64_t k = KeyTable::pack(key);
-      if (!hit_cells.contains(k)) free_cells.insert(k);
-    }
+    for (const octomap::OcTreeKey& key : ray) keys.add_passed(pack(key));
   };
   for (const Eigen::Vector3f& p : hits_W) add_ray(p);
   for (const Eigen::Vector3f& p : free_rays_W) add_ray(p);
@@ -149,18 +203,22 @@ InsertSummary OccupancyMap::insert(const Eigen::Vector3d& origin_W, const std::v
   // same free space again, so this is most of the rays.
   const float min_log = tree_->getClampingThresMinLog();
   const float max_log = tree_->getClampingThresMaxLog();
-  for (std::uint64_t k : free_cells.keys()) {
-    const octomap::OcTreeKey key = KeyTable::unpack(k);
-    const octomap::OcTreeNode* node = tree_->search(key);
+  PathSearch& search = scratch_->search;
+  search.reset();
+  for (std::uint64_t k : keys.free()) {
+    const octomap::OcTreeKey key = unpack(k);
+    const octomap::OcTreeNode* node = search.find(*tree_, key);
     if (node != nullptr && node->getLogOdds() <= min_log) continue;
     tree_->updateNode(key, false, false);
+    search.reset();
     ++s.free_updates;
   }
-  for (std::uint64_t k : hit_cells.keys()) {
-    const octomap::OcTreeKey key = KeyTable::unpack(k);
-    const octomap::OcTreeNode* node = tree_->search(key);
+  for (std::uint64_t k : keys.hits()) {
+    const octomap::OcTreeKey key = unpack(k);
+    const octomap::OcTreeNode* node = search.find(*tree_, key);
     if (node != nullptr && node->getLogOdds() >= max_log) continue;
     tree_->updateNode(key, true, false);
+    search.reset();
     ++s.occupied_updates;
   }
   s.insert_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

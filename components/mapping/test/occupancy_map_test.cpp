@@ -1,0 +1,161 @@
+// OccupancyMap::insert against OctoMap itself, on the simulator's depth clouds of a drive and a
+// climb past pillars (the same space seen again and again: voxels reach the clamping bounds, and
+// subtrees are pruned and expanded again):
+//  * hits only: octomap::OcTree::insertPointCloud, OctoMap's own scan insertion;
+//  * hits and no-return rays: a plain reference on OctoMap's public primitives (a KeySet of the
+//    ray keys, hits winning, then updateNode on every key, none skipped).
+// The trees must be the same leaf for leaf, to the bit of each log-odds value.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "tabv/mapping/cloud_filter.hpp"
+#include "tabv/mapping/occupancy_map.hpp"
+#include "tabv/sim/pinhole.hpp"
+#include "tabv/sim/sensors.hpp"
+#include "tabv/sim/world.hpp"
+
+namespace tabv::mapping {
+namespace {
+
+using sim::Obstacle;
+using sim::World;
+
+octomap::point3d om(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
+octomap::point3d om(const Eigen::Vector3d& p) {
+  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+}
+
+octomap::OcTree reference_tree(const OccupancyMapOptions& o) {
+  octomap::OcTree tree(o.resolution_m);
+  tree.setProbHit(o.prob_hit);
+  tree.setProbMiss(o.prob_miss);
+  tree.setClampingThresMin(o.clamping_min);
+  tree.setClampingThresMax(o.clamping_max);
+  tree.setOccupancyThres(o.occupancy_threshold);
+  return tree;
+}
+
+// The scan's update as the OccupancyMap documents it, with nothing but OctoMap's primitives.
+void reference_insert(octomap::OcTree* tree, const FilteredCloud& c) {
+  const octomap::point3d origin = om(c.origin_W);
+  octomap::KeySet hits, passed;
+  octomap::KeyRay ray;
+  for (const Eigen::Vector3f& p : c.hits_W) {
+    octomap::OcTreeKey key;
+    if (tree->coordToKeyChecked(om(p), key)) hits.insert(key);
+  }
+  for (const auto* rays : {&c.hits_W, &c.free_rays_W}) {
+    for (const Eigen::Vector3f& p : *rays) {
+      if (tree->computeRayKeys(origin, om(p), ray)) passed.insert(ray.begin(), ray.end());
+    }
+  }
+  for (const octomap::OcTreeKey& k : passed) {
+    if (hits.count(k) == 0) tree->updateNode(k, false, false);
+  }
+  for (const octomap::OcTreeKey& k : hits) tree->updateNode(k, true, false);
+}
+
+// Same leaves (keys, sizes) with bit-identical log-odds, and the same number of nodes.
+void expect_same_tree(const octomap::OcTree& a, const octomap::OcTree& b, int scan) {
+  ASSERT_EQ(a.size(), b.size()) << "scan " << scan;
+  auto ia = a.begin_leafs();
+  auto ib = b.begin_leafs();
+  std::size_t leaves = 0;
+  for (; ia != a.end_leafs() && ib != b.end_leafs(); ++ia, ++ib, ++leaves) {
+    ASSERT_TRUE(ia.getKey() == ib.getKey()) << "scan " << scan << ", leaf " << leaves;
+    ASSERT_EQ(ia.getDepth(), ib.getDepth()) << "scan " << scan << ", leaf " << leaves;
+    ASSERT_EQ(ia->getLogOdds(), ib->getLogOdds()) << "scan " << scan << ", leaf " << leaves;
+  }
+  EXPECT_TRUE(ia == a.end_leafs() && ib == b.end_leafs()) << "scan " << scan << ": leaf counts differ";
+}
+
+// The clouds of a camera driving past and then climbing over a few pillars and a wall, filtered
+// as the Mapper does (every no-return pixel, so that there are many free rays).
+std::vector<FilteredCloud> drive_and_climb() {
+  const World world(sim::WorldInfo{},
+                    {Obstacle::box({4.0, 1.0}, {0.8, 0.8}, 1.2, 0.3), Obstacle::cylinder({6.0, -1.2}, 0.4, 2.0),
+                     Obstacle::box({9.0, 0.0}, {0.3, 6.0}, 1.0)});
+  sim::DepthCameraParams cam;
+  cam.depth_noise_coeff_per_m = 0.002;
+  sim::DepthCamera camera(cam, 11);
+  MappingParams params;
+  params.no_return_pixel_stride = 1;
+  CloudFilter filter(params);
+  Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();
+  T_BC.linear() = sim::optical_rotation_BC(params.camera_tilt_down_rad);
+  T_BC.translation() =
+      Eigen::Vector3d(params.camera_position_B_m[0], params.camera_position_B_m[1], params.camera_position_B_m[2]);
+  std::vector<FilteredCloud> clouds;
+  sim::DepthFrame frame;
+  for (int i = 0; i < 60; ++i) {
+    const double s = i / 10.0;  // 6 m along x, rising to 1.8 m and yawing back and forth
+    const Eigen::Vector3d p_WB(1.5 * s, 0.3 * std::sin(s), 0.15 + 0.3 * std::max(0.0, s - 3.0) * 2.0);
+    const Eigen::Quaterniond q_WB(Eigen::AngleAxisd(0.4 * std::sin(1.3 * s), Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(0.1 * std::sin(2.0 * s), Eigen::Vector3d::UnitY()));
+    camera.render(world, p_WB, q_WB, 1'000'000'000 + i * 66'666'667LL, &frame);
+    Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
+    T_WB.linear() = q_WB.toRotationMatrix();
+    T_WB.translation() = p_WB;
+    FilteredCloud c;
+    filter.filter(frame.xyz.data(), frame.xyz.size() / 3, static_cast<std::uint32_t>(frame.width),
+                  static_cast<std::uint32_t>(frame.height), frame.world_frame, T_WB * T_BC, &c);
+    clouds.push_back(std::move(c));
+  }
+  return clouds;
+}
+
+TEST(OccupancyMap, InsertEqualsOctomapsInsertPointCloud) {
+  const std::vector<FilteredCloud> clouds = drive_and_climb();
+  OccupancyMap map;
+  octomap::OcTree ref = reference_tree(map.options());
+  std::size_t hits = 0;
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    const FilteredCloud& c = clouds[i];
+    map.insert(c.origin_W, c.hits_W, {});
+    octomap::Pointcloud scan;
+    for (const Eigen::Vector3f& p : c.hits_W) scan.push_back(om(p));
+    ref.insertPointCloud(scan, om(c.origin_W), -1.0, false, false);
+    hits += c.hits_W.size();
+    expect_same_tree(map.octree(), ref, static_cast<int>(i));
+  }
+  EXPECT_GT(hits, 20000u);
+  EXPECT_GT(map.octree().getNumLeafNodes(), 10000u);
+}
+
+TEST(OccupancyMap, InsertWithNoReturnRaysEqualsThePlainReference) {
+  const std::vector<FilteredCloud> clouds = drive_and_climb();
+  OccupancyMap map;
+  octomap::OcTree ref = reference_tree(map.options());
+  std::size_t free_rays = 0;
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    const FilteredCloud& c = clouds[i];
+    map.insert(c.origin_W, c.hits_W, c.free_rays_W);
+    reference_insert(&ref, c);
+    free_rays += c.free_rays_W.size();
+    expect_same_tree(map.octree(), ref, static_cast<int>(i));
+  }
+  EXPECT_GT(free_rays, 100000u);
+  // The scans cover the same space many times: many voxels are at a clamping bound.
+  std::size_t clamped = 0;
+  for (auto it = ref.begin_leafs(); it != ref.end_leafs(); ++it) {
+    clamped += it->getLogOdds() <= ref.getClampingThresMinLog() || it->getLogOdds() >= ref.getClampingThresMaxLog();
+  }
+  EXPECT_GT(clamped, 1000u);
+}
+
+TEST(OccupancyMap, KnownVolumeIsTheSumOverTheLeaves) {
+  const std::vector<FilteredCloud> clouds = drive_and_climb();
+  OccupancyMap map;
+  for (std::size_t i = 0; i < 10; ++i) map.insert(clouds[i].origin_W, clouds[i].hits_W, clouds[i].free_rays_W);
+  double v = 0.0;
+  for (auto it = map.octree().begin_leafs(); it != map.octree().end_leafs(); ++it) v += std::pow(it.getSize(), 3);
+  EXPECT_NEAR(map.known_volume_m3(), v, 1e-9 * v);
+  EXPECT_GT(v, 10.0);
+}
+
+}  // namespace
+}  // namespace tabv::mapping

@@ -152,6 +152,19 @@ class PlannerComponent final : public Component {
     } catch (const std::exception& e) {
       status_.publish(StatusLevel::kError, std::string("occupancy map rejected: ") + e.what());
     }
+    // Now rather than at the next check: a map comes between checks, while the simulator steps
+    // on (it waits for this component only at its checks), so the field is built beside the
+    // physics instead of holding the check. It is the field the check would build: the same
+    // window, the newest map, and nothing else changes field_ between checks.
+    refresh_field();
+  }
+
+  // The collision check runs on the field of the last plan, rebuilt from each new map.
+  void refresh_field() {
+    if (!map_changed_ || !field_) return;  // field_ is set only once there is a goal
+    double ms = 0.0;
+    field_ = field_for(field_->bounds(), &ms);
+    map_changed_ = false;
   }
 
   // Publishes a trajectory starting at start_time_s (clock time), planned at t_s; false (and an
@@ -203,12 +216,7 @@ class PlannerComponent final : public Component {
     const double t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
     const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
     if (!p.allFinite()) return;
-    // The collision check runs on the field of the last plan, refreshed with each new map.
-    if (map_changed_ && field_ && replanner_.goal()) {
-      double ms = 0.0;
-      field_ = field_for(field_->bounds(), &ms);
-      map_changed_ = false;
-    }
+    refresh_field();  // done at the map's arrival unless it came with this check (poll above)
     const ReplanReason reason = replanner_.should_replan(t_s, p, field_.get());
     if (reason == ReplanReason::kNone) {
       if (t_s >= next_status_s_) publish_status(StatusLevel::kInfo, "idle", t_s);

@@ -14,8 +14,9 @@ components:
       start_x_m: -8.0
       start_y_m: 0.0
       wait_control_command: true
-      wait_mapping: true             # each cloud is mapped, and each planner check done, before the
-      wait_planner: true             # next step: perception and planning take no sim time, runs repeat
+      wait_mapping: true             # each cloud's map is out by the planner's next check, and each
+      wait_planner: true             # check done before the next step: perception and planning take
+                                     # no sim time, runs repeat
       wait_mission: true
       planner_period_s: 0.1          # = the planner's 1 / check_rate_hz and the mission's check_period_s
       lockstep_timeout_s: 10.0       # the most the simulator allows: planning on a loaded machine (CI)

@@ -7,13 +7,16 @@
 // | odom      | in  | tabv::msgs::Odometry     | 200 Hz (sim)                      | reliable, depth 400  |
 // | cloud     | in  | tabv::msgs::PointCloud   | 15 Hz (sim depth camera)          | reliable, depth 2    |
 // | occupancy | out | tabv::msgs::OccupancyMap | <= publish_rate_hz, when changed  | latched              |
-// | mapping_ack | out | tabv::msgs::Clock      | per cloud inserted or dropped     | reliable             |
+// | mapping_ack | out | tabv::msgs::Clock      | per cloud (see below)             | reliable             |
 // | ~/status  | out | tabv::msgs::Status       | with occupancy + every drop       | reliable             |
 //
 // A cloud is inserted once a pose at or after its stamp has arrived (it waits, copied, until then),
 // so its pose is interpolated between the two poses around it whatever order the executor served
-// the two topics in; then the map may be published and the cloud is acknowledged on mapping_ack.
-// Times are message stamps.
+// the two topics in; then the map may be published. Which clouds publish the map (at most every
+// 1 / publish_rate_hz of cloud time) follows from their stamps alone. A cloud that publishes it is
+// acknowledged on mapping_ack once the map is out; any other as soon as it is taken (its insertion
+// shows only in a later map), so that in lockstep the simulator waits only for the clouds whose
+// map the planner may see. Times are message stamps.
 #include <algorithm>
 #include <cstdio>
 #include <deque>
@@ -48,7 +51,7 @@ class MappingComponent final : public Component {
                                         [this](const tabv_msgs_PointCloud& m) { on_cloud(m); });
     // The map is published from the cloud callback at most every 1 / publish_rate_hz of cloud time,
     // so what a lockstep run publishes depends on the sim time only; the ack tells the simulator
-    // that this cloud is done (sim parameter wait_mapping).
+    // that the map of this cloud is out, or that no map follows it (sim parameter wait_mapping).
     ack_pub_ = ctx.advertise<tabv_msgs_Clock>("mapping_ack", QosProfile::reliable());
   }
 
@@ -86,7 +89,8 @@ class MappingComponent final : public Component {
   // A cloud newer than the newest pose waits (a copy, at most kMaxQueued) for the first pose after
   // it, so that its pose is interpolated between the two that bracket it, whatever the order in
   // which the topics arrive; the map is published and the cloud acknowledged (mapping_ack) once it
-  // is in. The simulator's wait_mapping waits for that ack at its next odometry sample.
+  // is in, or, if no map follows this cloud, acknowledged at once. The simulator's wait_mapping
+  // waits for that ack before its next check tick or depth frame (or its next step).
   void on_cloud(const tabv_msgs_PointCloud& m) {
     odom_sub_.poll();
     QueuedCloud c;
@@ -95,6 +99,9 @@ class MappingComponent final : public Component {
     c.xyz.assign(m.xyz._buffer, m.xyz._buffer + m.xyz._length);
     c.width = m.width;
     c.height = m.height;
+    c.publishes = c.stamp_ns >= next_publish_ns_;  // clouds come in stamp order
+    if (c.publishes) next_publish_ns_ = c.stamp_ns + static_cast<int64_t>(1e9 / params_.publish_rate_hz);
+    if (!c.publishes) acknowledge(c.stamp_ns);
     queue_.push_back(std::move(c));
     drain(false);
     if (queue_.size() > kMaxQueued) drain(true);  // no pose is coming: insert with what there is
@@ -104,19 +111,23 @@ class MappingComponent final : public Component {
     while (!queue_.empty() && (force || newest_pose_ns_ >= queue_.front().stamp_ns)) {
       const QueuedCloud& c = queue_.front();
       process_cloud(c);
-      if (c.stamp_ns >= next_publish_ns_) {
+      if (c.publishes) {
         publish_map();
-        next_publish_ns_ = c.stamp_ns + static_cast<int64_t>(1e9 / params_.publish_rate_hz);
+        acknowledge(c.stamp_ns);
       }
-      tabv_msgs_Clock ack{c.stamp_ns};
-      ack_pub_.publish(ack);
       queue_.pop_front();
       force = false;
     }
   }
 
+  void acknowledge(int64_t stamp_ns) {
+    tabv_msgs_Clock ack{stamp_ns};
+    ack_pub_.publish(ack);
+  }
+
   struct QueuedCloud {
     int64_t stamp_ns = 0;
+    bool publishes = false;  ///< the map is published (if it changed) once this cloud is in
     std::string frame;
     std::vector<float> xyz;
     uint32_t width = 0;

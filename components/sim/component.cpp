@@ -90,7 +90,7 @@ struct SimComponentParams {
       {"",
        {},
        {},
-       "lockstep also on mapping_ack: each cloud is mapped before the next step (with wait_planner or "
+       "lockstep also on mapping_ack: each cloud's ack before the next step (with wait_planner or "
        "wait_mission: before the next check tick or depth frame)"});
     v("wait_planner", wait_planner,
       {"", {}, {}, "lockstep also on planner_ack every planner_period_s: planning takes no sim time"});

@@ -13,8 +13,8 @@ components:
       start_z_m: 1.0
       world_file: ../worlds/pillars.yaml
       wait_control_command: true
-      # Each cloud is mapped before the next step: clearing the open view of a cloud (no-return
-      # rays, 15-20 ms) is slower than the sim's faster-than-real-time pace.
+      # Each cloud's ack before the next step: clearing the open view of a cloud (no-return rays,
+      # 15-20 ms) is slower than the sim's faster-than-real-time pace, and its input holds two.
       wait_mapping: true
       lockstep_timeout_s: 0.5
   - name: mission

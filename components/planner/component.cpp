@@ -12,6 +12,7 @@
 // | planner_ack| out | tabv::msgs::Clock        | check_rate_hz (stamp checked)     | reliable |
 // | ~/status   | out | tabv::msgs::Status       | per plan attempt and status_period_s | reliable |
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -185,13 +186,16 @@ class PlannerComponent final : public Component {
   // The ESDF over the planning window from the latest map (free space without one).
   std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, double* build_ms) {
     const auto t0 = std::chrono::steady_clock::now();
-    mapping::OccupancyGrid grid =
-        mapping::OccupancyGrid::aligned(window.min(), window.max(), p_.replan.esdf_resolution_m,
-                                        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
-    if (map_) map_->rasterise(&grid);
-    last_occupied_voxels_ = grid.count(mapping::CellState::kOccupied);
-    auto esdf = std::make_shared<mapping::Esdf>(esdf_options_);
-    esdf->build(grid);
+    grid_.reset_aligned(window.min(), window.max(), p_.replan.esdf_resolution_m,
+                        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
+    if (map_) map_->rasterise(&grid_);
+    last_occupied_voxels_ = grid_.count(mapping::CellState::kOccupied);
+    // Two ESDFs in turn: a build reuses the buffers of the one before the field in use (Esdf::build
+    // overwrites them all) instead of allocating and faulting in some 10 MB four times a second.
+    std::shared_ptr<mapping::Esdf>& esdf = esdfs_[next_esdf_];
+    next_esdf_ = 1 - next_esdf_;
+    if (!esdf || esdf.use_count() > 1) esdf = std::make_shared<mapping::Esdf>(esdf_options_);
+    esdf->build(grid_);
     *build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return std::make_shared<EsdfField>(esdf);
   }
@@ -338,6 +342,9 @@ class PlannerComponent final : public Component {
   StatusPublisher status_;
   std::shared_ptr<mapping::OccupancyMap> map_;
   std::shared_ptr<EsdfField> field_;
+  mapping::OccupancyGrid grid_;                          ///< field_for's input, kept for its storage
+  std::array<std::shared_ptr<mapping::Esdf>, 2> esdfs_;  ///< the field's and the spare (field_for)
+  int next_esdf_ = 0;
   bool map_changed_ = false;
   bool goal_has_heading_ = false;
   double next_status_s_ = 0.0;

@@ -46,6 +46,13 @@ void OccupancyGrid::reset(const Eigen::Vector3d& min_W, const Eigen::Vector3i& s
 
 OccupancyGrid OccupancyGrid::aligned(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W, double resolution_m,
                                      CellState fill) {
+  OccupancyGrid grid;
+  grid.reset_aligned(min_W, max_W, resolution_m, fill);
+  return grid;
+}
+
+void OccupancyGrid::reset_aligned(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W, double resolution_m,
+                                  CellState fill) {
   if (!(resolution_m > 0.0)) throw std::invalid_argument("OccupancyGrid::aligned: resolution_m must be > 0");
   if (!min_W.allFinite() || !max_W.allFinite() || (max_W.array() <= min_W.array()).any()) {
     throw std::invalid_argument("OccupancyGrid::aligned: need finite min_W < max_W in every axis");
@@ -54,7 +61,7 @@ OccupancyGrid OccupancyGrid::aligned(const Eigen::Vector3d& min_W, const Eigen::
   const Eigen::Vector3d lo = ((min_W / resolution_m).array() + 1e-9).floor() * resolution_m;
   const Eigen::Vector3d hi = ((max_W / resolution_m).array() - 1e-9).ceil() * resolution_m;
   const Eigen::Vector3i size = ((hi - lo) / resolution_m).array().round().cast<int>();
-  return OccupancyGrid(lo, size.cwiseMax(1), resolution_m, fill);
+  reset(lo, size.cwiseMax(1), resolution_m, fill);
 }
 
 bool OccupancyGrid::voxel_of(const Eigen::Vector3d& p_W, Eigen::Vector3i* ijk) const {

@@ -34,6 +34,9 @@ class OccupancyGrid {
   /// of resolution_m (so that voxels line up with an OctoMap of the same resolution).
   static OccupancyGrid aligned(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W, double resolution_m,
                                CellState fill = CellState::kUnknown);
+  /// aligned() into this grid, reusing the storage when it is large enough.
+  void reset_aligned(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W, double resolution_m,
+                     CellState fill = CellState::kUnknown);
 
   const Eigen::Vector3d& min_W() const { return min_W_; }
   Eigen::Vector3d max_W() const { return min_W_ + size_.cast<double>() * resolution_m_; }

@@ -146,8 +146,8 @@ class PlannerComponent final : public Component {
     try {
       mapping::OccupancyMapOptions o;
       o.resolution_m = m.resolution_m;
-      map_ = std::make_shared<mapping::OccupancyMap>(
-          mapping::OccupancyMap::from_binary(m.octomap_binary._buffer, m.octomap_binary._length, o));
+      // Rasterised from the stream itself: building the octree of every map cost about 9 ms.
+      map_ = std::make_shared<mapping::PackedOccupancyMap>(m.octomap_binary._buffer, m.octomap_binary._length, o);
       map_changed_ = true;
       map_stamp_ns_ = m.header.stamp_ns;
     } catch (const std::exception& e) {
@@ -340,7 +340,7 @@ class PlannerComponent final : public Component {
   int64_t check_period_ns_ = 100'000'000;
   Message<tabv_msgs_Trajectory> traj_msg_;
   StatusPublisher status_;
-  std::shared_ptr<mapping::OccupancyMap> map_;
+  std::shared_ptr<mapping::PackedOccupancyMap> map_;
   std::shared_ptr<EsdfField> field_;
   mapping::OccupancyGrid grid_;                          ///< field_for's input, kept for its storage
   std::array<std::shared_ptr<mapping::Esdf>, 2> esdfs_;  ///< the field's and the spare (field_for)

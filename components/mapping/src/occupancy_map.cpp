@@ -143,6 +143,32 @@ class PathSearch {
   std::array<const octomap::OcTreeNode*, 17> path_{};  ///< its nodes from the root (16 levels)
 };
 
+// The box rasterise() asks OctoMap for: slightly inside the grid's, so that the bounding keys are
+// those of the box's own voxels.
+void rasterise_box(const OccupancyGrid& grid, octomap::point3d* bmin, octomap::point3d* bmax) {
+  const double eps = 1e-4 * grid.resolution_m();
+  *bmin = to_om(Eigen::Vector3d(grid.min_W().array() + eps));
+  *bmax = to_om(Eigen::Vector3d(grid.max_W().array() - eps));
+}
+
+// Sets the grid voxels whose centre lies in the leaf's cube [c - half, c + half) to st.
+void fill_leaf(const octomap::point3d& c, double half, CellState st, OccupancyGrid* grid) {
+  const double h = grid->resolution_m();
+  const Eigen::Vector3d& lo = grid->min_W();
+  const Eigen::Vector3i n = grid->size();
+  int r0[3], r1[3];
+  for (int a = 0; a < 3; ++a) {
+    r0[a] = std::max(0, static_cast<int>(std::ceil((c(a) - half - lo[a]) / h - 0.5 - 1e-6)));
+    r1[a] = std::min(n[a] - 1, static_cast<int>(std::ceil((c(a) + half - lo[a]) / h - 0.5 - 1e-6)) - 1);
+    if (r0[a] > r1[a]) return;
+  }
+  for (int k = r0[2]; k <= r1[2]; ++k) {
+    for (int j = r0[1]; j <= r1[1]; ++j) {
+      for (int i = r0[0]; i <= r1[0]; ++i) grid->set(i, j, k, st);
+    }
+  }
+}
+
 std::unique_ptr<octomap::OcTree> make_tree(const OccupancyMapOptions& o) {
   if (!(o.resolution_m > 0.0)) throw std::invalid_argument("OccupancyMap: resolution_m must be > 0");
   auto tree = std::make_unique<octomap::OcTree>(o.resolution_m);
@@ -239,31 +265,15 @@ double OccupancyMap::probability(const Eigen::Vector3d& p_W) const {
 void OccupancyMap::rasterise(OccupancyGrid* grid) const {
   std::fill(grid->cells().begin(), grid->cells().end(), CellState::kUnknown);
   if (tree_->getRoot() == nullptr) return;
-  const double h = grid->resolution_m();
-  const Eigen::Vector3d lo = grid->min_W();
-  const Eigen::Vector3i n = grid->size();
-  // Slightly inside the box, so that the bounding keys are those of the box's own voxels.
-  const double eps = 1e-4 * h;
-  const octomap::point3d bmin = to_om(Eigen::Vector3d(lo.array() + eps));
-  const octomap::point3d bmax = to_om(Eigen::Vector3d(grid->max_W().array() - eps));
+  octomap::point3d bmin, bmax;
+  rasterise_box(*grid, &bmin, &bmax);
+  // A box beyond the octree's keys (about 3.3 km at 0.1 m): OctoMap's box iterator then has no tree
+  // and crashed on the first leaf; the map has nothing there.
+  octomap::OcTreeKey kmin, kmax;
+  if (!tree_->coordToKeyChecked(bmin, kmin) || !tree_->coordToKeyChecked(bmax, kmax)) return;
   for (auto it = tree_->begin_leafs_bbx(bmin, bmax), end = tree_->end_leafs_bbx(); it != end; ++it) {
-    const CellState st = tree_->isNodeOccupied(*it) ? CellState::kOccupied : CellState::kFree;
-    const double half = 0.5 * it.getSize();
-    const octomap::point3d c = it.getCoordinate();
-    int r0[3], r1[3];
-    bool empty = false;
-    for (int a = 0; a < 3; ++a) {
-      // Grid voxels whose centre lies in [c - half, c + half).
-      r0[a] = std::max(0, static_cast<int>(std::ceil((c(a) - half - lo[a]) / h - 0.5 - 1e-6)));
-      r1[a] = std::min(n[a] - 1, static_cast<int>(std::ceil((c(a) + half - lo[a]) / h - 0.5 - 1e-6)) - 1);
-      empty = empty || r0[a] > r1[a];
-    }
-    if (empty) continue;
-    for (int k = r0[2]; k <= r1[2]; ++k) {
-      for (int j = r0[1]; j <= r1[1]; ++j) {
-        for (int i = r0[0]; i <= r1[0]; ++i) grid->set(i, j, k, st);
-      }
-    }
+    fill_leaf(it.getCoordinate(), 0.5 * it.getSize(),
+              tree_->isNodeOccupied(*it) ? CellState::kOccupied : CellState::kFree, grid);
   }
 }
 
@@ -305,6 +315,164 @@ std::vector<std::uint8_t> OccupancyMap::to_binary() const {
   tree_->writeBinaryData(ss);
   const std::string s = ss.str();
   return std::vector<std::uint8_t>(s.begin(), s.end());
+}
+
+// ---- PackedOccupancyMap -------------------------------------------------------------------------
+//
+// The stream (OctoMap's binary format, as OccupancyOcTreeBase::writeBinaryData writes it): a node
+// is two bytes, two bits per child 0..7 (children 0-3 in the first byte, 4-7 in the second, child
+// i at bits 2i and 2i + 1): 00 none, 01 (bit 2i set) a free leaf, 10 an occupied leaf, 11 a node
+// with children, whose own node follows, depth first, children in order. Read back by OctoMap, a
+// leaf holds the clamping bound of its kind, a node with children the largest log-odds below it
+// (the root: the upper clamping bound), a node "with children" that has none the lowest float.
+
+namespace {
+[[noreturn]] void throw_not_a_stream(std::size_t size, double resolution_m, const char* why) {
+  throw std::runtime_error("OccupancyMap::from_binary: " + std::to_string(size) +
+                           " bytes are not an OctoMap binary stream at resolution " + std::to_string(resolution_m) +
+                           " m (" + why + ")");
+}
+unsigned child_code(const std::uint8_t* node, unsigned i) { return (node[i / 4] >> (2 * (i % 4))) & 3u; }
+constexpr unsigned kFreeLeaf = 1, kOccupiedLeaf = 2, kInner = 3;
+}  // namespace
+
+PackedOccupancyMap::PackedOccupancyMap(const std::uint8_t* data, std::size_t size, const OccupancyMapOptions& options)
+    : options_(options), tree_(make_tree(options)) {
+  if (size == 0) return;  // an empty tree writes nothing
+  if (data == nullptr)
+    throw std::runtime_error("OccupancyMap::from_binary: null data with size " + std::to_string(size));
+  if (size > std::numeric_limits<std::uint32_t>::max()) throw_not_a_stream(size, options.resolution_m, "too large");
+  data_.assign(data, data + size);
+  // Depth first with an explicit stack (a stream may nest deeper than the tree). A frame is a node
+  // whose children are being read: its inner children still to come, and its inner_ entry.
+  struct Frame {
+    int pending;
+    std::size_t inner;
+    bool any_occupied, any_free;
+  };
+  std::vector<Frame> stack;
+  std::size_t pos = 0;
+  const auto read_node = [&](std::size_t inner_index) {
+    if (pos + 2 > size) throw_not_a_stream(size, options.resolution_m, "stream ended early");
+    const std::uint8_t* node = data_.data() + pos;
+    pos += 2;
+    Frame f{0, inner_index, false, false};
+    for (unsigned i = 0; i < 8; ++i) {
+      const unsigned code = child_code(node, i);
+      f.pending += code == kInner;
+      f.any_occupied = f.any_occupied || code == kOccupiedLeaf;
+      f.any_free = f.any_free || code == kFreeLeaf;
+    }
+    stack.push_back(f);
+  };
+  read_node(std::numeric_limits<std::size_t>::max());  // the root
+  while (!stack.empty()) {
+    Frame& top = stack.back();
+    if (top.pending > 0) {
+      --top.pending;
+      inner_.emplace_back();
+      read_node(inner_.size() - 1);
+      continue;
+    }
+    const Frame done = top;
+    stack.pop_back();
+    if (done.inner == std::numeric_limits<std::size_t>::max()) break;  // the root's subtree
+    Inner& in = inner_[done.inner];
+    in.end_offset = static_cast<std::uint32_t>(pos);
+    in.end_inner = static_cast<std::uint32_t>(inner_.size());
+    in.any_occupied = done.any_occupied;
+    in.any_free = done.any_free;
+    Frame& parent = stack.back();
+    parent.any_occupied = parent.any_occupied || done.any_occupied;
+    parent.any_free = parent.any_free || done.any_free;
+  }
+  if (pos != size) {
+    throw std::runtime_error("OccupancyMap::from_binary: trailing bytes after the octree (" + std::to_string(size) +
+                             " bytes; wrong resolution or not an OctoMap binary stream)");
+  }
+}
+
+PackedOccupancyMap::~PackedOccupancyMap() = default;
+PackedOccupancyMap::PackedOccupancyMap(PackedOccupancyMap&&) noexcept = default;
+PackedOccupancyMap& PackedOccupancyMap::operator=(PackedOccupancyMap&&) noexcept = default;
+
+// The leaves OctoMap's leaf_bbx_iterator visits on the tree from_binary builds: the root as it is,
+// then every child whose cube overlaps the key box, down to the tree's depth (a node there is a
+// leaf whatever it holds).
+struct PackedOccupancyMap::Walk {
+  const PackedOccupancyMap& map;
+  const octomap::OcTree& tree;
+  octomap::OcTreeKey min_key, max_key;
+  OccupancyGrid* grid;
+  CellState free_state, occupied_state, empty_state;
+  std::size_t pos = 0;    // the next node's bytes
+  std::size_t inner = 0;  // the next node's inner_ entry
+
+  // OcTreeBaseImpl::tree_max_val (protected there): the root's key, 2^15 for 16 levels.
+  unsigned max_key_val() const { return 1u << (tree.getTreeDepth() - 1); }
+  void leaf(const octomap::OcTreeKey& key, unsigned depth, CellState st) const {
+    fill_leaf(tree.keyToCoord(key, depth), 0.5 * tree.getNodeSize(depth), st, grid);
+  }
+  // The children of the node at `key`, `depth`, whose bytes are at pos.
+  void children(const octomap::OcTreeKey& key, unsigned depth) {
+    const std::uint8_t* node = map.data_.data() + pos;
+    pos += 2;
+    const unsigned child_depth = depth + 1;
+    const auto offset = static_cast<octomap::key_type>(max_key_val() >> child_depth);
+    for (unsigned i = 0; i < 8; ++i) {
+      const unsigned code = child_code(node, i);
+      if (code == 0) continue;
+      octomap::OcTreeKey child;
+      octomap::computeChildKey(i, offset, key, child);
+      bool overlaps = true;
+      for (int a = 0; a < 3; ++a) {
+        overlaps = overlaps && min_key[a] <= child[a] + offset && max_key[a] >= child[a] - offset;
+      }
+      if (code != kInner) {
+        if (overlaps) leaf(child, child_depth, code == kOccupiedLeaf ? occupied_state : free_state);
+        continue;
+      }
+      const Inner& in = map.inner_[inner];
+      if (!overlaps || child_depth == tree.getTreeDepth()) {
+        if (overlaps) {
+          leaf(child, child_depth, in.any_occupied ? occupied_state : in.any_free ? free_state : empty_state);
+        }
+        pos = in.end_offset;  // its subtree
+        inner = in.end_inner;
+        continue;
+      }
+      ++inner;
+      const std::uint8_t* own = map.data_.data() + pos;
+      if (own[0] == 0 && own[1] == 0) {  // "with children", but none: a leaf of the lowest float
+        leaf(child, child_depth, empty_state);
+        pos += 2;
+        continue;
+      }
+      children(child, child_depth);
+    }
+  }
+};
+
+void PackedOccupancyMap::rasterise(OccupancyGrid* grid) const {
+  std::fill(grid->cells().begin(), grid->cells().end(), CellState::kUnknown);
+  if (data_.empty()) return;
+  octomap::point3d bmin, bmax;
+  rasterise_box(*grid, &bmin, &bmax);
+  Walk walk{*this, *tree_, {}, {}, grid, CellState::kFree, CellState::kFree, CellState::kFree};
+  if (!tree_->coordToKeyChecked(bmin, walk.min_key) || !tree_->coordToKeyChecked(bmax, walk.max_key)) return;
+  const auto state = [this](float log_odds) {
+    return log_odds >= tree_->getOccupancyThresLog() ? CellState::kOccupied : CellState::kFree;
+  };
+  walk.free_state = state(tree_->getClampingThresMinLog());
+  walk.occupied_state = state(tree_->getClampingThresMaxLog());
+  walk.empty_state = state(-std::numeric_limits<float>::max());
+  const auto r = static_cast<octomap::key_type>(walk.max_key_val());
+  const octomap::OcTreeKey root(r, r, r);
+  if (data_[0] == 0 && data_[1] == 0) {  // a root without children: a leaf at the upper bound
+    walk.leaf(root, 0, walk.occupied_state);
+    return;
+  }
+  walk.children(root, 0);
 }
 
 OccupancyMap OccupancyMap::from_binary(const std::uint8_t* data, std::size_t size, const OccupancyMapOptions& options) {

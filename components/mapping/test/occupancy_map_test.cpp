@@ -4,12 +4,16 @@
 //  * hits only: octomap::OcTree::insertPointCloud, OctoMap's own scan insertion;
 //  * hits and no-return rays: a plain reference on OctoMap's public primitives (a KeySet of the
 //    ray keys, hits winning, then updateNode on every key, none skipped).
-// The trees must be the same leaf for leaf, to the bit of each log-odds value.
+// The trees must be the same leaf for leaf, to the bit of each log-odds value. And
+// PackedOccupancyMap, which rasterises the binary stream without building the octree, against
+// from_binary + rasterise on those maps, on hand-made streams and on broken ones.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "tabv/mapping/cloud_filter.hpp"
@@ -155,6 +159,113 @@ TEST(OccupancyMap, KnownVolumeIsTheSumOverTheLeaves) {
   for (auto it = map.octree().begin_leafs(); it != map.octree().end_leafs(); ++it) v += std::pow(it.getSize(), 3);
   EXPECT_NEAR(map.known_volume_m3(), v, 1e-9 * v);
   EXPECT_GT(v, 10.0);
+}
+
+// The grid of from_binary(bytes).rasterise() and of PackedOccupancyMap(bytes).rasterise(), or the
+// same error from both.
+// Returns the number of voxels known (free or occupied) and occupied.
+std::pair<std::size_t, std::size_t> expect_same_raster(const std::vector<std::uint8_t>& bytes,
+                                                       const OccupancyGrid& geometry, const std::string& what) {
+  OccupancyMapOptions options;
+  OccupancyGrid a = geometry, b = geometry;
+  std::string error_a, error_b;
+  try {
+    OccupancyMap::from_binary(bytes.data(), bytes.size(), options).rasterise(&a);
+  } catch (const std::exception& e) {
+    error_a = e.what();
+  }
+  try {
+    PackedOccupancyMap(bytes.data(), bytes.size(), options).rasterise(&b);
+  } catch (const std::exception& e) {
+    error_b = e.what();
+  }
+  EXPECT_EQ(error_a, error_b) << what;
+  if (!error_a.empty() || !error_b.empty()) return {0, 0};
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.cells().size(); ++i) differ += a.cells()[i] != b.cells()[i];
+  EXPECT_EQ(differ, 0u) << what << ": " << differ << " of " << a.cells().size() << " voxels differ";
+  return {a.cells().size() - a.count(CellState::kUnknown), a.count(CellState::kOccupied)};
+}
+
+std::vector<OccupancyGrid> windows() {
+  std::vector<OccupancyGrid> out;
+  out.push_back(OccupancyGrid::aligned({-1.0, -3.0, 0.0}, {9.0, 3.0, 2.5}, 0.1));       // the drive's window
+  out.push_back(OccupancyGrid::aligned({3.3, 0.2, 0.05}, {4.9, 1.9, 1.4}, 0.1));        // around the first pillar
+  out.push_back(OccupancyGrid::aligned({-20.0, -20.0, -1.0}, {20.0, 20.0, 4.0}, 0.2));  // larger than the map
+  out.push_back(OccupancyGrid({2.03, -1.51, 0.07}, {40, 33, 17}, 0.1));                 // off the lattice
+  out.push_back(OccupancyGrid({1.0, -2.0, 0.0}, {12, 9, 5}, 0.35));                     // coarser than the map
+  out.push_back(OccupancyGrid({30.0, 30.0, 0.0}, {10, 10, 10}, 0.1));                   // away from the map
+  out.push_back(OccupancyGrid({4000.0, 0.0, 0.0}, {10, 10, 10}, 0.1));                  // beyond the octree's keys
+  return out;
+}
+
+TEST(PackedOccupancyMap, RasterisesAsTheOctreeReadFromTheStream) {
+  const std::vector<FilteredCloud> clouds = drive_and_climb();
+  OccupancyMap map;
+  std::size_t occupied = 0;
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    map.insert(clouds[i].origin_W, clouds[i].hits_W, clouds[i].free_rays_W);
+    if (i % 15 != 0 && i + 1 != clouds.size()) continue;
+    const std::vector<std::uint8_t> bytes = map.to_binary();
+    for (const OccupancyGrid& w : windows()) {
+      occupied += expect_same_raster(bytes, w, "map after cloud " + std::to_string(i)).second;
+    }
+  }
+  EXPECT_GT(occupied, 10000u);
+  EXPECT_GT(map.to_binary().size(), 20000u);
+}
+
+TEST(PackedOccupancyMap, HandMadeAndBrokenStreams) {
+  // Two bits per child: 1 free leaf, 2 occupied leaf, 3 children follow.
+  const auto node = [](std::initializer_list<std::pair<unsigned, unsigned>> children) {
+    std::uint16_t bits = 0;
+    for (const auto& [i, code] : children) bits = static_cast<std::uint16_t>(bits | code << (2 * i));
+    return std::vector<std::uint8_t>{static_cast<std::uint8_t>(bits & 0xff), static_cast<std::uint8_t>(bits >> 8)};
+  };
+  const auto cat = [](std::vector<std::vector<std::uint8_t>> parts) {
+    std::vector<std::uint8_t> out;
+    for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+    return out;
+  };
+  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> streams;
+  streams.push_back({"empty", {}});
+  streams.push_back({"a root without children", node({})});
+  streams.push_back({"big leaves at the root", node({{0, 2}, {3, 1}, {6, 2}})});
+  // A chain of nodes down past the tree's 16 levels (read by OctoMap, used to the 16th) into the
+  // cube at the origin (child 7 of the root, then child 0 each level), with leaves on the way;
+  // and a node "with children" that has none.
+  std::vector<std::vector<std::uint8_t>> chain;
+  for (int d = 0; d < 20; ++d) {
+    chain.push_back(node({{d == 0 ? 7u : 0u, 3}, {1u + static_cast<unsigned>(d % 6), d % 3 == 0 ? 2u : 1u}}));
+  }
+  chain.push_back(node({{1, 1}, {5, 2}}));
+  streams.push_back({"deeper than the tree", cat(chain)});
+  std::vector<std::vector<std::uint8_t>> free_chain;
+  for (int d = 0; d < 18; ++d) free_chain.push_back(node({{d == 0 ? 7u : 0u, 3}}));
+  free_chain.push_back(node({{2, 1}}));
+  streams.push_back({"free below the 16th level", cat(free_chain)});
+  streams.push_back({"children promised, none given", cat({node({{0, 3}, {1, 2}}), node({})})});
+  const std::vector<std::uint8_t> good = cat(chain);
+  streams.push_back({"one byte", {0x03}});
+  streams.push_back({"ended early", std::vector<std::uint8_t>(good.begin(), good.end() - 3)});
+  streams.push_back({"ended early by one node", std::vector<std::uint8_t>(good.begin(), good.end() - 2)});
+  streams.push_back({"trailing bytes", cat({good, node({{0, 2}})})});
+  // At 0.1 m the 16-level tree spans +-3276.8 m: the windows near the origin see its smallest cubes.
+  std::vector<OccupancyGrid> grids = windows();
+  grids.push_back(OccupancyGrid({-0.05, -0.05, -0.05}, {12, 12, 12}, 0.02));
+  grids.push_back(OccupancyGrid({-0.3, -0.3, -0.3}, {60, 60, 60}, 0.02));
+  grids.push_back(OccupancyGrid({-3270.0, -3270.0, -3270.0}, {66, 66, 66}, 99.0));
+  std::size_t known = 0, occupied = 0;
+  for (const auto& [what, bytes] : streams) {
+    for (const OccupancyGrid& g : grids) {
+      const auto [k, o] = expect_same_raster(bytes, g, what);
+      known += k;
+      occupied += o;
+    }
+  }
+  EXPECT_GT(known, occupied);
+  EXPECT_GT(occupied, 1000u);
+  EXPECT_THROW(PackedOccupancyMap(nullptr, 4, OccupancyMapOptions{}), std::runtime_error);
 }
 
 }  // namespace

@@ -84,4 +84,38 @@ class OccupancyMap {
   std::unique_ptr<Scratch> scratch_;
 };
 
+/// An OccupancyMap's binary stream (to_binary: the occupancy message) used where it is: rasterise()
+/// writes the grid that from_binary(...).rasterise() writes, without building the octree (which
+/// allocates every node, and frees the previous map's: about 9 ms per map in the planner). The
+/// constructor walks the stream once, checks it as from_binary does and notes where each subtree
+/// ends, so that rasterise() skips the subtrees outside the grid's box as OctoMap's box iterator
+/// does.
+class PackedOccupancyMap {
+ public:
+  /// Copies the stream; throws std::runtime_error with from_binary's message if it is not one.
+  PackedOccupancyMap(const std::uint8_t* data, std::size_t size, const OccupancyMapOptions& options);
+  ~PackedOccupancyMap();
+  PackedOccupancyMap(PackedOccupancyMap&&) noexcept;
+  PackedOccupancyMap& operator=(PackedOccupancyMap&&) noexcept;
+
+  /// As OccupancyMap::rasterise on the map the stream holds.
+  void rasterise(OccupancyGrid* grid) const;
+  std::size_t size_bytes() const { return data_.size(); }
+
+ private:
+  /// Per inner node below the root, in stream order: where its subtree ends, and what a leaf at
+  /// the tree's full depth makes of its children (OctoMap keeps their largest log-odds there).
+  struct Inner {
+    std::uint32_t end_offset = 0;  ///< byte after its subtree
+    std::uint32_t end_inner = 0;   ///< index of the first inner node after its subtree
+    bool any_occupied = false;
+    bool any_free = false;
+  };
+  struct Walk;
+  OccupancyMapOptions options_;
+  std::unique_ptr<octomap::OcTree> tree_;  ///< empty: the key and coordinate arithmetic
+  std::vector<std::uint8_t> data_;
+  std::vector<Inner> inner_;
+};
+
 }  // namespace tabv::mapping

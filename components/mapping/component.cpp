@@ -112,8 +112,14 @@ class MappingComponent final : public Component {
       const QueuedCloud& c = queue_.front();
       process_cloud(c);
       if (c.publishes) {
-        publish_map();
+        const bool published = publish_map();
         acknowledge(c.stamp_ns);
+        // After the ack, so that the simulator need not wait for it: the status of this map.
+        if (published) {
+          known_volume_m3_ = mapper_.map().known_volume_m3();
+          publish_status(StatusLevel::kInfo, "ok");
+          insert_ms_max_ = 0.0;
+        }
       }
       queue_.pop_front();
       force = false;
@@ -150,16 +156,15 @@ class MappingComponent final : public Component {
     publish_status(StatusLevel::kWarn, std::string(to_string(r.status)) + " dropped: " + r.message);
   }
 
-  void publish_map() {
-    if (mapper_.map_version() == published_version_) return;
+  // Publishes the map if it changed since the last time; returns whether it did.
+  bool publish_map() {
+    if (mapper_.map_version() == published_version_) return false;
     published_version_ = mapper_.map_version();
-    binary_ = mapper_.map().to_binary();
+    mapper_.map().write_binary(&binary_);
     map_msg_->header.stamp_ns = last_inserted_ns_;  // the newest cloud in the map
     borrow_sequence(map_msg_->octomap_binary, binary_.data(), binary_.size());
     map_pub_.publish(*map_msg_);
-    known_volume_m3_ = mapper_.map().known_volume_m3();
-    publish_status(StatusLevel::kInfo, "ok");
-    insert_ms_max_ = 0.0;
+    return true;
   }
 
   void publish_status(StatusLevel level, const std::string& message) {

@@ -277,12 +277,44 @@ void OccupancyMap::rasterise(OccupancyGrid* grid) const {
   }
 }
 
+namespace {
+// The sum over the leaves below `node` in the order of OctoMap's leaf iterator (children 0..7,
+// depth first; a node at the tree's depth is a leaf), so that the sum is the same to the bit. A
+// recursion over the nodes instead of the iterator's stack: about 4 times faster.
+void add_leaf_volumes(const octomap::OcTree& tree, const octomap::OcTreeNode* node, unsigned depth, double* v) {
+  if (depth == tree.getTreeDepth() || !tree.nodeHasChildren(node)) {
+    const double s = tree.getNodeSize(depth);
+    *v += s * s * s;
+    return;
+  }
+  for (unsigned i = 0; i < 8; ++i) {
+    if (tree.nodeChildExists(node, i)) add_leaf_volumes(tree, tree.getNodeChild(node, i), depth + 1, v);
+  }
+}
+
+// OccupancyOcTreeBase::writeBinaryNode's bytes (see PackedOccupancyMap below for the format),
+// straight into a byte vector: it wrote each byte through std::ostream::write.
+void write_binary_node(const octomap::OcTree& tree, const octomap::OcTreeNode* node, std::vector<std::uint8_t>* out) {
+  unsigned bits = 0;
+  bool inner[8] = {};
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;
+    const octomap::OcTreeNode* child = tree.getNodeChild(node, i);
+    inner[i] = tree.nodeHasChildren(child);
+    const unsigned code = inner[i] ? 3u : tree.isNodeOccupied(child) ? 2u : 1u;
+    bits |= code << (2 * i);
+  }
+  out->push_back(static_cast<std::uint8_t>(bits & 0xffu));
+  out->push_back(static_cast<std::uint8_t>(bits >> 8));
+  for (unsigned i = 0; i < 8; ++i) {
+    if (inner[i]) write_binary_node(tree, tree.getNodeChild(node, i), out);
+  }
+}
+}  // namespace
+
 double OccupancyMap::known_volume_m3() const {
   double v = 0.0;
-  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
-    const double s = it.getSize();
-    v += s * s * s;
-  }
+  if (tree_->getRoot() != nullptr) add_leaf_volumes(*tree_, tree_->getRoot(), 0, &v);
   return v;
 }
 
@@ -311,10 +343,14 @@ std::vector<Eigen::Vector3d> OccupancyMap::occupied_voxels() const {
 double OccupancyMap::resolution_m() const { return tree_->getResolution(); }
 
 std::vector<std::uint8_t> OccupancyMap::to_binary() const {
-  std::stringstream ss(std::ios::out | std::ios::in | std::ios::binary);
-  tree_->writeBinaryData(ss);
-  const std::string s = ss.str();
-  return std::vector<std::uint8_t>(s.begin(), s.end());
+  std::vector<std::uint8_t> out;
+  write_binary(&out);
+  return out;
+}
+
+void OccupancyMap::write_binary(std::vector<std::uint8_t>* out) const {
+  out->clear();
+  if (tree_->getRoot() != nullptr) write_binary_node(*tree_, tree_->getRoot(), out);
 }
 
 // ---- PackedOccupancyMap -------------------------------------------------------------------------

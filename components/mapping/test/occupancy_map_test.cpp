@@ -10,8 +10,10 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -151,14 +153,32 @@ TEST(OccupancyMap, InsertWithNoReturnRaysEqualsThePlainReference) {
   EXPECT_GT(clamped, 1000u);
 }
 
-TEST(OccupancyMap, KnownVolumeIsTheSumOverTheLeaves) {
+// known_volume_m3 is the sum over OctoMap's leaf iterator to the bit, and to_binary is
+// OctoMap's writeBinaryData byte for byte, on the map as it grows.
+TEST(OccupancyMap, KnownVolumeAndBinaryStreamAreOctomaps) {
   const std::vector<FilteredCloud> clouds = drive_and_climb();
   OccupancyMap map;
-  for (std::size_t i = 0; i < 10; ++i) map.insert(clouds[i].origin_W, clouds[i].hits_W, clouds[i].free_rays_W);
-  double v = 0.0;
-  for (auto it = map.octree().begin_leafs(); it != map.octree().end_leafs(); ++it) v += std::pow(it.getSize(), 3);
-  EXPECT_NEAR(map.known_volume_m3(), v, 1e-9 * v);
-  EXPECT_GT(v, 10.0);
+  EXPECT_EQ(map.known_volume_m3(), 0.0);
+  EXPECT_TRUE(map.to_binary().empty());
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    map.insert(clouds[i].origin_W, clouds[i].hits_W, clouds[i].free_rays_W);
+    if (i % 10 != 0 && i + 1 != clouds.size()) continue;
+    double v = 0.0;
+    for (auto it = map.octree().begin_leafs(); it != map.octree().end_leafs(); ++it) {
+      const double size = it.getSize();
+      v += size * size * size;
+    }
+    EXPECT_EQ(map.known_volume_m3(), v) << "cloud " << i;
+    EXPECT_GT(v, 10.0);
+    std::stringstream ss(std::ios::out | std::ios::in | std::ios::binary);
+    map.octree().writeBinaryData(ss);
+    const std::string expected = ss.str();
+    const std::vector<std::uint8_t> bytes = map.to_binary();
+    ASSERT_EQ(bytes.size(), expected.size()) << "cloud " << i;
+    EXPECT_TRUE(std::equal(bytes.begin(), bytes.end(), expected.begin(),
+                           [](std::uint8_t a, char b) { return a == static_cast<std::uint8_t>(b); }))
+        << "cloud " << i;
+  }
 }
 
 // The grid of from_binary(bytes).rasterise() and of PackedOccupancyMap(bytes).rasterise(), or the

@@ -72,6 +72,8 @@ class OccupancyMap {
   /// The octree as OctoMap's binary stream (octomap::OcTree::writeBinaryData: max-likelihood
   /// free/occupied, as octomap_msgs' binary maps).
   std::vector<std::uint8_t> to_binary() const;
+  /// The same into *out (its storage reused).
+  void write_binary(std::vector<std::uint8_t>* out) const;
   /// Reads such a stream; throws std::runtime_error naming what is wrong if it is not one.
   static OccupancyMap from_binary(const std::uint8_t* data, std::size_t size, const OccupancyMapOptions& options);
 

@@ -4,7 +4,7 @@
 // | port             | dir | IDL type                       | rate               | QoS      |
 // |------------------|-----|--------------------------------|--------------------|----------|
 // | imu              | in  | tabv::msgs::Imu                | 1 kHz (drives it)  | reliable |
-// | rotor_speed      | in  | tabv::msgs::RotorSpeeds        | 1 kHz              | reliable |
+// | rotor_speed      | in  | tabv::msgs::RotorSpeeds        | 1 kHz (polled)     | reliable |
 // | control_cmd      | in  | tabv::msgs::ControlCommand     | 200 Hz (NMPC)      | reliable |
 // | rotor_thrust_cmd | out | tabv::msgs::RotorThrustCommand | one per IMU sample | reliable |
 // | ~/status         | out | tabv::msgs::Status             | 10 Hz              | reliable |
@@ -75,14 +75,20 @@ class IndiComponent final : public Component {
     set_string(cmd_->header.frame_id, "body");
     control_sub_ = ctx.subscribe<tabv_msgs_ControlCommand>(
         "control_cmd", QosProfile::reliable(), [this](const tabv_msgs_ControlCommand& m) { on_control(m); });
+    // Read only when an IMU sample is answered (answer_imu polls it): a rotor speed sample does
+    // not wake the executor (the simulator writes it just before the IMU sample of its step).
+    SubscribeOptions polled;
+    polled.wake = false;
     speed_sub_ = ctx.subscribe<tabv_msgs_RotorSpeeds>(
-        "rotor_speed", QosProfile::reliable(), [this](const tabv_msgs_RotorSpeeds& m) {
+        "rotor_speed", QosProfile::reliable(),
+        [this](const tabv_msgs_RotorSpeeds& m) {
           for (int i = 0; i < 4; ++i) measurement_.rotor_speed_rpm[static_cast<size_t>(i)] = m.speed_rpm[i];
           measurement_.rotor_speed_stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
-        });
+        },
+        polled);
     ctx.subscribe<tabv_msgs_Imu>("imu", QosProfile::reliable(), [this](const tabv_msgs_Imu& m) { on_imu(m); });
     if (lockstep_period_ns_ > 0) {
-      ctx.add_wall_timer(0.001, [this] {
+      ctx.add_wall_timer(0.01, [this] {  // only notices a lockstep timeout
         if (imu_waiting_ && steady_ns() - imu_wait_since_ns_ > lockstep_timeout_ns_) {
           if (timeouts_ == 0) {
             ctx_.fail_run("lockstep timeout: no control command for an IMU sample");  // logs it as an error

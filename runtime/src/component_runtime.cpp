@@ -162,8 +162,10 @@ void ComponentRuntime::add_subscription(const std::string& port, const dds_topic
   sub->condition =
       dds_check(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition on '" + topic + "'");
   sub->topic = topic;
-  dds_check(dds_waitset_attach(waitset_, sub->condition, static_cast<dds_attach_t>(subscriptions_.size() + 1)),
-            "attach reader of '" + topic + "' to the executor of " + full_name_);
+  if (options.wake) {
+    dds_check(dds_waitset_attach(waitset_, sub->condition, static_cast<dds_attach_t>(subscriptions_.size() + 1)),
+              "attach reader of '" + topic + "' to the executor of " + full_name_);
+  }
   subscriptions_.push_back(std::move(sub));
   ports_.push_back({PortInfo::Direction::kSubscription, port, topic, type_name_of(desc), profile, options.required});
 }

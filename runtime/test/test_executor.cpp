@@ -218,6 +218,55 @@ components:
   dds_delete(pp);
 }
 
+// An input with SubscribeOptions::wake false is never served by the executor: only poll() takes it
+// (here the "trigger" callback's).
+TEST(Executor, AnInputThatDoesNotWakeIsTakenByPollOnly) {
+  auto g = make_graph(R"(
+components:
+  - name: probe
+    library: tabv_test_probe
+    params: {required: false, work_s: 0, timer_period_s: 0.001, data_wakes: false}
+)");
+  auto* probe = static_cast<test::Probe*>(g->component("/probe"));
+  dds_entity_t pp = dds::create_participant(g->domain(), "/test_nowake_pub", dds::kUserDataTool);
+  dds_qos_t* q = QosProfile::reliable().to_dds();
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_entity_t data_w =
+      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
+  dds_entity_t trig_w =
+      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/trigger", nullptr, nullptr), q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_TRUE(wait_for(
+      [&] {
+        dds_publication_matched_status_t a{}, b{};
+        dds_get_publication_matched_status(data_w, &a);
+        dds_get_publication_matched_status(trig_w, &b);
+        return a.current_count > 0 && b.current_count > 0;
+      },
+      5s));
+  g->start();
+  tabv_msgs_Ping msg{};
+  for (int k = 0; k < 5; ++k) {
+    msg.seq = static_cast<uint64_t>(k);
+    dds_write(data_w, &msg);
+  }
+  std::this_thread::sleep_for(200ms);  // the executor runs its 1 ms timer meanwhile
+  EXPECT_EQ(probe->data_calls.load(), 0);
+  msg.seq = 7;
+  dds_write(trig_w, &msg);
+  EXPECT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> l(probe->mutex);
+        return !probe->trigger_pairs.empty();
+      },
+      5s));
+  g->stop();
+  EXPECT_EQ(probe->data_calls.load(), 5);
+  ASSERT_EQ(probe->trigger_pairs.size(), 1u);
+  EXPECT_EQ(probe->trigger_pairs[0], std::make_pair(int64_t{7}, int64_t{4}));
+  dds_delete(pp);
+}
+
 TEST(Executor, PollDeliversNewestInputFirst) {
   int mismatches = -1, pairs = 0;
   run_poll_case(true, &mismatches, &pairs);

@@ -161,7 +161,7 @@ TEST(GraphLoad, LibraryWithoutRegistrationSymbol) {
 
 TEST(GraphLoad, AbiVersionMismatch) {
   const std::string e = graph_error("components:\n  - {name: a, library: tabv_test_bad_abi}\n");
-  EXPECT_TRUE(contains(e, "was built for component ABI version 999, this runtime has version 3: rebuild the library"))
+  EXPECT_TRUE(contains(e, "was built for component ABI version 999, this runtime has version 4: rebuild the library"))
       << e;
   EXPECT_EQ(std::getenv("TABV_TEST_BAD_ABI_LOADED"), nullptr);
 }

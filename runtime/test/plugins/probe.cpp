@@ -37,9 +37,15 @@ Probe::Probe(Context& ctx) : ctx_(ctx) {
   if (wall_period_s > 0.0) ctx.add_wall_timer(wall_period_s, [this] { wall_timer_calls.fetch_add(1); });
   // "trigger" (subscribed before "data", so without poll() it would be handled first) records the
   // newest data sequence number seen after polling "data".
+  SubscribeOptions data_options = optional;
+  data_options.wake = ctx.params().get("data_wakes", true, {"", {}, {}, "a data sample wakes the executor"});
   data_ = ctx.subscribe<tabv_msgs_Ping>(
-      "data", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { last_data_seq = static_cast<int64_t>(m.seq); },
-      optional);
+      "data", QosProfile::reliable(),
+      [this](const tabv_msgs_Ping& m) {
+        last_data_seq = static_cast<int64_t>(m.seq);
+        data_calls.fetch_add(1);
+      },
+      data_options);
   ctx.add_timer(timer_period_s, [this] {
     enter();
     timer_times_ns.push_back(ctx_.clock().now_ns());

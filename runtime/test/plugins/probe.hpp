@@ -15,6 +15,7 @@ class Probe final : public Component {
   std::vector<int64_t> timer_times_ns;  // written on the executor thread; read after stop
   std::atomic<int> wall_timer_calls{0};
   int64_t last_data_seq = -1;
+  std::atomic<int> data_calls{0};
   std::vector<std::pair<int64_t, int64_t>> trigger_pairs;  // (trigger seq, newest data seq then)
 
  private:

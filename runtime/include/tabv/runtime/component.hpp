@@ -35,8 +35,8 @@
 
 /// Bumped whenever Context, Component or the registration entry change layout or meaning. The loader
 /// refuses a library built against another version (see TABV_REGISTER_COMPONENT). 3: the exported
-/// constant tabv_component_abi.
-#define TABV_COMPONENT_ABI_VERSION 3u
+/// constant tabv_component_abi. 4: SubscribeOptions::wake.
+#define TABV_COMPONENT_ABI_VERSION 4u
 
 namespace tabv {
 
@@ -91,6 +91,10 @@ struct SubscribeOptions {
   bool required = true;
   /// Maximum samples taken per wake-up (the rest are taken on the next round).
   int max_batch = 16;
+  /// False: a sample does not wake the executor; the component takes the input with
+  /// Subscription::poll() only (one it reads when another input comes: INDI's rotor speeds, which
+  /// the simulator writes just before each IMU sample, would wake it twice per step).
+  bool wake = true;
 };
 
 namespace detail {

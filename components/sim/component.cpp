@@ -196,7 +196,9 @@ class SimComponent final : public Component {
         optional);
     planner_period_ns_ = static_cast<int64_t>(std::llround(p_.planner_period_s * 1e9));
     dt_ns_ = static_cast<int64_t>(std::llround(sim_->timestep_s() * 1e9));
-    ctx.add_wall_timer(0.001, [this] { pump(); });
+    // In lockstep the answers drive the stepping; the pump only starts it and notices a lockstep
+    // timeout, so it need not wake the executor every millisecond (a free or paced simulator needs it).
+    ctx.add_wall_timer(p_.lockstep && !ctx.realtime() ? 0.01 : 0.001, [this] { pump(); });
   }
 
  private:

@@ -12,11 +12,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool finite2(const Eigen::Vector2d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
-// Rotates a world xy offset into the box's own axes (rotation by -yaw).
+// Rotates a world xy offset into the box's own axes (rotation by -yaw); cs = (cos, sin) of the yaw.
+Eigen::Vector2d to_box_axes(const Eigen::Vector2d& cs, const Eigen::Vector2d& d_xy) {
+  return {cs.x() * d_xy.x() + cs.y() * d_xy.y(), -cs.y() * d_xy.x() + cs.x() * d_xy.y()};
+}
+Eigen::Vector2d yaw_cos_sin(const Obstacle& o) { return {std::cos(o.yaw_rad), std::sin(o.yaw_rad)}; }
 Eigen::Vector2d to_box_axes(const Obstacle& o, const Eigen::Vector2d& d_xy) {
-  const double c = std::cos(o.yaw_rad);
-  const double s = std::sin(o.yaw_rad);
-  return {c * d_xy.x() + s * d_xy.y(), -s * d_xy.x() + c * d_xy.y()};
+  return to_box_axes(yaw_cos_sin(o), d_xy);
 }
 
 Eigen::Vector2d from_box_axes(const Obstacle& o, const Eigen::Vector2d& d_local) {
@@ -172,15 +174,18 @@ double obstacle_signed_distance(const Obstacle& o, const Eigen::Vector3d& p_W, E
   return out_len + inside;
 }
 
-bool intersect_ray(const Obstacle& o, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
-                   double* t_hit) {
+namespace {
+// intersect_ray with the box's (cos, sin) of its yaw given (World keeps them: a ray cast tests
+// many boxes, and sin and cos were a fifth of the depth camera's time).
+bool intersect_ray_cs(const Obstacle& o, const Eigen::Vector2d& cs, const Eigen::Vector3d& origin,
+                      const Eigen::Vector3d& direction, double t_max, double* t_hit) {
   double t_in = -kInf;
   double t_out = kInf;
   if (!slab(origin.z(), direction.z(), o.base_z_m, o.top_z_m(), &t_in, &t_out)) return false;
   const Eigen::Vector2d d_xy = origin.head<2>() - o.center_xy_m;
   if (o.shape == Obstacle::Shape::kBox) {
-    const Eigen::Vector2d lo = to_box_axes(o, d_xy);
-    const Eigen::Vector2d ld = to_box_axes(o, direction.head<2>());
+    const Eigen::Vector2d lo = to_box_axes(cs, d_xy);
+    const Eigen::Vector2d ld = to_box_axes(cs, direction.head<2>());
     if (!slab(lo.x(), ld.x(), -o.half_size_xy_m.x(), o.half_size_xy_m.x(), &t_in, &t_out)) {
       return false;
     }
@@ -214,6 +219,12 @@ bool intersect_ray(const Obstacle& o, const Eigen::Vector3d& origin, const Eigen
   *t_hit = t;
   return true;
 }
+}  // namespace
+
+bool intersect_ray(const Obstacle& o, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
+                   double* t_hit) {
+  return intersect_ray_cs(o, yaw_cos_sin(o), origin, direction, t_max, t_hit);
+}
 
 // ---- World ---------------------------------------------------------------------------------------
 
@@ -239,6 +250,7 @@ World::World(WorldInfo info, std::vector<Obstacle> obstacles, double grid_cell_m
       throw std::invalid_argument(os.str());
     }
     max_top_z_m_ = std::max(max_top_z_m_, obstacles_[i].top_z_m());
+    yaw_cs_.push_back(yaw_cos_sin(obstacles_[i]));
   }
   build_grid(grid_cell_m);
 }
@@ -444,7 +456,8 @@ RayHit World::cast_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doubl
       for (int k = grid_.offsets[cell]; k < grid_.offsets[cell + 1]; ++k) {
         const int i = grid_.items[static_cast<std::size_t>(k)];
         double t = 0.0;
-        if (intersect_ray(obstacles_[static_cast<std::size_t>(i)], o, d, best_t, &t) &&
+        const auto oi = static_cast<std::size_t>(i);
+        if (intersect_ray_cs(obstacles_[oi], yaw_cs_[oi], o, d, best_t, &t) &&
             (best_i == RayHit::kNone || t < best_t || (t == best_t && i < best_i))) {
           best_t = t;
           best_i = i;

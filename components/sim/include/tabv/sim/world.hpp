@@ -134,6 +134,7 @@ class World {
   };
 
   void build_grid(double cell_m);
+  std::vector<Eigen::Vector2d> yaw_cs_;  // (cos, sin) of each obstacle's yaw, for cast_ray
   // Smallest signed distance over the obstacles listed in cells overlapping the square of
   // half-width half_m about p (xy). Returns +inf if none.
   double nearest_in_square(const Eigen::Vector3d& p_W, double half_m, int* best_index) const;

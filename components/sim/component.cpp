@@ -31,15 +31,22 @@
 // at those checks, so with either of the latter a cloud's ack is awaited only before the step to
 // the next check tick or to the next depth frame: the mapping inserts the cloud while the physics
 // and the controllers run on, and every check still sees the same map.
+// The depth frames are rendered on a thread of the component's own (Simulator::set_depth_deferred):
+// the ray casting (about 2 ms a frame) runs beside the next steps instead of holding the step that
+// is due the frame, and the cloud goes out when it is done (in order, one at a time: the same
+// clouds). The lockstep's wait for the mapping's ack of a cloud also waits for its rendering.
 // With `tabv run --realtime` simulated time is also held back to the wall clock. Before the first
 // step the component waits `startup_wait_s` (wall) for discovery and latched data to settle, so that
 // the same seed gives the same run.
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
@@ -199,9 +206,54 @@ class SimComponent final : public Component {
     // In lockstep the answers drive the stepping; the pump only starts it and notices a lockstep
     // timeout, so it need not wake the executor every millisecond (a free or paced simulator needs it).
     ctx.add_wall_timer(p_.lockstep && !ctx.realtime() ? 0.01 : 0.001, [this] { pump(); });
+    if (sim_params.depth.enabled) {  // last: nothing may throw once the thread runs
+      sim_->set_depth_deferred(true);
+      render_thread_ = std::thread([this] { render_loop(); });
+    }
+  }
+
+  ~SimComponent() override {
+    if (!render_thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(render_mutex_);
+      render_stop_ = true;
+    }
+    render_cv_.notify_all();
+    render_thread_.join();
   }
 
  private:
+  // Hands the depth frame a step is due to the render thread, once it has finished the last one.
+  void request_render(const DepthRequest& request) {
+    std::unique_lock<std::mutex> lock(render_mutex_);
+    render_cv_.wait(lock, [this] { return !render_busy_; });
+    render_request_ = request;
+    render_busy_ = true;
+    lock.unlock();
+    render_cv_.notify_all();
+  }
+
+  // The render thread: renders each requested frame (Simulator::render_depth touches only the
+  // camera and the world, which steps leave alone) and publishes its cloud.
+  void render_loop() {
+    std::unique_lock<std::mutex> lock(render_mutex_);
+    for (;;) {
+      render_cv_.wait(lock, [this] { return render_busy_ || render_stop_; });
+      if (render_stop_) return;
+      const DepthRequest request = render_request_;
+      lock.unlock();
+      sim_->render_depth(request, &render_frame_);
+      cloud_->header.stamp_ns = render_frame_.stamp_ns;
+      cloud_->width = static_cast<uint32_t>(render_frame_.width);
+      cloud_->height = static_cast<uint32_t>(render_frame_.height);
+      borrow_sequence(cloud_->xyz, render_frame_.xyz.data(), render_frame_.xyz.size());
+      cloud_pub_.publish(*cloud_);
+      lock.lock();
+      render_busy_ = false;
+      render_cv_.notify_all();
+    }
+  }
+
   void on_command(const tabv_msgs_RotorThrustCommand& m) {
     if (!started_) return;                                   // nothing was published yet: an early command has no tick
     if (m.header.stamp_ns < last_command_stamp_ns_) return;  // older than the one in force
@@ -346,15 +398,10 @@ class SimComponent final : public Component {
       truth_pub_.publish(*odom_);
     }
     if (out.depth) {
-      DepthFrame& f = const_cast<DepthFrame&>(sim_->depth_frame());
-      cloud_->header.stamp_ns = f.stamp_ns;
-      cloud_->width = static_cast<uint32_t>(f.width);
-      cloud_->height = static_cast<uint32_t>(f.height);
-      borrow_sequence(cloud_->xyz, f.xyz.data(), f.xyz.size());
-      cloud_pub_.publish(*cloud_);
+      request_render(sim_->depth_request());  // the render thread publishes the cloud
       // The mapping inserts a cloud once the pose after it has arrived: its ack is owed from the
       // next odometry sample on (above), not now.
-      if (p_.wait_mapping) pending_mapping_ns_ = f.stamp_ns;
+      if (p_.wait_mapping) pending_mapping_ns_ = sim_->depth_request().stamp_ns;
     }
     // IMU last: it triggers the INDI step, which must find this step's rotor speeds already there.
     if (out.imu) {
@@ -429,7 +476,14 @@ class SimComponent final : public Component {
   Message<tabv_msgs_Odometry> odom_;
   Message<tabv_msgs_Imu> imu_;
   Message<tabv_msgs_RotorSpeeds> speed_;
-  Message<tabv_msgs_PointCloud> cloud_;
+  Message<tabv_msgs_PointCloud> cloud_;  ///< the render thread's, as are render_frame_
+  DepthFrame render_frame_;
+  std::thread render_thread_;
+  std::mutex render_mutex_;
+  std::condition_variable render_cv_;
+  DepthRequest render_request_;  ///< under render_mutex_
+  bool render_busy_ = false;     ///< a request is being rendered (under render_mutex_)
+  bool render_stop_ = false;
   tabv_msgs_Clock clock_msg_{};
   int64_t last_command_stamp_ns_ = -1;
   int64_t last_control_stamp_ns_ = -1;

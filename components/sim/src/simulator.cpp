@@ -192,6 +192,8 @@ struct Simulator::Impl {
   Rng odom_rng;
   Rng rotor_rng;
   DepthCamera camera;
+  bool depth_deferred = false;
+  DepthRequest depth_request;
   ImuSample imu;
   OdometrySample odom;
   RotorSpeedSample rotor;
@@ -693,7 +695,11 @@ const StepOutputs& Simulator::step() {
     s.outputs.odometry = true;
   }
   if (s.params.depth.enabled && s.time_ns >= s.next_depth) {
-    s.camera.render(s.world, s.truth.p_W, s.truth.q_WB, s.time_ns, &s.depth);
+    if (s.depth_deferred) {
+      s.depth_request = {s.time_ns, s.truth.p_W, s.truth.q_WB};
+    } else {
+      s.camera.render(s.world, s.truth.p_W, s.truth.q_WB, s.time_ns, &s.depth);
+    }
     s.next_depth += s.depth_period;
     s.outputs.depth = true;
   }
@@ -712,6 +718,11 @@ const ImuSample& Simulator::imu() const { return impl_->imu; }
 const OdometrySample& Simulator::odometry() const { return impl_->odom; }
 const RotorSpeedSample& Simulator::rotor_speeds() const { return impl_->rotor; }
 const DepthFrame& Simulator::depth_frame() const { return impl_->depth; }
+void Simulator::set_depth_deferred(bool deferred) { impl_->depth_deferred = deferred; }
+const DepthRequest& Simulator::depth_request() const { return impl_->depth_request; }
+void Simulator::render_depth(const DepthRequest& request, DepthFrame* frame) {
+  impl_->camera.render(impl_->world, request.p_WB, request.q_WB, request.stamp_ns, frame);
+}
 const std::vector<CollisionEvent>& Simulator::collisions() const { return impl_->collisions; }
 const PhysicsStatus& Simulator::physics_status() const { return impl_->status; }
 const World& Simulator::world() const { return impl_->world; }

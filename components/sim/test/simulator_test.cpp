@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <thread>
+#include <vector>
 
 #include "tabv/sim/mjcf.hpp"
 #include "tabv/sim/simulator.hpp"
@@ -178,9 +180,12 @@ TEST(Simulator, GroundDrivingAloneIsNoCollision) {
 struct Recording {
   std::vector<double> trace;
   std::vector<double> sensors;
+  std::vector<double> depth;  // per frame: its stamp, then every 97th coordinate
 };
 
-Recording record(std::uint64_t seed) {
+// With `deferred`, each depth frame is rendered by render_depth on a second thread while the next
+// steps run (as the simulator component does), and joined before the next frame is due.
+Recording record(std::uint64_t seed, bool deferred = false) {
   const model::VehicleParams v;
   SimParams p;  // default noise
   p.odometry.position_noise_sigma_m = 0.01;
@@ -189,8 +194,15 @@ Recording record(std::uint64_t seed) {
   p.depth.rate_hz = 30.0;
   const World world = load_world(std::string(TABV_SOURCE_DIR) + "/config/worlds/forest20.yaml");
   Simulator sim(v, p, world, seed, InitialState::on_ground(v, -8.0, 0.0, 0.0));
+  sim.set_depth_deferred(deferred);
   const AttitudeHold hold(v);
   Recording r;
+  DepthFrame frame;
+  std::thread render;
+  const auto collect = [&r](const DepthFrame& f) {
+    r.depth.push_back(static_cast<double>(f.stamp_ns));
+    for (std::size_t i = 0; i < f.xyz.size(); i += 97) r.depth.push_back(f.xyz[i]);
+  };
   for (int k = 0; k < 1500; ++k) {
     const double t = sim.time_s();
     // Use the (noisy) odometry in the loop, so sensor noise feeds back into the trajectory.
@@ -207,10 +219,20 @@ Recording record(std::uint64_t seed) {
     if (out.imu) r.sensors.push_back(sim.imu().gyro_B.x());
     if (out.odometry) r.sensors.push_back(sim.odometry().p_W.y());
     if (out.rotor_speeds) r.sensors.push_back(sim.rotor_speeds().speed_rpm[1]);
-    if (out.depth) {
-      const auto& xyz = sim.depth_frame().xyz;
-      for (std::size_t i = 0; i < xyz.size(); i += 97) r.sensors.push_back(xyz[i]);
+    if (out.depth && !deferred) collect(sim.depth_frame());
+    if (out.depth && deferred) {
+      if (render.joinable()) {
+        render.join();
+        collect(frame);
+      }
+      EXPECT_EQ(sim.depth_frame().stamp_ns, 0);  // not rendered into
+      EXPECT_EQ(sim.depth_request().stamp_ns, sim.time_ns());
+      render = std::thread([&sim, &frame, request = sim.depth_request()] { sim.render_depth(request, &frame); });
     }
+  }
+  if (render.joinable()) {
+    render.join();
+    collect(frame);
   }
   return r;
 }
@@ -226,8 +248,21 @@ TEST(Simulator, SameSeedSameTrajectoryBitwise) {
   ASSERT_GT(a.trace.size(), 1000u);
   EXPECT_TRUE(bitwise_equal(a.trace, b.trace));
   EXPECT_TRUE(bitwise_equal(a.sensors, b.sensors));
+  EXPECT_TRUE(bitwise_equal(a.depth, b.depth));
   EXPECT_FALSE(bitwise_equal(a.sensors, c.sensors));
+  EXPECT_FALSE(bitwise_equal(a.depth, c.depth));
   EXPECT_FALSE(bitwise_equal(a.trace, c.trace));  // noise is in the loop
+}
+
+// Frames rendered later, on another thread while the steps go on (set_depth_deferred), are the
+// frames step() renders itself, and the steps are unchanged.
+TEST(Simulator, DeferredDepthFramesAreTheSameFrames) {
+  const Recording inline_frames = record(7);
+  const Recording deferred = record(7, true);
+  ASSERT_GT(inline_frames.depth.size(), 1000u);
+  EXPECT_TRUE(bitwise_equal(inline_frames.trace, deferred.trace));
+  EXPECT_TRUE(bitwise_equal(inline_frames.sensors, deferred.sensors));
+  EXPECT_TRUE(bitwise_equal(inline_frames.depth, deferred.depth));
 }
 
 TEST(Simulator, SensorScheduleAndStamps) {

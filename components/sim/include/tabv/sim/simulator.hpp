@@ -126,6 +126,14 @@ struct ExternalDisturbance {
   WrenchProfile torque_B_Nm;  ///< in B
 };
 
+/// The body pose and time a depth frame is due for (deferred depth rendering, see
+/// Simulator::set_depth_deferred).
+struct DepthRequest {
+  std::int64_t stamp_ns = 0;
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+};
+
 /// Which outputs the last step produced.
 struct StepOutputs {
   bool imu = false;
@@ -172,6 +180,16 @@ class Simulator {
   double timestep_s() const;
 
   const TrueState& true_state() const;
+  /// With deferred depth rendering a step that is due a depth frame renders none: it sets
+  /// StepOutputs::depth, depth_request() tells for which pose and time, and render_depth() renders
+  /// it (into the caller's frame; depth_frame() is left as it is). render_depth() uses only the camera
+  /// and the world, which step() does not change, so it may run on another thread while steps go
+  /// on; its calls must come one at a time, in the order of the requests (the camera noise is one
+  /// sequence). The frames are those step() would have rendered, to the bit. Off by default.
+  void set_depth_deferred(bool deferred);
+  const DepthRequest& depth_request() const;
+  void render_depth(const DepthRequest& request, DepthFrame* frame);
+
   /// The latest samples (valid once the corresponding StepOutputs flag has been set).
   const ImuSample& imu() const;
   const OdometrySample& odometry() const;

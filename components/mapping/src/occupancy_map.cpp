@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -28,17 +29,21 @@ octomap::OcTreeKey unpack(std::uint64_t p) {
                             static_cast<octomap::key_type>(p));
 }
 
-// The voxels of one scan, each once, with what the scan does to it (hit, or passed by a ray):
-// open addressing on the packed 48-bit key, one probe per voxel of a ray, a slot holding key,
-// generation and kind in one cache line (octomap::KeySet, an unordered_set, allocates a node per
-// key: a third of the insertion time; two tables, hits and passed, took four cache misses per ray
-// voxel). Cleared in O(1) by a generation counter and reused from scan to scan. The hits and the
-// free voxels (passed, not hit) are listed in the order they were first added.
+// The voxels of one scan, each once, with what the scan does to it (hit, or passed by a ray),
+// cleared in O(1) and reused from scan to scan (octomap::KeySet, an unordered_set, allocates a
+// node per key: a third of the insertion time). Voxels are kept in bricks of 4 x 4 x 4, a brick
+// one cache line of 64 one-byte kinds; bricks are found by open addressing on their packed key
+// (generation-tagged slots). The voxels of a ray come in a row, so most of them fall in the brick
+// of the voxel before: no lookup, and the byte is in cache (a table of single voxels took a cache
+// miss per ray voxel). The hits and the free voxels (passed, not hit) are listed in the order they
+// were first added.
 class ScanKeys {
  public:
   void clear() {
     hits_.clear();
     free_.clear();
+    used_ = 0;
+    last_brick_ = kNone;
     if (++generation_ == 0) {  // wrapped: forget every slot
       for (Slot& s : slots_) s.generation = 0;
       generation_ = 1;
@@ -51,22 +56,48 @@ class ScanKeys {
   const std::vector<std::uint64_t>& free() const { return free_; }
 
  private:
-  enum Kind : std::uint32_t { kHit, kFree };
-  struct Slot {
-    std::uint64_t key = 0;
-    std::uint32_t generation = 0;
-    std::uint32_t kind = kHit;
+  enum Kind : std::uint8_t { kAbsent = 0, kHit = 1, kFree = 2 };
+  struct Brick {
+    std::uint8_t kind[64];
   };
+  struct Slot {
+    std::uint64_t brick_key = 0;
+    std::uint32_t generation = 0;
+    std::uint32_t brick = 0;  ///< index into bricks_
+  };
+  static constexpr std::uint64_t kNone = ~std::uint64_t{0};
+  // pack(key) holds the three 16-bit coordinates at bits 32, 16 and 0.
+  static std::uint64_t brick_key(std::uint64_t k) { return (k >> 2) & 0x3fff3fff3fffull; }
+  static unsigned cell(std::uint64_t k) {
+    return static_cast<unsigned>((k & 3u) | ((k >> 14) & 0xcu) | ((k >> 28) & 0x30u));
+  }
   void add(std::uint64_t key, Kind kind) {
-    if (2 * (hits_.size() + free_.size() + 1) > slots_.size()) grow();
-    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+    const std::uint64_t bk = brick_key(key);
+    if (bk != last_brick_) {
+      last_index_ = find_or_add(bk);
+      last_brick_ = bk;
+    }
+    std::uint8_t& k = bricks_[last_index_].kind[cell(key)];
+    if (k != kAbsent) return;  // hits come first: a passed voxel that is a hit stays one
+    k = kind;
+    (kind == kHit ? hits_ : free_).push_back(key);
+  }
+  std::uint32_t find_or_add(std::uint64_t bk) {
+    if (2 * (used_ + 1) > slots_.size()) grow();
+    for (std::size_t i = hash(bk) & mask_;; i = (i + 1) & mask_) {
       Slot& s = slots_[i];
-      if (s.generation != generation_) {
-        s = {key, generation_, kind};
-        (kind == kHit ? hits_ : free_).push_back(key);
-        return;
+      if (s.generation == generation_) {
+        if (s.brick_key == bk) return s.brick;
+        continue;
       }
-      if (s.key == key) return;  // hits come first: a passed voxel that is a hit stays one
+      if (used_ == bricks_.size()) {
+        bricks_.emplace_back();
+        brick_keys_.emplace_back();
+      }
+      std::memset(bricks_[used_].kind, 0, sizeof(Brick::kind));
+      brick_keys_[used_] = bk;
+      s = {bk, generation_, static_cast<std::uint32_t>(used_)};
+      return static_cast<std::uint32_t>(used_++);
     }
   }
   static std::size_t hash(std::uint64_t k) {
@@ -75,23 +106,27 @@ class ScanKeys {
     k ^= k >> 32;
     return static_cast<std::size_t>(k);
   }
-  void grow() {
+  void grow() {  // the bricks stay; only the slots are rebuilt
     const std::size_t size = std::max<std::size_t>(1u << 12, 2 * slots_.size());
     slots_.assign(size, Slot{});
     mask_ = size - 1;
     generation_ = 1;
-    const std::vector<std::uint64_t> hits = std::move(hits_);
-    const std::vector<std::uint64_t> free = std::move(free_);
-    hits_.clear();
-    free_.clear();
-    for (std::uint64_t k : hits) add(k, kHit);
-    for (std::uint64_t k : free) add(k, kFree);
+    for (std::size_t b = 0; b < used_; ++b) {
+      std::size_t i = hash(brick_keys_[b]) & mask_;
+      while (slots_[i].generation == generation_) i = (i + 1) & mask_;
+      slots_[i] = {brick_keys_[b], generation_, static_cast<std::uint32_t>(b)};
+    }
   }
   std::vector<Slot> slots_;
-  std::vector<std::uint64_t> hits_;
-  std::vector<std::uint64_t> free_;
+  std::vector<Brick> bricks_;  ///< the first used_ are this scan's
+  std::vector<std::uint64_t> brick_keys_;
+  std::size_t used_ = 0;
   std::size_t mask_ = 0;
   std::uint32_t generation_ = 1;
+  std::uint64_t last_brick_ = kNone;  ///< the brick of the last voxel added, and its index
+  std::uint32_t last_index_ = 0;
+  std::vector<std::uint64_t> hits_;
+  std::vector<std::uint64_t> free_;
 };
 
 // OcTree::search(key) (the same steps and result) that starts where the previous key's path and

@@ -58,8 +58,15 @@ class MissionComponent final : public Component {
         check_period_ns_(static_cast<int64_t>(std::llround(p_.check_period_s * 1e9))),
         status_(ctx) {
     set_string(goal_->header.frame_id, "world");
-    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
-                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+    // Only the samples at checks reach the component (a filter on its reader): the others would
+    // wake it 200 times a second of sim time for nothing.
+    SubscribeOptions checks;
+    checks.filter = [](const void* sample, void* arg) {
+      return static_cast<const tabv_msgs_Odometry*>(sample)->header.stamp_ns % *static_cast<const int64_t*>(arg) == 0;
+    };
+    checks.filter_arg = &check_period_ns_;
+    ctx.subscribe<tabv_msgs_Odometry>(
+        "odom", QosProfile::reliable(), [this](const tabv_msgs_Odometry& m) { on_odometry(m); }, checks);
     ctx.log().info("%zu goals from %s", sequencer_.goals().size(), p_.goals_file.c_str());
   }
 

@@ -72,6 +72,17 @@ struct PlannerComponentParams {
   }
 };
 
+// Only the odometry samples at checks (stamps multiple of *period_ns) reach the component: the
+// others (the simulator's 200 Hz) would wake it for nothing.
+SubscribeOptions check_samples_only(int64_t* period_ns) {
+  SubscribeOptions o;
+  o.filter = [](const void* sample, void* arg) {
+    return static_cast<const tabv_msgs_Odometry*>(sample)->header.stamp_ns % *static_cast<const int64_t*>(arg) == 0;
+  };
+  o.filter_arg = period_ns;
+  return o;
+}
+
 Planner make_planner(const PlannerComponentParams& p, const model::VehicleParams& vehicle) {
   if (p.planner == "proposed") return Planner(p.limits, p.search, p.refiner, p.verify, p.retry, vehicle);
   if (p.planner == "previous") {
@@ -107,8 +118,9 @@ class PlannerComponent final : public Component {
         "occupancy", QosProfile::latched(), [this](const tabv_msgs_OccupancyMap& m) { on_map(m); }, optional);
     ack_pub_ = ctx.advertise<tabv_msgs_Clock>("planner_ack", QosProfile::reliable());
     check_period_ns_ = static_cast<int64_t>(std::llround(1e9 / p_.check_rate_hz));
-    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
-                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+    ctx.subscribe<tabv_msgs_Odometry>(
+        "odom", QosProfile::reliable(), [this](const tabv_msgs_Odometry& m) { on_odometry(m); },
+        check_samples_only(&check_period_ns_));
   }
 
  private:

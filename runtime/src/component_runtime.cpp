@@ -153,7 +153,11 @@ void ComponentRuntime::add_subscription(const std::string& port, const dds_topic
   const std::string resolved = resolve_topic_name(port, config_.ns, config_.name);
   const std::string topic = remap_topic(resolved, config_.remaps);
   const QosProfile profile = effective_qos(port, resolved, qos);
-  dds_entity_t tp = create_topic(topic, desc);
+  dds_entity_t tp = create_topic(topic, desc);  // this reader's own topic entity (the filter is on it)
+  if (options.filter != nullptr) {
+    dds_check(dds_set_topic_filter_and_arg(tp, options.filter, options.filter_arg),
+              "set the filter of '" + topic + "' for component " + full_name_);
+  }
   dds_qos_t* q = endpoint_qos(profile, full_name_ + "/" + port, full_name_);
   dds_entity_t reader = dds_create_reader(participant_, tp, q, nullptr);
   dds_delete_qos(q);

@@ -267,6 +267,43 @@ components:
   dds_delete(pp);
 }
 
+// A filtered input (SubscribeOptions::filter) never sees the samples the filter refuses, neither
+// through the executor nor through poll().
+TEST(Executor, AFilteredInputDropsTheSamplesItsFilterRefuses) {
+  auto g = make_graph(R"(
+components:
+  - name: probe
+    library: tabv_test_probe
+    params: {required: false, work_s: 0, timer_period_s: 0.001, data_even_only: true}
+)");
+  auto* probe = static_cast<test::Probe*>(g->component("/probe"));
+  dds_entity_t pp = dds::create_participant(g->domain(), "/test_filter_pub", dds::kUserDataTool);
+  dds_qos_t* q = QosProfile::reliable().to_dds();
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_entity_t data_w =
+      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_TRUE(wait_for(
+      [&] {
+        dds_publication_matched_status_t a{};
+        dds_get_publication_matched_status(data_w, &a);
+        return a.current_count > 0;
+      },
+      5s));
+  g->start();
+  tabv_msgs_Ping msg{};
+  for (int k = 0; k < 10; ++k) {
+    msg.seq = static_cast<uint64_t>(k);
+    dds_write(data_w, &msg);
+  }
+  EXPECT_TRUE(wait_for([&] { return probe->data_calls.load() >= 5; }, 5s));
+  std::this_thread::sleep_for(100ms);
+  g->stop();
+  EXPECT_EQ(probe->data_calls.load(), 5);
+  EXPECT_EQ(probe->last_data_seq, 8);
+  dds_delete(pp);
+}
+
 TEST(Executor, PollDeliversNewestInputFirst) {
   int mismatches = -1, pairs = 0;
   run_poll_case(true, &mismatches, &pairs);

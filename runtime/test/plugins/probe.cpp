@@ -39,6 +39,11 @@ Probe::Probe(Context& ctx) : ctx_(ctx) {
   // newest data sequence number seen after polling "data".
   SubscribeOptions data_options = optional;
   data_options.wake = ctx.params().get("data_wakes", true, {"", {}, {}, "a data sample wakes the executor"});
+  if (ctx.params().get("data_even_only", false, {"", {}, {}, "filter: only even data sequence numbers"})) {
+    data_options.filter = [](const void* sample, void*) {
+      return static_cast<const tabv_msgs_Ping*>(sample)->seq % 2 == 0;
+    };
+  }
   data_ = ctx.subscribe<tabv_msgs_Ping>(
       "data", QosProfile::reliable(),
       [this](const tabv_msgs_Ping& m) {

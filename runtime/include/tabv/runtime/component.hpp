@@ -35,7 +35,7 @@
 
 /// Bumped whenever Context, Component or the registration entry change layout or meaning. The loader
 /// refuses a library built against another version (see TABV_REGISTER_COMPONENT). 3: the exported
-/// constant tabv_component_abi. 4: SubscribeOptions::wake.
+/// constant tabv_component_abi. 4: SubscribeOptions::wake and ::filter.
 #define TABV_COMPONENT_ABI_VERSION 4u
 
 namespace tabv {
@@ -95,6 +95,12 @@ struct SubscribeOptions {
   /// Subscription::poll() only (one it reads when another input comes: INDI's rotor speeds, which
   /// the simulator writes just before each IMU sample, would wake it twice per step).
   bool wake = true;
+  /// Samples for which this returns false are dropped as they arrive (a DDS topic filter on this
+  /// port's reader): they neither wake the executor nor reach the callback or poll(). It runs on
+  /// the writer's thread (or a DDS receive thread), so it may read only the sample (the port's
+  /// type) and filter_arg, which must outlive the subscription. Null: every sample.
+  bool (*filter)(const void* sample, void* arg) = nullptr;
+  void* filter_arg = nullptr;
 };
 
 namespace detail {

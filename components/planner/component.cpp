@@ -12,6 +12,7 @@
 // | planner_ack| out | tabv::msgs::Clock        | check_rate_hz (stamp checked)     | reliable |
 // | ~/status   | out | tabv::msgs::Status       | per plan attempt and status_period_s | reliable |
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -76,6 +77,17 @@ struct PlannerComponentParams {
   }
 };
 
+// Only the odometry samples at checks (stamps multiple of *period_ns) reach the component: the
+// others (the simulator's 200 Hz) would wake it for nothing.
+SubscribeOptions check_samples_only(int64_t* period_ns) {
+  SubscribeOptions o;
+  o.filter = [](const void* sample, void* arg) {
+    return static_cast<const tabv_msgs_Odometry*>(sample)->header.stamp_ns % *static_cast<const int64_t*>(arg) == 0;
+  };
+  o.filter_arg = period_ns;
+  return o;
+}
+
 Planner make_planner(const PlannerComponentParams& p, const model::VehicleParams& vehicle) {
   if (p.planner == "proposed") return Planner(p.limits, p.search, p.refiner, p.verify, p.retry, vehicle);
   if (p.planner == "previous") {
@@ -111,8 +123,9 @@ class PlannerComponent final : public Component {
         "occupancy", QosProfile::latched(), [this](const tabv_msgs_OccupancyMap& m) { on_map(m); }, optional);
     ack_pub_ = ctx.advertise<tabv_msgs_Clock>("planner_ack", QosProfile::reliable());
     check_period_ns_ = static_cast<int64_t>(std::llround(1e9 / p_.check_rate_hz));
-    ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
-                                      [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
+    ctx.subscribe<tabv_msgs_Odometry>(
+        "odom", QosProfile::reliable(), [this](const tabv_msgs_Odometry& m) { on_odometry(m); },
+        check_samples_only(&check_period_ns_));
   }
 
  private:
@@ -150,13 +163,27 @@ class PlannerComponent final : public Component {
     try {
       mapping::OccupancyMapOptions o;
       o.resolution_m = m.resolution_m;
-      map_ = std::make_shared<mapping::OccupancyMap>(
-          mapping::OccupancyMap::from_binary(m.octomap_binary._buffer, m.octomap_binary._length, o));
+      // Rasterised from the stream itself: building the octree of every map cost about 9 ms.
+      map_ = std::make_shared<mapping::PackedOccupancyMap>(m.octomap_binary._buffer, m.octomap_binary._length, o);
       map_changed_ = true;
       map_stamp_ns_ = m.header.stamp_ns;
     } catch (const std::exception& e) {
       status_.publish(StatusLevel::kError, std::string("occupancy map rejected: ") + e.what());
     }
+    // Now rather than at the next check: a map comes between checks, while the simulator steps
+    // on (it waits for this component only at its checks), so the field is built beside the
+    // physics instead of holding the check. It is the field the check would build: the same
+    // window, the newest map, and nothing else changes field_ between checks.
+    refresh_field();
+  }
+
+  // The collision check runs on the field of the last plan (its window, with or without the unseen
+  // margin as it was planned), rebuilt from each new map.
+  void refresh_field() {
+    if (!map_changed_ || !field_) return;  // field_ is set only once there is a goal
+    double ms = 0.0;
+    field_ = field_for(field_->bounds(), field_unseen_margin_, &ms);
+    map_changed_ = false;
   }
 
   // Publishes a trajectory starting at start_time_s (clock time), planned at t_s; false (and an
@@ -178,16 +205,19 @@ class PlannerComponent final : public Component {
   // unseen_margin, unknown voxels within unknown_near_occupied_m of an occupied one are obstacles.
   std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, bool unseen_margin, double* build_ms) {
     const auto t0 = std::chrono::steady_clock::now();
-    mapping::OccupancyGrid grid =
-        mapping::OccupancyGrid::aligned(window.min(), window.max(), p_.replan.esdf_resolution_m,
-                                        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
+    grid_.reset_aligned(window.min(), window.max(), p_.replan.esdf_resolution_m,
+                        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
     if (map_) {
-      map_->rasterise(&grid);
-      if (unseen_margin) mapping::occupy_unknown_near_occupied(p_.unknown_near_occupied_m, &grid);
+      map_->rasterise(&grid_);
+      if (unseen_margin) mapping::occupy_unknown_near_occupied(p_.unknown_near_occupied_m, &grid_);
     }
-    last_occupied_voxels_ = grid.count(mapping::CellState::kOccupied);
-    auto esdf = std::make_shared<mapping::Esdf>(esdf_options_);
-    esdf->build(grid);
+    last_occupied_voxels_ = grid_.count(mapping::CellState::kOccupied);
+    // Two ESDFs in turn: a build reuses the buffers of the one before the field in use (Esdf::build
+    // overwrites them all) instead of allocating and faulting in some 10 MB four times a second.
+    std::shared_ptr<mapping::Esdf>& esdf = esdfs_[next_esdf_];
+    next_esdf_ = 1 - next_esdf_;
+    if (!esdf || esdf.use_count() > 1) esdf = std::make_shared<mapping::Esdf>(esdf_options_);
+    esdf->build(grid_);
     *build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return std::make_shared<EsdfField>(esdf);
   }
@@ -212,12 +242,7 @@ class PlannerComponent final : public Component {
     const double t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
     const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
     if (!p.allFinite()) return;
-    // The collision check runs on the field of the last plan, refreshed with each new map.
-    if (map_changed_ && field_ && replanner_.goal()) {
-      double ms = 0.0;
-      field_ = field_for(field_->bounds(), field_unseen_margin_, &ms);
-      map_changed_ = false;
-    }
+    refresh_field();  // done at the map's arrival unless it came with this check (poll above)
     const ReplanReason reason = replanner_.should_replan(t_s, p, field_.get());
     if (reason == ReplanReason::kNone) {
       if (t_s >= next_status_s_) publish_status(StatusLevel::kInfo, "idle", t_s);
@@ -357,8 +382,11 @@ class PlannerComponent final : public Component {
   int64_t check_period_ns_ = 100'000'000;
   Message<tabv_msgs_Trajectory> traj_msg_;
   StatusPublisher status_;
-  std::shared_ptr<mapping::OccupancyMap> map_;
+  std::shared_ptr<mapping::PackedOccupancyMap> map_;
   std::shared_ptr<EsdfField> field_;
+  mapping::OccupancyGrid grid_;                          ///< field_for's input, kept for its storage
+  std::array<std::shared_ptr<mapping::Esdf>, 2> esdfs_;  ///< the field's and the spare (field_for)
+  int next_esdf_ = 0;
   bool map_changed_ = false;
   bool goal_has_heading_ = false;
   double next_status_s_ = 0.0;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
@@ -83,9 +84,15 @@ ComponentRuntime::ComponentRuntime(ComponentConfig config, dds_domainid_t domain
     throw;
   }
   if (clock.type() == ClockType::kSim) {
+    // Sim time advances every physics step (1 kHz, and much faster than real time): waking every
+    // executor on each step only for it to find no timer due cost a thread wake-up per component
+    // and step. The observer wakes the executor when one of its sim-time timers is due.
     auto* sim = static_cast<SimClock*>(&clock);
     dds_entity_t guard = guard_;
-    clock_observer_ = sim->add_observer([guard] { dds_set_guardcondition(guard, true); });
+    std::atomic<int64_t>* wake_ns = &sim_wake_ns_;
+    clock_observer_ = sim->add_observer([guard, sim, wake_ns] {
+      if (sim->now_ns() >= wake_ns->load(std::memory_order_acquire)) dds_set_guardcondition(guard, true);
+    });
   }
 }
 
@@ -149,7 +156,11 @@ void ComponentRuntime::add_subscription(const std::string& port, const dds_topic
   const std::string resolved = resolve_topic_name(port, config_.ns, config_.name);
   const std::string topic = remap_topic(resolved, config_.remaps);
   const QosProfile profile = effective_qos(port, resolved, qos);
-  dds_entity_t tp = create_topic(topic, desc);
+  dds_entity_t tp = create_topic(topic, desc);  // this reader's own topic entity (the filter is on it)
+  if (options.filter != nullptr) {
+    dds_check(dds_set_topic_filter_and_arg(tp, options.filter, options.filter_arg),
+              "set the filter of '" + topic + "' for component " + full_name_);
+  }
   dds_qos_t* q = endpoint_qos(profile, full_name_ + "/" + port, full_name_);
   dds_entity_t reader = dds_create_reader(participant_, tp, q, nullptr);
   dds_delete_qos(q);
@@ -158,8 +169,10 @@ void ComponentRuntime::add_subscription(const std::string& port, const dds_topic
   sub->condition =
       dds_check(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition on '" + topic + "'");
   sub->topic = topic;
-  dds_check(dds_waitset_attach(waitset_, sub->condition, static_cast<dds_attach_t>(subscriptions_.size() + 1)),
-            "attach reader of '" + topic + "' to the executor of " + full_name_);
+  if (options.wake) {
+    dds_check(dds_waitset_attach(waitset_, sub->condition, static_cast<dds_attach_t>(subscriptions_.size() + 1)),
+              "attach reader of '" + topic + "' to the executor of " + full_name_);
+  }
   subscriptions_.push_back(std::move(sub));
   ports_.push_back({PortInfo::Direction::kSubscription, port, topic, type_name_of(desc), profile, options.required});
 }
@@ -257,6 +270,13 @@ void ComponentRuntime::run_due_timers() {
     }
     if (t.loop->measured) t.loop->stats.record(due_wall_ns, start_ns, skipped);
   }
+  // Next sim-time wake-up (see the clock observer). It never decreases, so an observer that read
+  // the older value wakes the executor at least as early as needed.
+  int64_t wake = std::numeric_limits<int64_t>::max();
+  for (const auto& t : timers_) {
+    if (!t.wall) wake = std::min(wake, t.next_ns < 0 ? 0 : t.next_ns);
+  }
+  sim_wake_ns_.store(wake, std::memory_order_release);
 }
 
 int64_t ComponentRuntime::wait_timeout_ns() const {

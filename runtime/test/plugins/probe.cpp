@@ -44,9 +44,20 @@ Probe::Probe(Context& ctx) : ctx_(ctx) {
   if (wall_period_s > 0.0) ctx.add_wall_timer(wall_period_s, [this] { wall_timer_calls.fetch_add(1); });
   // "trigger" (subscribed before "data", so without poll() it would be handled first) records the
   // newest data sequence number seen after polling "data".
+  SubscribeOptions data_options = optional;
+  data_options.wake = ctx.params().get("data_wakes", true, {"", {}, {}, "a data sample wakes the executor"});
+  if (ctx.params().get("data_even_only", false, {"", {}, {}, "filter: only even data sequence numbers"})) {
+    data_options.filter = [](const void* sample, void*) {
+      return static_cast<const tabv_msgs_Ping*>(sample)->seq % 2 == 0;
+    };
+  }
   data_ = ctx.subscribe<tabv_msgs_Ping>(
-      "data", QosProfile::reliable(), [this](const tabv_msgs_Ping& m) { last_data_seq = static_cast<int64_t>(m.seq); },
-      optional);
+      "data", QosProfile::reliable(),
+      [this](const tabv_msgs_Ping& m) {
+        last_data_seq = static_cast<int64_t>(m.seq);
+        data_calls.fetch_add(1);
+      },
+      data_options);
   const double rate_hz = ctx.params().get("rate_hz", 0.0, {"Hz", 0.0, 1e7, "declared rate of the timer; 0: none"});
   if (rate_hz > 0.0) rate_ = ctx.declare_rate("probe", rate_hz);
   if (ctx.params().get("declare_twice", false, {"", {}, {}, "declare the rate 'probe' a second time"})) {

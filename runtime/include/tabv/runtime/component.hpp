@@ -35,8 +35,9 @@
 
 /// Bumped whenever Context, Component or the registration entry change layout or meaning. The loader
 /// refuses a library built against another version (see TABV_REGISTER_COMPONENT). 3: the exported
-/// constant tabv_component_abi. 4: SubscriptionBase's source time, Context::declare_rate.
-#define TABV_COMPONENT_ABI_VERSION 4u
+/// constant tabv_component_abi. 4: SubscriptionBase's source time, Context::declare_rate. 5:
+/// SubscribeOptions::wake and ::filter.
+#define TABV_COMPONENT_ABI_VERSION 5u
 
 namespace tabv {
 
@@ -91,6 +92,16 @@ struct SubscribeOptions {
   bool required = true;
   /// Maximum samples taken per wake-up (the rest are taken on the next round).
   int max_batch = 16;
+  /// False: a sample does not wake the executor; the component takes the input with
+  /// Subscription::poll() only (one it reads when another input comes: INDI's rotor speeds, which
+  /// the simulator writes just before each IMU sample, would wake it twice per step).
+  bool wake = true;
+  /// Samples for which this returns false are dropped as they arrive (a DDS topic filter on this
+  /// port's reader): they neither wake the executor nor reach the callback or poll(). It runs on
+  /// the writer's thread (or a DDS receive thread), so it may read only the sample (the port's
+  /// type) and filter_arg, which must outlive the subscription. Null: every sample.
+  bool (*filter)(const void* sample, void* arg) = nullptr;
+  void* filter_arg = nullptr;
 };
 
 namespace detail {

@@ -35,11 +35,22 @@ tabv_add_gtest(test_planner LABEL planner
 
 tabv_add_benchmark(bench_planner_core SOURCES bench/bench_planner_core.cpp LIBS tabv::planner)
 
+# Planning on the sensed map (map_planning.hpp): the window's ESDF from the occupancy map and the
+# plan with the unseen-side margin and its fallback. Needs the mapping part.
+if(TARGET tabv::mapping)
+  add_library(tabv_planner_map STATIC src/map_planning.cpp)
+  add_library(tabv::planner_map ALIAS tabv_planner_map)
+  target_link_libraries(tabv_planner_map PUBLIC tabv::planner tabv::mapping PRIVATE tabv::warnings)
+  tabv_add_gtest(test_planner_map LABEL planner
+    SOURCES test/map_planning_test.cpp
+    LIBS tabv::planner_map)
+endif()
+
 # The DDS component (the only file with runtime/DDS code): build/lib/libtabv_planner_component.so.
 # It plans on the mapping component's occupancy through a mapping ESDF (esdf_field.hpp). With
 # planner: previous it runs the baseline of components/baseline (tabv::baseline_planner, defined
 # there, after this folder), so it needs that part too.
 if(TARGET tabv::mapping AND "baseline" IN_LIST TABV_PARTS)
   tabv_add_component(tabv_planner_component SOURCES component.cpp
-    LIBS tabv::planner tabv::baseline_planner tabv::mapping tabv::model tabv::model_msgs)
+    LIBS tabv::planner tabv::planner_map tabv::baseline_planner tabv::mapping tabv::model tabv::model_msgs)
 endif()

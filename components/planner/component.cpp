@@ -1,6 +1,7 @@
 // The planner component: plans with tabv::planner::Planner (search -> MINCO refinement -> verify)
 // on the ESDF of the latest occupancy map, around start and goal, and publishes the trajectory the
-// NMPC tracks. The decisions (when to replan, from which state) are tabv::planner::Replanner's.
+// NMPC tracks. The decisions (when to replan, from which state) are tabv::planner::Replanner's; the
+// field and the plan on the map (with the unseen-side margin, and its fallback) are map_planning.hpp's.
 //
 // Ports
 // | port       | dir | IDL type                 | rate                              | QoS      |
@@ -26,6 +27,7 @@
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/planner/braking.hpp"
 #include "tabv/planner/esdf_field.hpp"
+#include "tabv/planner/map_planning.hpp"
 #include "tabv/planner/planner.hpp"
 #include "tabv/planner/replanner.hpp"
 #include "tabv/runtime/component.hpp"
@@ -96,6 +98,13 @@ Planner make_planner(const PlannerComponentParams& p, const model::VehicleParams
   throw Error("planner: param 'planner' = '" + p.planner + "': must be 'proposed' or 'previous'");
 }
 
+mapping::EsdfOptions esdf_options(const PlannerComponentParams& p) {
+  mapping::EsdfOptions eo;
+  eo.max_distance_m = p.esdf_max_distance_m;
+  eo.unknown_policy = p.unknown_is_occupied ? mapping::UnknownPolicy::kOccupied : mapping::UnknownPolicy::kFree;
+  return eo;
+}
+
 class PlannerComponent final : public Component {
  public:
   using Params = PlannerComponentParams;  // what `tabv params` lists
@@ -108,13 +117,10 @@ class PlannerComponent final : public Component {
                      : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
         planner_(make_planner(p_, vehicle_)),
         replanner_(p_.replan, p_.limits.vehicle_radius_m),
+        fields_(p_.replan.esdf_resolution_m, p_.unknown_near_occupied_m, esdf_options(p_)),
         traj_pub_(ctx.advertise<tabv_msgs_Trajectory>("trajectory", QosProfile::latched())),
         status_(ctx) {
     set_string(traj_msg_->header.frame_id, "world");
-    mapping::EsdfOptions eo;
-    eo.max_distance_m = p_.esdf_max_distance_m;
-    eo.unknown_policy = p_.unknown_is_occupied ? mapping::UnknownPolicy::kOccupied : mapping::UnknownPolicy::kFree;
-    esdf_options_ = eo;
     goal_sub_ =
         ctx.subscribe<tabv_msgs_Goal>("goal", QosProfile::latched(), [this](const tabv_msgs_Goal& m) { on_goal(m); });
     SubscribeOptions optional;
@@ -181,8 +187,7 @@ class PlannerComponent final : public Component {
   // margin as it was planned), rebuilt from each new map.
   void refresh_field() {
     if (!map_changed_ || !field_) return;  // field_ is set only once there is a goal
-    double ms = 0.0;
-    field_ = field_for(field_->bounds(), field_unseen_margin_, &ms);
+    field_ = fields_.build(map_.get(), field_->bounds(), field_unseen_margin_);
     map_changed_ = false;
   }
 
@@ -199,27 +204,6 @@ class PlannerComponent final : public Component {
       return false;
     }
     return true;
-  }
-
-  // The ESDF over the planning window from the latest map (free space without one); with
-  // unseen_margin, unknown voxels within unknown_near_occupied_m of an occupied one are obstacles.
-  std::shared_ptr<EsdfField> field_for(const Eigen::AlignedBox3d& window, bool unseen_margin, double* build_ms) {
-    const auto t0 = std::chrono::steady_clock::now();
-    grid_.reset_aligned(window.min(), window.max(), p_.replan.esdf_resolution_m,
-                        map_ ? mapping::CellState::kUnknown : mapping::CellState::kFree);
-    if (map_) {
-      map_->rasterise(&grid_);
-      if (unseen_margin) mapping::occupy_unknown_near_occupied(p_.unknown_near_occupied_m, &grid_);
-    }
-    last_occupied_voxels_ = grid_.count(mapping::CellState::kOccupied);
-    // Two ESDFs in turn: a build reuses the buffers of the one before the field in use (Esdf::build
-    // overwrites them all) instead of allocating and faulting in some 10 MB four times a second.
-    std::shared_ptr<mapping::Esdf>& esdf = esdfs_[next_esdf_];
-    next_esdf_ = 1 - next_esdf_;
-    if (!esdf || esdf.use_count() > 1) esdf = std::make_shared<mapping::Esdf>(esdf_options_);
-    esdf->build(grid_);
-    *build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return std::make_shared<EsdfField>(esdf);
   }
 
   // Checks run on the odometry samples whose stamps are multiples of 1 / check_rate_hz (the ones
@@ -264,34 +248,21 @@ class PlannerComponent final : public Component {
     const Eigen::AlignedBox3d window =
         replanner_.window(start.p_W, goal.p_W, p_.limits.ground_height_m,
                           p_.limits.max_flight_height_m + p_.limits.vehicle_radius_m + p_.limits.safety_distance_m);
-    double esdf_ms = 0.0;
-    field_unseen_margin_ = p_.unknown_near_occupied_m > 0.0;
-    field_ = field_for(window, field_unseen_margin_, &esdf_ms);
+    MapPlanResult planned = plan_on_map(planner_, start, goal, map_.get(), window, &fields_);
+    field_ = std::move(planned.field);
+    field_unseen_margin_ = planned.unseen_margin;
     map_changed_ = false;
-    PlanResult r = planner_.Plan(start, goal, field_.get());
-    if (!r.ok() && field_unseen_margin_) {
-      // The margin around what the camera saw is a guess about unseen space; a vehicle that
-      // stopped with it closing every way out (the view does not change at rest) would wait for
-      // ever. Plan on the map as seen; the collision checks follow that field until the next plan.
-      double plain_ms = 0.0;
-      std::shared_ptr<EsdfField> plain = field_for(window, false, &plain_ms);
-      esdf_ms += plain_ms;
-      PlanResult without = planner_.Plan(start, goal, plain.get());
-      if (without.ok()) {
-        without.frontend_s += r.frontend_s;  // the times of both attempts
-        without.backend_s += r.backend_s;
-        ctx_.log().info("no plan with unknown_near_occupied_m (%s): planned on the map as seen", r.message.c_str());
-        r = std::move(without);
-        field_ = std::move(plain);
-        field_unseen_margin_ = false;
-        ++unseen_margin_fallbacks_;
-      }
+    PlanResult& r = planned.plan;
+    if (planned.fell_back) {
+      ++unseen_margin_fallbacks_;
+      ctx_.log().info("no plan with unknown_near_occupied_m (%s): planned on the map as seen",
+                      planned.margin_failure.c_str());
     }
     ++plans_;
     last_reason_ = ToString(reason);
     last_frontend_ms_ = 1e3 * r.frontend_s;
     last_backend_ms_ = 1e3 * r.backend_s;
-    last_esdf_ms_ = esdf_ms;
+    last_esdf_ms_ = planned.field_ms;
     if (!r.ok()) {
       ++failures_;
       replanner_.plan_failed(t_s);
@@ -339,7 +310,7 @@ class PlannerComponent final : public Component {
         "trajectory %llu (%s): %zu pieces, %.1f s; front end %.1f ms, back end %.1f ms; %zu occupied voxels (map of "
         "%.3f s)",
         static_cast<unsigned long long>(trajectory_id_), last_reason_.c_str(), r.trajectory->num_pieces(),
-        r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_, last_occupied_voxels_,
+        r.trajectory->duration_s(), last_frontend_ms_, last_backend_ms_, fields_.last_occupied_voxels(),
         static_cast<double>(map_stamp_ns_) * 1e-9);
     if (last_late_s_ > 0.0) {
       publish_status(StatusLevel::kWarn,
@@ -363,7 +334,7 @@ class PlannerComponent final : public Component {
                      {"frontend_ms", last_frontend_ms_},
                      {"backend_ms", last_backend_ms_},
                      {"esdf_ms", last_esdf_ms_},
-                     {"occupied_voxels", static_cast<double>(last_occupied_voxels_)},
+                     {"occupied_voxels", static_cast<double>(fields_.last_occupied_voxels())},
                      {"late_plans", static_cast<double>(late_plans_)},
                      {"late_s", last_late_s_}});
   }
@@ -373,7 +344,7 @@ class PlannerComponent final : public Component {
   model::VehicleParams vehicle_;
   Planner planner_;
   Replanner replanner_;
-  mapping::EsdfOptions esdf_options_;
+  MapFields fields_;  ///< the planning window's ESDFs, from map_
   Publisher<tabv_msgs_Trajectory> traj_pub_;
   Publisher<tabv_msgs_Clock> ack_pub_;
   Subscription goal_sub_;
@@ -384,9 +355,6 @@ class PlannerComponent final : public Component {
   StatusPublisher status_;
   std::shared_ptr<mapping::PackedOccupancyMap> map_;
   std::shared_ptr<EsdfField> field_;
-  mapping::OccupancyGrid grid_;                          ///< field_for's input, kept for its storage
-  std::array<std::shared_ptr<mapping::Esdf>, 2> esdfs_;  ///< the field's and the spare (field_for)
-  int next_esdf_ = 0;
   bool map_changed_ = false;
   bool goal_has_heading_ = false;
   double next_status_s_ = 0.0;
@@ -401,7 +369,6 @@ class PlannerComponent final : public Component {
   double last_frontend_ms_ = 0.0;
   double last_backend_ms_ = 0.0;
   double last_esdf_ms_ = 0.0;
-  std::size_t last_occupied_voxels_ = 0;
   int64_t map_stamp_ns_ = -1;
   int late_plans_ = 0;
   double last_late_s_ = 0.0;

@@ -26,3 +26,9 @@ tabv_add_gtest(test_indi_closed_loop LABEL indi
 
 # The DDS component (the only file with runtime/DDS code): build/lib/libtabv_indi_component.so.
 tabv_add_component(tabv_indi_component SOURCES component.cpp LIBS tabv::indi tabv::model tabv::model_msgs)
+
+# Bad input on each input of the component, from a DDS participant of the test (issue 16).
+tabv_add_gtest(test_indi_bad_input LABEL indi SOURCES test/indi_bad_input_test.cpp
+  LIBS tabv::model tabv::runtime tabv::msgs tabv::test_support)
+target_include_directories(test_indi_bad_input PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_dependencies(test_indi_bad_input tabv_components)

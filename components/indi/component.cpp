@@ -31,6 +31,7 @@
 #include <string>
 
 #include "tabv/indi/indi.hpp"
+#include "tabv/model/msg_checks.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
@@ -88,6 +89,10 @@ class IndiComponent final : public Component {
     speed_sub_ = ctx.subscribe<tabv_msgs_RotorSpeeds>(
         "rotor_speed", QosProfile::reliable(),
         [this](const tabv_msgs_RotorSpeeds& m) {
+          // A bad sample leaves the last good speeds (their age shows in the INDI's checks).
+          model::InputError bad = model::check_rotor_speeds(m, limits_);
+          if (!bad) bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_);
+          if (bad) return reject("rotor_speed", &rejected_rotor_speed_, *bad);
           for (int i = 0; i < 4; ++i) measurement_.rotor_speed_rpm[static_cast<size_t>(i)] = m.speed_rpm[i];
           measurement_.rotor_speed_stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
         },
@@ -121,8 +126,28 @@ class IndiComponent final : public Component {
         .count();
   }
 
+  // A rejected sample: one status naming the topic and the field, and the counters.
+  void reject(const char* topic, model::InputRejections* counter, const std::string& why) {
+    if (!counter->add()) return;
+    ctx_.log().warn("%s rejected: %s", topic, why.c_str());
+    status_.publish(StatusLevel::kWarn, std::string(topic) + " rejected: " + why,
+                    {{"rejected_control_cmd", rejected_control_cmd_.count()},
+                     {"rejected_rotor_speed", rejected_rotor_speed_.count()},
+                     {"rejected_imu", rejected_imu_.count()}});
+  }
+
   void on_control(const tabv_msgs_ControlCommand& m) {
+    if (model::InputError bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_)) {
+      return reject("control_cmd", &rejected_control_cmd_, *bad);  // not even an answer for lockstep
+    }
     newest_command_ns_ = std::max(newest_command_ns_, m.header.stamp_ns);
+    if (model::InputError bad = model::check_control_command(m, limits_)) {
+      // The controller answered, with nothing usable: the last good command stays in force (the
+      // INDI's safe command once it is too old), and an IMU sample waiting for it is answered.
+      reject("control_cmd", &rejected_control_cmd_, *bad);
+      if (imu_waiting_ && command_is_here()) answer_imu();
+      return;
+    }
     if (pending_count_ == kPending) {  // full: drop the oldest
       for (int i = 1; i < kPending; ++i) pending_[i - 1] = pending_[i];
       --pending_count_;
@@ -161,7 +186,18 @@ class IndiComponent final : public Component {
   }
 
   void on_imu(const tabv_msgs_Imu& m) {
+    if (model::InputError bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_)) {
+      return reject("imu", &rejected_imu_, *bad);  // no time to answer at
+    }
     if (imu_waiting_) answer_imu();  // a newer sample: the older one is answered as it is
+    if (model::InputError bad = model::check_imu(m, limits_)) {
+      // Answered all the same (the simulator's lockstep waits for it) with the last good rotor
+      // command: INDI does not step on a measurement it cannot use.
+      reject("imu", &rejected_imu_, *bad);
+      cmd_->header.stamp_ns = m.header.stamp_ns;
+      cmd_pub_.publish(*cmd_);
+      return;
+    }
     imu_->header.stamp_ns = m.header.stamp_ns;
     imu_written_ns_ = imu_sub_.source_time_ns();
     imu_->gyro_B = m.gyro_B;
@@ -195,7 +231,10 @@ class IndiComponent final : public Component {
                        {"tau_ext_y_Nm", s.tau_ext_B_Nm.y()},
                        {"tau_ext_z_Nm", s.tau_ext_B_Nm.z()},
                        {"safe_command_updates", static_cast<double>(s.safe_command_updates)},
-                       {"commands_rejected", static_cast<double>(s.commands_rejected)}});
+                       {"commands_rejected", static_cast<double>(s.commands_rejected)},
+                       {"rejected_control_cmd", rejected_control_cmd_.count()},
+                       {"rejected_rotor_speed", rejected_rotor_speed_.count()},
+                       {"rejected_imu", rejected_imu_.count()}});
     }
   }
 
@@ -231,6 +270,10 @@ class IndiComponent final : public Component {
   IndiOutput out_;
   double next_status_s_ = 0.0;
   int rejected_logged_ = 0;
+  model::InputLimits limits_;
+  model::InputRejections rejected_control_cmd_;
+  model::InputRejections rejected_rotor_speed_;
+  model::InputRejections rejected_imu_;
 };
 
 }  // namespace tabv::indi

@@ -26,3 +26,9 @@ tabv_add_gtest(test_nmpc_no_allocation LABEL nmpc SOURCES test/test_no_allocatio
 
 # The DDS component (the only file with runtime/DDS code): build/lib/libtabv_nmpc_component.so.
 tabv_add_component(tabv_nmpc_component SOURCES component.cpp LIBS tabv::nmpc tabv::model tabv::model_msgs)
+
+# Bad input on each input of the component, from a DDS participant of the test (issue 16).
+tabv_add_gtest(test_nmpc_bad_input LABEL nmpc SOURCES test/nmpc_bad_input_test.cpp
+  LIBS tabv::model tabv::runtime tabv::msgs tabv::test_support)
+target_include_directories(test_nmpc_bad_input PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_dependencies(test_nmpc_bad_input tabv_components)

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "tabv/model/msg_checks.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/nmpc/controller.hpp"
@@ -93,7 +94,22 @@ class NmpcComponent final : public Component {
   }
 
  private:
+  // A rejected sample: one status naming the topic and the field, the counters.
+  void reject(const char* topic, model::InputRejections* counter, const std::string& why) {
+    if (!counter->add()) return;
+    ctx_.log().warn("%s rejected: %s", topic, why.c_str());
+    status_.publish(StatusLevel::kWarn, std::string(topic) + " rejected: " + why,
+                    {{"rejected_odom", rejected_odom_.count()}, {"rejected_trajectory", rejected_trajectory_.count()}});
+  }
+
   void on_trajectory(const tabv_msgs_Trajectory& m) {
+    // Latched: a late start gets an old plan, so only a stamp from the future is wrong.
+    model::InputError bad = model::check_trajectory(m, limits_);
+    if (!bad) bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_, false);
+    if (bad) {
+      reject("trajectory", &rejected_trajectory_, *bad);  // the reference in force stays
+      return;
+    }
     try {
       auto trajectory = std::make_shared<const model::Trajectory>(model::trajectory_from_msg(m, vehicle_, flatness_));
       // Used from the first state after its stamp: a plan made on the state at t (the planner's
@@ -105,8 +121,7 @@ class NmpcComponent final : public Component {
       ctx_.log().info("trajectory %llu: %zu pieces, %.2f s", static_cast<unsigned long long>(m.id),
                       trajectory->num_pieces(), trajectory->duration_s());
     } catch (const std::exception& e) {
-      ctx_.log().error("trajectory %llu rejected: %s", static_cast<unsigned long long>(m.id), e.what());
-      status_.publish(StatusLevel::kError, std::string("trajectory rejected: ") + e.what());
+      reject("trajectory", &rejected_trajectory_, e.what());
     }
   }
 
@@ -116,16 +131,26 @@ class NmpcComponent final : public Component {
       controller_.set_reference(std::move(pending_reference_));
       pending_reference_.reset();
     }
-    std::string why;
-    if (!model::state_from_odometry(m, &estimate_.x, &estimate_.mode, &why)) {
-      // Keep the old estimate; the controller's stale-state fallback handles a lasting gap.
-      if (bad_odometry_++ < 10) ctx_.log().warn("odometry ignored: %s", why.c_str());
+    // A stamp from another clock is not a tick time: no answer (on the wall clock the watchdog
+    // ticks on with the old estimate).
+    if (model::InputError bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_)) {
+      reject("odom", &rejected_odom_, *bad);
       return;
     }
-    estimate_.stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
-    have_state_ = true;
+    model::InputError bad = model::check_odometry(m, limits_);
+    std::string why;
+    if (!bad && !model::state_from_odometry(m, &estimate_.x, &estimate_.mode, &why)) bad = why;
+    if (bad) {
+      // The tick is answered all the same (lockstep waits for it) from the last good estimate: the
+      // controller's stale-state fallback (safe command) takes over once it is too old.
+      reject("odom", &rejected_odom_, *bad);
+    } else {
+      estimate_.stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
+      have_state_ = true;
+    }
     // Sim time: the tick time is the sample's time (lockstep). Wall time: the clock's now.
-    const double now = ctx_.clock().type() == ClockType::kSim ? estimate_.stamp_s : ctx_.clock().now_s();
+    const double stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
+    const double now = ctx_.clock().type() == ClockType::kSim ? stamp_s : ctx_.clock().now_s();
     if (now - last_tick_s_ >= period_s_ - 1e-6) tick(now, m.header.stamp_ns, odom_sub_.source_time_ns());
   }
 
@@ -152,7 +177,9 @@ class NmpcComponent final : public Component {
                        {"cost", summary_.cost},
                        {"active_bounds", static_cast<double>(summary_.active_bounds)},
                        {"active_constraints", static_cast<double>(summary_.active_constraints)},
-                       {"fallback", static_cast<double>(static_cast<int>(summary_.fallback))}});
+                       {"fallback", static_cast<double>(static_cast<int>(summary_.fallback))},
+                       {"rejected_odom", rejected_odom_.count()},
+                       {"rejected_trajectory", rejected_trajectory_.count()}});
     }
   }
 
@@ -177,7 +204,9 @@ class NmpcComponent final : public Component {
   bool have_state_ = false;
   double last_tick_s_ = -1e18;
   double next_status_s_ = 0.0;
-  int bad_odometry_ = 0;
+  model::InputLimits limits_;
+  model::InputRejections rejected_odom_;
+  model::InputRejections rejected_trajectory_;
 };
 
 }  // namespace tabv::nmpc

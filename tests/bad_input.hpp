@@ -1,0 +1,170 @@
+#pragma once
+// Bad-input tests of the components: a DDS participant of the test, outside the component under
+// test, that writes samples on the component's inputs (the test owns /clock in a sim graph) and
+// reads its outputs and status. Every wait is for a positive event (a status saying "rejected", an
+// output stamped with a good sample's time) and is bounded.
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tabv/msgs.hpp"
+#include "tabv/runtime/dds.hpp"
+#include "tabv/testing/dds_isolation.hpp"
+
+namespace tabv::test {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A value of a status sample by name; NaN when absent.
+inline double status_value(const tabv_msgs_Status& s, const std::string& name) {
+  for (uint32_t i = 0; i < s.values._length; ++i) {
+    if (name == s.values._buffer[i].name) return s.values._buffer[i].value;
+  }
+  return kNaN;
+}
+
+/// What the tests keep of a status sample.
+struct StatusSample {
+  int64_t stamp_ns = 0;
+  tabv_msgs_StatusLevel level = tabv_msgs_STATUS_INFO;
+  std::string message;
+  std::vector<std::pair<std::string, double>> values;
+  double value(const std::string& name) const {
+    for (const auto& v : values) {
+      if (v.first == name) return v.second;
+    }
+    return kNaN;
+  }
+};
+
+class Probe {
+ public:
+  explicit Probe(const std::string& name) {
+    testing::isolate_dds();
+    pp_ = dds::create_participant(dds::resolve_domain_id(std::nullopt, std::nullopt), name, dds::kUserDataTool);
+  }
+  ~Probe() { dds_delete(pp_); }
+  Probe(const Probe&) = delete;
+  Probe& operator=(const Probe&) = delete;
+
+  /// A reliable writer on `topic` ("/odom"); latched: transient-local (for latched inputs).
+  dds_entity_t writer(const dds_topic_descriptor_t* desc, const std::string& topic, bool latched = false) {
+    dds_qos_t* q = qos(latched);
+    const dds_entity_t w = dds_create_writer(pp_, make_topic(desc, topic), q, nullptr);
+    dds_delete_qos(q);
+    return w;
+  }
+  /// A reliable keep-all reader (latched: transient-local, so that it gets a latched sample).
+  dds_entity_t reader(const dds_topic_descriptor_t* desc, const std::string& topic, bool latched = false) {
+    dds_qos_t* q = qos(latched);
+    const dds_entity_t r = dds_create_reader(pp_, make_topic(desc, topic), q, nullptr);
+    dds_delete_qos(q);
+    return r;
+  }
+
+ private:
+  static dds_qos_t* qos(bool latched) {
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    if (latched) dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    return q;
+  }
+  dds_entity_t make_topic(const dds_topic_descriptor_t* desc, const std::string& topic) {
+    return dds_create_topic(pp_, desc, ("rt" + topic).c_str(), nullptr, nullptr);
+  }
+  dds_entity_t pp_ = 0;
+};
+
+/// Waits until `pred` (called with 0 or more) is true; false after `timeout`.
+inline bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+/// A writer's matched subscriptions reach `n`.
+inline bool wait_writer_matched(dds_entity_t writer, uint32_t n = 1,
+                                std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+  return wait_until(
+      [&] {
+        dds_publication_matched_status_t st{};
+        return dds_get_publication_matched_status(writer, &st) >= 0 && st.current_count >= n;
+      },
+      timeout);
+}
+inline bool wait_reader_matched(dds_entity_t reader, uint32_t n = 1,
+                                std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+  return wait_until(
+      [&] {
+        dds_subscription_matched_status_t st{};
+        return dds_get_subscription_matched_status(reader, &st) >= 0 && st.current_count >= n;
+      },
+      timeout);
+}
+
+/// Takes samples of `reader` (type T) and hands each to `on`, until `on` returns true (then true)
+/// or `timeout` passes (false). Samples after the one that returned true stay in the reader.
+template <class T>
+bool take_until(dds_entity_t reader, const std::function<bool(const T&)>& on,
+                std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t infos[1];
+    const int n = dds_take(reader, samples, infos, 1, 1);
+    if (n > 0) {
+      const bool done = infos[0].valid_data && on(*static_cast<const T*>(samples[0]));
+      dds_return_loan(reader, samples, n);
+      if (done) return true;
+      continue;
+    }
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+/// Takes status samples until one stamped at or after `min_stamp_ns` has `text` in its message
+/// (kept in *out); the others are appended to *seen when given.
+inline bool wait_status(dds_entity_t status_reader, const std::string& text, StatusSample* out,
+                        int64_t min_stamp_ns = std::numeric_limits<int64_t>::min(),
+                        std::vector<StatusSample>* seen = nullptr,
+                        std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+  return take_until<tabv_msgs_Status>(
+      status_reader,
+      [&](const tabv_msgs_Status& s) {
+        StatusSample k;
+        k.stamp_ns = s.header.stamp_ns;
+        k.level = s.level;
+        k.message = s.message != nullptr ? s.message : "";
+        for (uint32_t i = 0; i < s.values._length; ++i)
+          k.values.emplace_back(s.values._buffer[i].name, s.values._buffer[i].value);
+        const bool hit = k.stamp_ns >= min_stamp_ns && k.message.find(text) != std::string::npos;
+        if (hit && out != nullptr) *out = k;
+        if (!hit && seen != nullptr) seen->push_back(k);
+        return hit;
+      },
+      timeout);
+}
+
+/// One kind of bad input on one topic: what it is, the field the status must name, and how to
+/// spoil a good sample.
+template <class T>
+struct BadCase {
+  std::string what;   ///< "NaN p_W.x"
+  std::string field;  ///< text the status must hold after "<topic> rejected: " ("p_W.x")
+  std::function<void(T*)> spoil;
+};
+
+}  // namespace tabv::test

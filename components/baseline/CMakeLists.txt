@@ -70,3 +70,9 @@ if(TABV_BUILD_TESTS)
   add_dependencies(test_bench_control tabv_sim_component tabv_nmpc_component tabv_indi_component
                    tabv_cascaded_component)
 endif()
+
+# Bad input on each input of the component, from a DDS participant of the test (issue 16).
+tabv_add_gtest(test_cascaded_bad_input LABEL baseline SOURCES test/cascaded_bad_input_test.cpp
+  LIBS tabv::model tabv::runtime tabv::msgs tabv::test_support)
+target_include_directories(test_cascaded_bad_input PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_dependencies(test_cascaded_bad_input tabv_components)

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "tabv/baseline/cascaded.hpp"
+#include "tabv/model/msg_checks.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
@@ -71,7 +72,8 @@ class CascadedComponent final : public Component {
         "trajectory", QosProfile::latched(), [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); }, optional);
     odom_sub_ = ctx.subscribe<tabv_msgs_Odometry>("odom", QosProfile::reliable(),
                                                   [this](const tabv_msgs_Odometry& m) { on_odometry(m); });
-    ctx.subscribe<tabv_msgs_Imu>("imu", QosProfile::reliable(), [this](const tabv_msgs_Imu& m) { on_imu(m); });
+    imu_sub_ =
+        ctx.subscribe<tabv_msgs_Imu>("imu", QosProfile::reliable(), [this](const tabv_msgs_Imu& m) { on_imu(m); });
   }
 
  private:
@@ -81,15 +83,28 @@ class CascadedComponent final : public Component {
     return p;
   }
 
+  // A rejected sample: one status naming the topic and the field, and the counters.
+  void reject(const char* topic, model::InputRejections* counter, const std::string& why) {
+    if (!counter->add()) return;
+    ctx_.log().warn("%s rejected: %s", topic, why.c_str());
+    status_.publish(StatusLevel::kWarn, std::string(topic) + " rejected: " + why,
+                    {{"rejected_trajectory", rejected_trajectory_.count()},
+                     {"rejected_odom", rejected_odom_.count()},
+                     {"rejected_imu", rejected_imu_.count()}});
+  }
+
   void on_trajectory(const tabv_msgs_Trajectory& m) {
+    // Latched: a late start gets an old plan, so only a stamp from the future is wrong.
+    model::InputError bad = model::check_trajectory(m, limits_);
+    if (!bad) bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_, false);
+    if (bad) return reject("trajectory", &rejected_trajectory_, *bad);  // the plan in force stays
     try {
       trajectory_ = std::make_shared<const model::Trajectory>(model::trajectory_from_msg(m, vehicle_, flatness_));
       start_time_s_ = static_cast<double>(m.start_time_ns) * 1e-9;
       ctx_.log().info("trajectory %llu: %zu pieces, %.2f s", static_cast<unsigned long long>(m.id),
                       trajectory_->num_pieces(), trajectory_->duration_s());
     } catch (const std::exception& e) {
-      ctx_.log().error("trajectory %llu rejected: %s", static_cast<unsigned long long>(m.id), e.what());
-      status_.publish(StatusLevel::kError, std::string("trajectory rejected: ") + e.what());
+      reject("trajectory", &rejected_trajectory_, e.what());
     }
   }
 
@@ -97,11 +112,12 @@ class CascadedComponent final : public Component {
     trajectory_sub_.poll();  // a plan that arrived with this state is used for it
     model::State x;
     model::Mode mode = model::Mode::kTerrestrial;
+    // A bad state leaves the outer loop's last output in force (the inner loops run on).
+    model::InputError bad = model::check_odometry(m, limits_);
+    if (!bad) bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_);
     std::string why;
-    if (!model::state_from_odometry(m, &x, &mode, &why)) {
-      if (bad_odometry_++ < 10) ctx_.log().warn("odometry ignored: %s", why.c_str());
-      return;
-    }
+    if (!bad && !model::state_from_odometry(m, &x, &mode, &why)) bad = why;
+    if (bad) return reject("odom", &rejected_odom_, *bad);
     CascadedOdometry o;
     o.t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
     o.p_W = x.segment<3>(model::kPos);
@@ -134,12 +150,25 @@ class CascadedComponent final : public Component {
                       {{"solve_ms", solve_ms_},
                        {"mode", controller_.mode() == model::Mode::kTerrestrial ? 0.0 : 1.0},
                        {"mode_switches", static_cast<double>(controller_.mode_switches())},
-                       {"vertical_thrust_N", controller_.vertical_thrust_N()}});
+                       {"vertical_thrust_N", controller_.vertical_thrust_N()},
+                       {"rejected_trajectory", rejected_trajectory_.count()},
+                       {"rejected_odom", rejected_odom_.count()},
+                       {"rejected_imu", rejected_imu_.count()}});
     }
   }
 
   void on_imu(const tabv_msgs_Imu& m) {
     odom_sub_.poll();  // the outer loop first sees every state up to this sample
+    if (model::InputError bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_)) {
+      return reject("imu", &rejected_imu_, *bad);  // no time to answer at
+    }
+    if (model::InputError bad = model::check_imu(m, limits_)) {
+      // Answered all the same (the simulator's lockstep waits for it) with the last rotor command.
+      reject("imu", &rejected_imu_, *bad);
+      cmd_->header.stamp_ns = m.header.stamp_ns;
+      cmd_pub_.publish(*cmd_);
+      return;
+    }
     const double t = static_cast<double>(m.header.stamp_ns) * 1e-9;
     controller_.update_inner(Eigen::Vector3d(m.gyro_B.x, m.gyro_B.y, m.gyro_B.z), t, &out_);
     cmd_->header.stamp_ns = m.header.stamp_ns;
@@ -168,7 +197,11 @@ class CascadedComponent final : public Component {
   double hold_psi_ = 0.0;
   double solve_ms_ = 0.0;
   double next_status_s_ = 0.0;
-  int bad_odometry_ = 0;
+  Subscription imu_sub_;
+  model::InputLimits limits_;
+  model::InputRejections rejected_trajectory_;
+  model::InputRejections rejected_odom_;
+  model::InputRejections rejected_imu_;
 };
 
 }  // namespace tabv::baseline

@@ -11,3 +11,9 @@ tabv_add_gtest(test_mission LABEL mission
 tabv_add_component(tabv_mission_component SOURCES component.cpp LIBS tabv::mission tabv::model tabv::model_msgs)
 tabv_add_component(tabv_trajectory_player SOURCES trajectory_player_component.cpp
   LIBS tabv::mission tabv::model tabv::model_msgs)
+
+# Bad odometry at the component's checks, from a DDS participant of the test (issue 16).
+tabv_add_gtest(test_mission_bad_input LABEL mission SOURCES test/mission_bad_input_test.cpp
+  LIBS tabv::runtime tabv::msgs tabv::test_support)
+target_include_directories(test_mission_bad_input PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_dependencies(test_mission_bad_input tabv_components)

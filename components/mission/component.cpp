@@ -15,6 +15,7 @@
 #include <string>
 
 #include "tabv/mission/goal_sequencer.hpp"
+#include "tabv/model/msg_checks.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/runtime/component.hpp"
@@ -78,9 +79,25 @@ class MissionComponent final : public Component {
   // the same sim times in every run.
   void on_odometry(const tabv_msgs_Odometry& m) {
     if (m.header.stamp_ns % check_period_ns_ != 0) return;
-    check(m);
+    if (model::InputError bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), limits_)) {
+      reject(*bad);  // a check at a time from another clock: no check, no ack
+      return;
+    }
+    // A bad state is no check (the goal in force stays, and so does its timeout's clock); the
+    // check is acknowledged all the same, so that the simulator's lockstep goes on.
+    if (model::InputError bad = model::check_odometry(m, limits_)) {
+      reject(*bad);
+    } else {
+      check(m);
+    }
     tabv_msgs_Clock ack{m.header.stamp_ns};
     ack_pub_.publish(ack);
+  }
+
+  void reject(const std::string& why) {
+    if (!rejected_odom_.add()) return;
+    ctx_.log().warn("odom rejected: %s", why.c_str());
+    status_.publish(StatusLevel::kWarn, "odom rejected: " + why, {{"rejected_odom", rejected_odom_.count()}});
   }
 
   void check(const tabv_msgs_Odometry& m) {
@@ -113,7 +130,8 @@ class MissionComponent final : public Component {
                        {"goals_unreachable", static_cast<double>(sequencer_.unreachable())},
                        {"distance_m", sequencer_.distance_m()},
                        {"goal_time_s", t_s - sequencer_.goal_started_s()},
-                       {"done", sequencer_.state() == MissionState::kDone ? 1.0 : 0.0}});
+                       {"done", sequencer_.state() == MissionState::kDone ? 1.0 : 0.0},
+                       {"rejected_odom", rejected_odom_.count()}});
     }
   }
 
@@ -148,6 +166,8 @@ class MissionComponent final : public Component {
   Message<tabv_msgs_Goal> goal_;
   StatusPublisher status_;
   double next_status_s_ = 0.0;
+  model::InputLimits limits_;
+  model::InputRejections rejected_odom_;
 };
 
 }  // namespace tabv::mission

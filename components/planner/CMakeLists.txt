@@ -42,4 +42,11 @@ tabv_add_benchmark(bench_planner_core SOURCES bench/bench_planner_core.cpp LIBS 
 if(TARGET tabv::mapping AND "baseline" IN_LIST TABV_PARTS)
   tabv_add_component(tabv_planner_component SOURCES component.cpp
     LIBS tabv::planner tabv::baseline_planner tabv::mapping tabv::model tabv::model_msgs)
+  # Bad input on each input of the component, from a DDS participant of the test (issue 16).
+  tabv_add_gtest(test_planner_bad_input LABEL planner SOURCES test/planner_bad_input_test.cpp
+    LIBS tabv::model tabv::runtime tabv::msgs tabv::test_support)
+  if(TARGET test_planner_bad_input)
+    target_include_directories(test_planner_bad_input PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    add_dependencies(test_planner_bad_input tabv_components)
+  endif()
 endif()

@@ -22,6 +22,7 @@
 #include "tabv/baseline/previous_planner.hpp"
 #include "tabv/mapping/esdf.hpp"
 #include "tabv/mapping/occupancy_map.hpp"
+#include "tabv/model/msg_checks.hpp"
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/planner/braking.hpp"
@@ -47,6 +48,8 @@ struct PlannerComponentParams {
   /// "proposed" (the paper's planner) or "previous" (the RA-L 2022-style baseline of
   /// components/baseline: no heading terms, a curvature limit), for the paper's Fig. 5 comparison.
   std::string planner = "proposed";
+  /// An occupancy map message larger than this is rejected (a broken or hostile sender).
+  double max_map_mb = 256.0;
   PlannerLimits limits;
   SearchParams search;
   RefinerOptions refiner;
@@ -67,6 +70,7 @@ struct PlannerComponentParams {
     v("unknown_near_occupied_m", unknown_near_occupied_m,
       {"m", 0.0, 2.0, "unknown voxels this close to an occupied one are obstacles (0: off)"});
     v("planner", planner, {"", {}, {}, "proposed | previous (the RA-L 2022-style baseline)"});
+    v("max_map_mb", max_map_mb, {"MB", 0.001, 4096.0, "occupancy maps larger than this are rejected"});
     v("limits", limits, {"", {}, {}, "motion limits and geometry (PlannerLimits)"});
     v("search", search, {"", {}, {}, "front end (SearchParams)"});
     v("refiner", refiner, {"", {}, {}, "MINCO back end (RefinerOptions)"});
@@ -132,6 +136,11 @@ class PlannerComponent final : public Component {
   // A goal is applied at the first check after its stamp (the mission's check that sent it has
   // been acknowledged by then), so that a run does not depend on which component ran first.
   void on_goal(const tabv_msgs_Goal& m) {
+    // Latched: a late start gets an old goal, so only a stamp from the future is wrong. A rejected
+    // goal leaves the one in force (and its plan).
+    model::InputError bad = model::check_goal(m, input_limits_);
+    if (!bad) bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), input_limits_, false);
+    if (bad) return reject("goal", &rejected_goal_, *bad);
     pending_goal_ = m;
     pending_goal_->header.frame_id = nullptr;  // the loaned string goes with the sample; not needed
   }
@@ -159,7 +168,34 @@ class PlannerComponent final : public Component {
                     g.p_W.z());
   }
 
+  // A rejected sample: one status naming the topic and the field, and the counters.
+  void reject(const char* topic, model::InputRejections* counter, const std::string& why) {
+    if (!counter->add()) return;
+    ctx_.log().warn("%s rejected: %s", topic, why.c_str());
+    status_.publish(StatusLevel::kWarn, std::string(topic) + " rejected: " + why,
+                    {{"rejected_goal", rejected_goal_.count()},
+                     {"rejected_occupancy", rejected_occupancy_.count()},
+                     {"rejected_odom", rejected_odom_.count()}});
+  }
+
+  // What is wrong with a map message (the stream itself is checked as it is rasterised).
+  model::InputError check_map(const tabv_msgs_OccupancyMap& m) const {
+    if (!std::isfinite(m.resolution_m) || m.resolution_m < 1e-3 || m.resolution_m > 100.0) {
+      return "resolution_m = " + std::to_string(m.resolution_m) + " m is not in [0.001, 100] m";
+    }
+    if (m.octomap_binary._length == 0 || m.octomap_binary._buffer == nullptr) {
+      return std::string("octomap_binary is empty");
+    }
+    if (static_cast<double>(m.octomap_binary._length) > p_.max_map_mb * 1e6) {
+      return "octomap_binary has " + std::to_string(m.octomap_binary._length) + " bytes, more than max_map_mb " +
+             std::to_string(p_.max_map_mb) + " MB";
+    }
+    return model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), input_limits_, false);
+  }
+
   void on_map(const tabv_msgs_OccupancyMap& m) {
+    // A rejected map leaves the last good one in force.
+    if (model::InputError bad = check_map(m)) return reject("occupancy", &rejected_occupancy_, *bad);
     try {
       mapping::OccupancyMapOptions o;
       o.resolution_m = m.resolution_m;
@@ -168,7 +204,7 @@ class PlannerComponent final : public Component {
       map_changed_ = true;
       map_stamp_ns_ = m.header.stamp_ns;
     } catch (const std::exception& e) {
-      status_.publish(StatusLevel::kError, std::string("occupancy map rejected: ") + e.what());
+      reject("occupancy", &rejected_occupancy_, std::string("octomap_binary: ") + e.what());
     }
     // Now rather than at the next check: a map comes between checks, while the simulator steps
     // on (it waits for this component only at its checks), so the field is built beside the
@@ -227,13 +263,22 @@ class PlannerComponent final : public Component {
   // ack follows the check, and the plan if there is one.
   void on_odometry(const tabv_msgs_Odometry& m) {
     if (m.header.stamp_ns % check_period_ns_ != 0) return;
+    if (model::InputError bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), input_limits_)) {
+      return reject("odom", &rejected_odom_, *bad);  // a check at a time from another clock: none, no ack
+    }
     goal_sub_.poll();
     map_sub_.poll();
     if (pending_goal_ && pending_goal_->header.stamp_ns < m.header.stamp_ns) {
       apply_goal(*pending_goal_);
       pending_goal_.reset();
     }
-    check(m);
+    // A bad state is no check (the plan in force stays); it is acknowledged all the same, so that
+    // the simulator's lockstep goes on.
+    if (model::InputError bad = model::check_odometry(m, input_limits_)) {
+      reject("odom", &rejected_odom_, *bad);
+    } else {
+      check(m);
+    }
     tabv_msgs_Clock ack{m.header.stamp_ns};
     ack_pub_.publish(ack);
   }
@@ -365,7 +410,10 @@ class PlannerComponent final : public Component {
                      {"esdf_ms", last_esdf_ms_},
                      {"occupied_voxels", static_cast<double>(last_occupied_voxels_)},
                      {"late_plans", static_cast<double>(late_plans_)},
-                     {"late_s", last_late_s_}});
+                     {"late_s", last_late_s_},
+                     {"rejected_goal", rejected_goal_.count()},
+                     {"rejected_occupancy", rejected_occupancy_.count()},
+                     {"rejected_odom", rejected_odom_.count()}});
   }
 
   Context& ctx_;
@@ -405,6 +453,10 @@ class PlannerComponent final : public Component {
   int64_t map_stamp_ns_ = -1;
   int late_plans_ = 0;
   double last_late_s_ = 0.0;
+  model::InputLimits input_limits_;
+  model::InputRejections rejected_goal_;
+  model::InputRejections rejected_occupancy_;
+  model::InputRejections rejected_odom_;
 };
 
 }  // namespace tabv::planner

@@ -34,6 +34,23 @@ if(TABV_FUZZ)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
 endif()
 
+# Sanitizers over a whole build dir of their own (tools/sanitize.sh): address = ASan + UBSan,
+# thread = TSan. Every library and executable of the dir is instrumented; the components loaded
+# with dlopen too.
+set(TABV_SANITIZE "" CACHE STRING "Instrument the build dir: address (ASan + UBSan) or thread (TSan)")
+if(TABV_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+elseif(TABV_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT TABV_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "TABV_SANITIZE='${TABV_SANITIZE}': must be empty, 'address' or 'thread'")
+endif()
+if(TABV_SANITIZE AND TABV_FUZZ)
+  message(FATAL_ERROR "TABV_SANITIZE and TABV_FUZZ: use one per build dir (the fuzz build has ASan + UBSan)")
+endif()
+
 include(CTest)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(TabvHelpers)

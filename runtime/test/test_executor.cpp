@@ -85,8 +85,11 @@ components:
   const auto& times = probe->timer_times_ns;
   ASSERT_GE(times.size(), 7u);
   ASSERT_LE(times.size(), 10u);
-  for (size_t i = 1; i < times.size(); ++i) EXPECT_GE(times[i] - times[i - 1], 10'000'000);
-  EXPECT_GE(times.front(), 10'000'000);
+  // The k-th call (from 1) comes at the earliest k periods of sim time in. The times are the clock
+  // when the callback ran, which a slow executor (a sanitizer, a loaded machine) reads later than
+  // the tick that was due, so the gaps between calls may be shorter than a period: not checked.
+  for (size_t i = 0; i < times.size(); ++i) EXPECT_GE(times[i], static_cast<int64_t>(i + 1) * 10'000'000) << i;
+  for (size_t i = 1; i < times.size(); ++i) EXPECT_GT(times[i], times[i - 1]) << i;
 }
 
 TEST(Executor, ClockTopicDrivesSimTime) {

@@ -96,6 +96,7 @@ int run_navigation_graph(const RunArgs& args) {
   o.realtime = args.realtime;
   o.allow_library_paths = args.allow_library_paths;
   if (args.duration_s > 0.0) o.max_sim_time_s = args.duration_s;
+  o.keep_path = !args.report.empty();  // only the report draws it: memory stays flat on long runs
   const bool tty = isatty(fileno(stderr)) != 0;
   o.progress = [tty, last = std::chrono::steady_clock::time_point()](const bench::NavigationProgress& p) mutable {
     const auto now = std::chrono::steady_clock::now();

@@ -254,7 +254,7 @@ NavigationResult run_navigation(const NavigationOptions& options) {
       have_prev = true;
       prev_p = p;
       prev_aerial = aerial;
-      if (t - last_path_t >= 0.05 - 1e-9) {
+      if (options.keep_path && t - last_path_t >= 0.05 - 1e-9) {
         last_path_t = t;
         const Eigen::Vector3d v_W(m.v_W.x, m.v_W.y, m.v_W.z);
         const Eigen::Matrix3d R_WB = Eigen::Quaterniond(m.q_WB.w, m.q_WB.x, m.q_WB.y, m.q_WB.z).toRotationMatrix();
@@ -332,7 +332,7 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         planned.id = m.id;
         planned.start_time_s = a.start_time_s;
         Eigen::Vector3d d[5];
-        for (double t = 0.0; t <= a.trajectory->duration_s(); t += 0.1) {
+        for (double t = 0.0; options.keep_path && t <= a.trajectory->duration_s(); t += 0.1) {
           a.trajectory->flat_derivatives(t, d);
           planned.points.push_back(d[0]);
           planned.aerial.push_back(a.trajectory->mode_at(t) == model::Mode::kAerial);

@@ -48,6 +48,9 @@ struct NavigationOptions {
   double max_wall_time_s = 900.0;
   bool realtime = false;
   bool allow_library_paths = false;  ///< RunOptions::allow_library_paths (`--allow-library-paths`)
+  /// Keep NavigationResult::path and each plan's points (what the report draws: about 4 kB per
+  /// simulated second). Off, memory stays flat over long runs; the metrics are the same.
+  bool keep_path = true;
   /// Called about twice a wall second while the run goes.
   std::function<void(const NavigationProgress&)> progress;
   /// Polled while the run goes; true ends it (Ctrl-C in `tabv run`), with failure "stopped".
@@ -105,7 +108,7 @@ struct NavigationResult {
   int mode_switches = 0;  ///< takeoffs and landings (contact changes that last 0.1 s)
   std::string world_file;
   std::uint64_t seed = 0;
-  std::vector<PathSample> path;  ///< ground truth at 20 Hz
+  std::vector<PathSample> path;  ///< ground truth at 20 Hz (empty without NavigationOptions::keep_path)
   std::vector<PlannedTrajectory> trajectories;
   std::vector<Eigen::Vector3d> mapped_voxels;  ///< occupied voxels of the last occupancy map
   double map_resolution_m = 0.1;

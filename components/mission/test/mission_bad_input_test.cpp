@@ -105,7 +105,9 @@ components:
     ASSERT_TRUE(wait_status(status_rd, "odom rejected: " + b.field, &s)) << b.what;
     EXPECT_EQ(s.level, tabv_msgs_STATUS_WARN) << b.what;
     EXPECT_EQ(s.value("rejected_odom"), ++rejected) << b.what;
-    if (b.field != "header.stamp_ns") EXPECT_TRUE(acked(t_ns)) << b.what << ": the check was not acknowledged";
+    if (b.field != "header.stamp_ns") {
+      EXPECT_TRUE(acked(t_ns)) << b.what << ": the check was not acknowledged";
+    }
     // A good state away from the goal is checked and acknowledged; the goal is still the first.
     t_ns += 100 * kMs;
     clock->set(t_ns);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "process.hpp"
 #include "tabv/bench/navigation.hpp"
@@ -61,16 +63,34 @@ TEST(Navigation, SameSeedSameRun) {
   const bench::NavigationOptions o = Fence20(3, 12.0, 200.0);
   const bench::NavigationResult a = bench::run_navigation(o);
   const bench::NavigationResult b = bench::run_navigation(o);
-  ASSERT_GT(a.path.size(), 200u);
-  ASSERT_EQ(a.path.size(), b.path.size());
-  std::size_t first_difference = a.path.size();
-  for (std::size_t i = 0; i < a.path.size() && first_difference == a.path.size(); ++i) {
+  // The harness stops when it sees the sim time past 12 s, which the simulator may have passed by a
+  // step or two more in one run (wall timing): the runs are compared up to 11.5 s.
+  constexpr double kCompareUntilS = 11.5;
+  const auto until = [](const bench::NavigationResult& r) {
+    std::size_t n = 0;
+    while (n < r.path.size() && r.path[n].t_s <= kCompareUntilS) ++n;
+    return n;
+  };
+  const std::size_t n = until(a);
+  ASSERT_GT(n, 200u);
+  ASSERT_EQ(n, until(b));
+  ASSERT_GT(a.path.back().t_s, kCompareUntilS);
+  ASSERT_GT(b.path.back().t_s, kCompareUntilS);
+  std::size_t first_difference = n;
+  for (std::size_t i = 0; i < n && first_difference == n; ++i) {
     if (a.path[i].t_s != b.path[i].t_s || a.path[i].p_W != b.path[i].p_W) first_difference = i;
   }
-  EXPECT_EQ(first_difference, a.path.size())
-      << "runs differ from t = " << a.path[std::min(first_difference, a.path.size() - 1)].t_s << " s";
-  EXPECT_EQ(a.replans, b.replans);
-  EXPECT_EQ(a.trajectories.size(), b.trajectories.size());
+  EXPECT_EQ(first_difference, n) << "runs differ from t = " << a.path[std::min(first_difference, n - 1)].t_s << " s";
+  // The same plans, with the same start times, up to then.
+  const auto plans_until = [](const bench::NavigationResult& r) {
+    std::vector<std::pair<std::uint64_t, double>> plans;
+    for (const bench::PlannedTrajectory& t : r.trajectories) {
+      if (t.start_time_s <= kCompareUntilS) plans.emplace_back(t.id, t.start_time_s);
+    }
+    return plans;
+  };
+  EXPECT_GT(plans_until(a).size(), 2u);
+  EXPECT_EQ(plans_until(a), plans_until(b));
   EXPECT_EQ(a.lockstep_timeouts, 0);
   EXPECT_EQ(b.lockstep_timeouts, 0);
 }

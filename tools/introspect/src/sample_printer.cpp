@@ -21,31 +21,11 @@
 #include <vector>
 
 #include "tabv/runtime/error.hpp"
+#include "type_tree.hpp"
 
 namespace tabv::introspect {
 
 namespace {
-
-enum class Kind {
-  kBool,
-  kInt8,
-  kUInt8,
-  kInt16,
-  kUInt16,
-  kInt32,
-  kUInt32,
-  kInt64,
-  kUInt64,
-  kFloat32,
-  kFloat64,
-  kString,         // char* (may be null for an absent @optional string)
-  kBoundedString,  // char[size], NUL-terminated
-  kEnum,
-  kBitmask,
-  kStruct,
-  kSequence,  // dds_sequence_t {_maximum, _length, _buffer, _release}
-  kArray,     // `length` elements inline
-};
 
 using TypeId = DDS_XTypes_TypeIdentifier;
 using TypeObj = DDS_XTypes_CompleteTypeObject;
@@ -56,30 +36,6 @@ std::string hex(uint64_t v) {
   os << "0x" << std::hex << v;
   return os.str();
 }
-
-}  // namespace
-
-struct SamplePrinter::Node {
-  Kind kind = Kind::kStruct;
-  /// Bytes one value occupies in memory: the element stride when it is an element of a collection.
-  std::size_t size = 0;
-  /// True for values printed on one line: scalars and collections of inline values.
-  bool is_inline = false;
-  /// Enum: literal value -> name. Bitmask: bit position -> flag name.
-  std::vector<std::pair<int64_t, std::string>> literals;
-  struct Member {
-    std::string name;
-    std::size_t offset = 0;
-    /// The member is stored as a pointer (@optional or @external); null means absent.
-    bool external = false;
-    std::shared_ptr<const Node> type;
-  };
-  std::vector<Member> members;          // kStruct
-  std::shared_ptr<const Node> element;  // kSequence, kArray
-  std::size_t length = 0;               // kArray: number of elements (multi-dimensional: flattened)
-};
-
-namespace {
 
 using Node = SamplePrinter::Node;
 using NodePtr = std::shared_ptr<Node>;

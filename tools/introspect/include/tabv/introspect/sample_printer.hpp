@@ -62,7 +62,9 @@ class SamplePrinter {
   /// Same as print(), into a string.
   std::string to_string(const void* sample, const PrintOptions& options = {}) const;
 
-  struct Node;  // the type tree, defined in sample_printer.cpp
+  struct Node;  // the type tree, defined in src/type_tree.hpp
+  /// The type tree (layout and names) the printer walks; sample_json.hpp walks it too.
+  const Node& type_tree() const { return *root_; }
 
  private:
   std::shared_ptr<const Node> root_;

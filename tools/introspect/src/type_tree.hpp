@@ -1,0 +1,56 @@
+#pragma once
+// The type tree of SamplePrinter (sample_printer.hpp), shared by the files that walk samples with
+// it: sample_printer.cpp (builds it, prints YAML) and sample_json.cpp (JSON, JSON Schema).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tabv/introspect/sample_printer.hpp"
+
+namespace tabv::introspect {
+
+enum class Kind {
+  kBool,
+  kInt8,
+  kUInt8,
+  kInt16,
+  kUInt16,
+  kInt32,
+  kUInt32,
+  kInt64,
+  kUInt64,
+  kFloat32,
+  kFloat64,
+  kString,         // char* (may be null for an absent @optional string)
+  kBoundedString,  // char[size], NUL-terminated
+  kEnum,
+  kBitmask,
+  kStruct,
+  kSequence,  // dds_sequence_t {_maximum, _length, _buffer, _release}
+  kArray,     // `length` elements inline
+};
+
+struct SamplePrinter::Node {
+  Kind kind = Kind::kStruct;
+  /// Bytes one value occupies in memory: the element stride when it is an element of a collection.
+  std::size_t size = 0;
+  /// True for values printed on one line: scalars and collections of inline values.
+  bool is_inline = false;
+  /// Enum: literal value -> name. Bitmask: bit position -> flag name.
+  std::vector<std::pair<int64_t, std::string>> literals;
+  struct Member {
+    std::string name;
+    std::size_t offset = 0;
+    /// The member is stored as a pointer (@optional or @external); null means absent.
+    bool external = false;
+    std::shared_ptr<const Node> type;
+  };
+  std::vector<Member> members;          // kStruct
+  std::shared_ptr<const Node> element;  // kSequence, kArray
+  std::size_t length = 0;               // kArray: number of elements (multi-dimensional: flattened)
+};
+
+}  // namespace tabv::introspect

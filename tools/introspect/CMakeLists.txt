@@ -1,17 +1,19 @@
 # tabv::introspect: the `tabv topic …` / `tabv node list` commands (DDS introspection with XTypes
-# type discovery, no generated code) and the generic sample printer they use.
+# type discovery, no generated code), the generic sample printer and JSON they use, and MCAP files.
 add_library(tabv_introspect STATIC
   src/commands.cpp
   src/discovery.cpp
   src/dynamic_topic.cpp
+  src/mcap.cpp
   src/rate_stats.cpp
+  src/sample_json.cpp
   src/sample_printer.cpp
   src/topic_commands.cpp
 )
 add_library(tabv::introspect ALIAS tabv_introspect)
 target_include_directories(tabv_introspect PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tabv_introspect
-  PUBLIC CLI11::CLI11 CycloneDDS::ddsc
+  PUBLIC CLI11::CLI11 CycloneDDS::ddsc nlohmann_json::nlohmann_json
   PRIVATE tabv::runtime tabv::warnings)
 
 if(TABV_BUILD_TESTS)

@@ -1,6 +1,8 @@
 # Tests of tabv::introspect (label `tools`).
 #  - tabv_introspect_printer_test: the generic sample printer on generated descriptors (tabv
 #    messages and printer_types.idl), number/string formatting, rate statistics. No DDS traffic.
+#  - tabv_introspect_bag_format_test: JSON of samples, JSON Schema, JSON back into samples, MCAP
+#    files written, read back, cut and corrupted. No DDS traffic.
 #  - tabv_introspect_commands_test: the commands end to end on a private domain/discovery tag,
 #    with publishers in the test process and one in a separate process (type lookup over the wire).
 
@@ -13,6 +15,10 @@ idlc_generate(TARGET tabv_introspect_test_idl
 tabv_add_gtest(tabv_introspect_printer_test LABEL tools
   SOURCES sample_printer_test.cpp rate_stats_test.cpp
   LIBS tabv::introspect tabv::runtime tabv::msgs tabv_introspect_test_idl tabv::test_support)
+
+tabv_add_gtest(tabv_introspect_bag_format_test LABEL tools
+  SOURCES bag_format_test.cpp
+  LIBS tabv::introspect tabv::runtime tabv::msgs tabv_introspect_test_idl nlohmann_json::nlohmann_json)
 
 add_executable(tabv_introspect_test_publisher test_publisher.cpp)
 set_target_properties(tabv_introspect_test_publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)

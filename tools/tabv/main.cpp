@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "bench.hpp"
 #include "params.hpp"
@@ -14,6 +16,21 @@
 #ifdef TABV_HAVE_INTROSPECT
 #include "tabv/introspect/commands.hpp"
 #endif
+
+namespace {
+
+/// "tabv bag info": the subcommands that were parsed, for a one-line usage error.
+std::string command_path(const CLI::App& app) {
+  std::string path = "tabv";
+  for (const CLI::App* cmd = &app;;) {
+    const std::vector<CLI::App*> parsed = cmd->get_subcommands();
+    if (parsed.empty()) return path;
+    cmd = parsed.front();
+    path += " " + cmd->get_name();
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tabv: the terrestrial-aerial bimodal vehicle navigation stack"};
@@ -35,8 +52,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return e.get_exit_code() == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);
+    // One line, as every other bad input (CLI11's own message adds a second one).
+    std::fprintf(stderr, "%s: %s (see --help)\n", command_path(app).c_str(), e.what());
+    return 2;
   } catch (const tabv::Error& e) {
     std::fprintf(stderr, "tabv: error: %s\n", e.what());
     return 2;

@@ -25,6 +25,12 @@ PACKAGES=(
   clang libclang-rt-dev  # test side: libFuzzer + ASan/UBSan runtimes for tools/fuzz.sh
 )
 
+# Test side: Node and npm for the independent MCAP reader (@mcap/core, tests/test_bag.cpp). This
+# machine kind ships Node 20 with npm; Debian's packages only where there are none.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
+
 case "$ACTION" in
   build|demo|test) ;;
   *) echo "usage: $0 [build|demo|test]" >&2; exit 2 ;;
@@ -48,6 +54,17 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
 fi
 cmake --build "$BUILD" -j"$JOBS"
+
+# The independent MCAP reader the bag tests use, into the build folder (never committed). Without
+# the registry the tests that need it are skipped with a message saying so.
+MCAP_CORE_VERSION=2.2.2
+if [ ! -f "$BUILD/npm/node_modules/@mcap/core/package.json" ] ||
+   ! grep -q "\"version\": \"$MCAP_CORE_VERSION\"" "$BUILD/npm/node_modules/@mcap/core/package.json"; then
+  mkdir -p "$BUILD/npm"
+  if ! npm install --prefix "$BUILD/npm" --no-audit --no-fund --loglevel=error "@mcap/core@$MCAP_CORE_VERSION"; then
+    echo "setup: npm could not install @mcap/core: the MCAP reader checks of test_bag will be skipped" >&2
+  fi
+fi
 
 case "$ACTION" in
   demo)

@@ -1,6 +1,7 @@
-# tabv::introspect: the `tabv topic …` / `tabv node list` commands (DDS introspection with XTypes
+# tabv::introspect: the `tabv topic …`, `tabv node list` and `tabv bag …` commands (DDS introspection with XTypes
 # type discovery, no generated code), the generic sample printer and JSON they use, and MCAP files.
 add_library(tabv_introspect STATIC
+  src/bag_commands.cpp
   src/commands.cpp
   src/discovery.cpp
   src/dynamic_topic.cpp

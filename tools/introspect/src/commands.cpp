@@ -74,6 +74,42 @@ void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::os
     on_run(cmd, o, topic_info, exit_code, out, err);
   }
 
+  CLI::App* bag = app.add_subcommand("bag", "Record topics to MCAP files, inspect and play them back");
+  bag->require_subcommand(1);
+  {
+    auto o = std::make_shared<RecordOptions>();
+    CLI::App* cmd = bag->add_subcommand(
+        "record",
+        "Record topics of the domain to an MCAP file (JSON messages with a JSON Schema per type) until Ctrl-C "
+        "or --duration; exit 1 if samples were lost");
+    cmd->add_option("topics", o->topics, "Topics to record, e.g. /odom /imu");
+    cmd->add_flag("-a,--all", o->all, "Record every topic of the domain, also those that appear later");
+    cmd->add_option("-o,--output", o->output, "Output file (default: tabv_YYYY-MM-DD-HH-MM-SS.mcap)");
+    cmd->add_option("--duration", o->duration_s, "Stop after S seconds");
+    cmd->add_option("--chunk-size", o->chunk_size_bytes, "Bytes of messages per MCAP chunk")
+        ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
+        ->capture_default_str();
+    add_common_options(cmd, *o);
+    on_run(cmd, o, bag_record, exit_code, out, err);
+  }
+  {
+    auto o = std::make_shared<BagInfoOptions>();
+    CLI::App* cmd = bag->add_subcommand("info", "Print an MCAP file's duration, topics, types and message counts");
+    cmd->add_option("file", o->file, "MCAP file")->required();
+    on_run(cmd, o, bag_info, exit_code, out, err);
+  }
+  {
+    auto o = std::make_shared<PlayOptions>();
+    CLI::App* cmd = bag->add_subcommand(
+        "play", "Publish the messages of an MCAP file recorded by `tabv bag record` with their types and QoS");
+    cmd->add_option("file", o->file, "MCAP file")->required();
+    cmd->add_option("-r,--rate", o->rate, "Speed factor of the replay")->capture_default_str();
+    cmd->add_flag("-l,--loop", o->loop, "Play again from the start at the end");
+    cmd->add_option("--topics", o->topics, "Play only these topics");
+    add_common_options(cmd, *o);
+    on_run(cmd, o, bag_play, exit_code, out, err);
+  }
+
   CLI::App* node = app.add_subcommand("node", "Inspect the components of a DDS domain");
   node->require_subcommand(1);
   {

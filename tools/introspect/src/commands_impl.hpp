@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace tabv::introspect {
 
@@ -40,10 +41,32 @@ struct InfoOptions : CommonOptions {
   bool verbose = false;
 };
 
+struct RecordOptions : CommonOptions {
+  std::string output;  // "": tabv_YYYY-MM-DD-HH-MM-SS.mcap
+  bool all = false;
+  std::vector<std::string> topics;
+  double duration_s = 0.0;  // 0: until interrupted
+  std::size_t chunk_size_bytes = 1 << 20;
+};
+
+struct BagInfoOptions {
+  std::string file;
+};
+
+struct PlayOptions : CommonOptions {
+  std::string file;
+  double rate = 1.0;
+  bool loop = false;
+  std::vector<std::string> topics;  // empty: every channel
+};
+
 int topic_list(const ListOptions& options, Streams s);
 int topic_echo(const EchoOptions& options, Streams s);
 int topic_hz(const HzOptions& options, Streams s);
 int topic_info(const InfoOptions& options, Streams s);
 int node_list(const CommonOptions& options, Streams s);
+int bag_record(const RecordOptions& options, Streams s);
+int bag_info(const BagInfoOptions& options, Streams s);
+int bag_play(const PlayOptions& options, Streams s);
 
 }  // namespace tabv::introspect

@@ -5,8 +5,11 @@
 ///   tabv topic hz TOPIC [--window N] [--duration S]       message rate, printed once per second
 ///   tabv topic info TOPIC [-v]                            type, publishers, subscriptions (+ QoS)
 ///   tabv node list                                        the components of the domain
-/// Every subcommand has --help, `--domain N` (default: $TABV_DOMAIN_ID, else 0) and `--wait S`
-/// (discovery window, default 1 s). The tools read any topic without generated code (XTypes type
+///   tabv bag record [-o FILE] [-a | TOPIC...] [--duration S]   MCAP recording (JSON messages)
+///   tabv bag info FILE                                    duration, topics, types, message counts
+///   tabv bag play FILE [--rate R] [--loop] [--topics T...]   republish with the recorded types and QoS
+/// Every subcommand has --help; those on the domain `--domain N` (default: $TABV_DOMAIN_ID, else 0)
+/// and `--wait S` (discovery window, default 1 s). The tools read any topic without generated code (XTypes type
 /// discovery). Topics are shown by their tabv names ("/ping" for the DDS topic "rt/ping").
 #include <CLI/CLI.hpp>
 
@@ -16,9 +19,11 @@
 
 namespace tabv::introspect {
 
-/// Adds the `topic` (list, echo, hz, info) and `node` (list) subcommands to `app`. When one of them
+/// Adds the `topic` (list, echo, hz, info), `bag` (record, info, play) and `node` (list) subcommands
+/// to `app`. When one of them
 /// runs, its exit code is written to *exit_code (0 ok, 1 runtime failure such as topic not found
-/// within the discovery window, 2 usage error). Output goes to std::cout, errors to std::cerr.
+/// within the discovery window or samples lost while recording, 2 usage error such as an unknown
+/// topic to record or an unreadable MCAP file). Output goes to std::cout, errors to std::cerr.
 void register_commands(CLI::App& app, int* exit_code);
 
 /// Same, writing to `out` and `err` (which must outlive `app`), e.g. string streams in tests.

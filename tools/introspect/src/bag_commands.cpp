@@ -40,7 +40,8 @@ namespace {
 
 constexpr int kBatch = tabv::dds::LoanedSamples::kMaxBatch;
 /// A reader keeps every sample it has not handed over yet (KEEP_ALL) up to this many: a recorder
-/// that falls this far behind gets "sample rejected" (reported), not an unbounded memory.
+/// that falls this far behind gets "sample rejected" (reported; a reliable writer resends them, a
+/// best-effort one's are lost), not an unbounded memory.
 constexpr int32_t kMaxQueuedSamples = 20000;
 constexpr dds_duration_t kHousekeepingPeriod = DDS_MSECS(200);
 
@@ -143,8 +144,13 @@ struct Recorded {
   uint16_t channel = 0;
   uint32_t sequence = 0;
   uint64_t messages = 0;
+  bool reliable = true;
   uint64_t lost = 0;      // Cyclone's sample-lost status, total
   uint64_t rejected = 0;  // sample-rejected status, total
+
+  /// Samples the file misses: a reliable writer resends what the reader rejected (its history
+  /// was full), a best-effort one does not.
+  uint64_t missing() const { return lost + (reliable ? 0 : rejected); }
 };
 
 class Recorder {
@@ -179,6 +185,7 @@ class Recorder {
       return false;
     }
     const QosChoice q = choose_qos(pubs);
+    r->reliable = q.reliable;
     r->reader = std::make_unique<Entity>(
         dds_check(dds_create_reader(tool_.get(), r->topic->topic(), record_reader_qos(q), nullptr),
                   "create a reader for '" + display + "'"));
@@ -249,13 +256,17 @@ class Recorder {
       if (dds_get_sample_rejected_status(r->reader->get(), &rejected) == DDS_RETCODE_OK) {
         r->rejected = rejected.total_count;
       }
-      const uint64_t total = r->lost + r->rejected;
-      uint64_t& reported = reported_[r->display];
-      if (total > reported) {
-        s_.err << kCommand << ": '" << r->display << "': " << total - reported << " sample(s) lost (" << r->lost
-               << " lost, " << r->rejected << " rejected so far)" << std::endl;
-        reported = total;
+      auto& [reported_missing, reported_rejected] = reported_[r->display];
+      if (r->missing() > reported_missing) {
+        s_.err << kCommand << ": '" << r->display << "': " << r->missing() - reported_missing << " sample(s) lost ("
+               << r->lost << " lost, " << r->rejected << " rejected so far)" << std::endl;
+      } else if (r->rejected > reported_rejected) {
+        s_.err << kCommand << ": '" << r->display << "': " << r->rejected - reported_rejected
+               << " sample(s) rejected (the recorder is " << kMaxQueuedSamples
+               << " samples behind), which the reliable writer resends" << std::endl;
       }
+      reported_missing = r->missing();
+      reported_rejected = r->rejected;
     }
   }
 
@@ -267,7 +278,7 @@ class Recorder {
     check_losses();
     writer_->finish();
     uint64_t lost = 0;
-    for (const auto& r : recorded_) lost += r->lost + r->rejected;
+    for (const auto& r : recorded_) lost += r->missing();
     const mcap::Statistics& st = writer_->statistics();
     char line[256];
     std::snprintf(line, sizeof line, "%s: %" PRIu64 " messages on %zu topic(s) in %.1f s, %.2f MB, to %s", kCommand,
@@ -294,7 +305,7 @@ class Recorder {
   std::map<std::string, uint16_t> schemas_;  // type name -> schema id
   std::set<std::string> tried_;              // DDS topics subscribed to or given up
   std::vector<std::unique_ptr<Recorded>> recorded_;
-  std::map<std::string, uint64_t> reported_;
+  std::map<std::string, std::pair<uint64_t, uint64_t>> reported_;  // topic -> missing, rejected
   std::string json_;
 };
 
@@ -500,8 +511,8 @@ int bag_record(const RecordOptions& o, Streams s) {
       discovery.collect_until(dds_time() + to_duration(o.wait_s));
     }
 
+    InterruptGuard interrupt;  // from here on, Ctrl-C finishes the file
     recorder.open(o.output.empty() ? default_bag_name() : o.output);
-    InterruptGuard interrupt;
     if (o.all) {
       recorder.add_new_topics();
     } else {

@@ -53,15 +53,18 @@ add_dependencies(test_cli_live tabv tabv_components)
 # `tabv bag record | info | play` on a running graph; the recordings are checked with @mcap/core
 # (tests/bag/read_mcap.js, installed by tools/setup.sh into build/npm; the checks that need it are
 # skipped with a message when it is missing).
-find_program(TABV_NODE_EXE node)
-if(NOT TABV_NODE_EXE)
-  set(TABV_NODE_EXE "")
+if(TARGET tabv_introspect_test_publisher)  # the introspection tools are built
+  find_program(TABV_NODE_EXE node)
+  if(NOT TABV_NODE_EXE)
+    set(TABV_NODE_EXE "")
+  endif()
+  tabv_add_gtest(test_bag LABEL tools TIMEOUT 180
+    SOURCES test_bag.cpp
+    LIBS tabv::test_support nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_bag PRIVATE TABV_EXE="$<TARGET_FILE:tabv>" TABV_NODE_EXE="${TABV_NODE_EXE}"
+    TABV_TEST_PUBLISHER="$<TARGET_FILE:tabv_introspect_test_publisher>")
+  add_dependencies(test_bag tabv tabv_components tabv_introspect_test_publisher)
 endif()
-tabv_add_gtest(test_bag LABEL tools TIMEOUT 180
-  SOURCES test_bag.cpp
-  LIBS tabv::test_support nlohmann_json::nlohmann_json)
-target_compile_definitions(test_bag PRIVATE TABV_EXE="$<TARGET_FILE:tabv>" TABV_NODE_EXE="${TABV_NODE_EXE}")
-add_dependencies(test_bag tabv tabv_components)
 
 # TABV_DDS_INTERFACE against an application with Cyclone's default configuration.
 add_executable(tabv_cyclone_default_publisher cyclone_default_publisher.cpp)

@@ -205,6 +205,9 @@ TEST_F(Bag, RecordAllEndedByCtrlCIsAValidFile) {
   const std::string file = dir_ + "/sigint.mcap";
   Process rec({TABV_EXE, "bag", "record", "-a", "-o", file, "--wait", "2"});
   ASSERT_TRUE(rec.wait_for_output("recording '/ping'", 30s)) << rec.output();
+  // A topic that appears after the recording started is recorded too.
+  Process late({TABV_TEST_PUBLISHER, "/late", "50", "20"});
+  ASSERT_TRUE(rec.wait_for_output("recording '/late' (tabv::msgs::Ping, reliable, volatile)", 30s)) << rec.output();
   std::this_thread::sleep_for(1500ms);
   rec.signal(SIGINT);
   ASSERT_TRUE(rec.wait(20s)) << rec.output();
@@ -227,6 +230,14 @@ TEST_F(Bag, RecordAllEndedByCtrlCIsAValidFile) {
   EXPECT_GE(ping.size(), 50u);
   expect_consecutive(ping);
   for (const json& m : ping) expect_talker_message(m, "hi", 20);
+  // tools/introspect/test/test_publisher.cpp writes one fixed sample.
+  const std::vector<json> from_late = check_file(f, "/late");
+  EXPECT_GE(from_late.size(), 20u) << "1.5 s at 50 Hz";
+  for (const json& m : from_late) {
+    EXPECT_EQ(m, json::parse(R"({"header":{"stamp_ns":77,"frame_id":"remote"},"seq":9,)"
+                             R"("position":{"x":1.0,"y":2.0,"z":3.0},"samples":[0.5,1.5,2.5],)"
+                             R"("text":"from another process"})"));
+  }
 }
 
 /// The samples `tabv topic echo` printed: seq -> the sample's text (YAML-like, up to "---").

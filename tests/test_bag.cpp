@@ -305,6 +305,22 @@ TEST_F(Bag, PlayIntoAnEmptyDomainThenEchoShowsTheRecordedFields) {
   }
 }
 
+TEST_F(Bag, LostSamplesAreReportedAndTheStatusIsOne) {
+  // A best-effort burst against a recorder that may queue one sample: it rejects, the samples are
+  // lost, and it says so; the file is still finished.
+  const std::string file = dir_ + "/lossy.mcap";
+  Process burst({TABV_TEST_PUBLISHER, "/burst", "100000", "5", "best_effort"});
+  ProcessResult r =
+      tabv({"bag", "record", "/burst", "-o", file, "--duration", "2", "--wait", "10", "--max-queued", "1"});
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("recording '/burst' (tabv::msgs::Ping, best_effort, volatile)"), std::string::npos) << r.out;
+  EXPECT_GE(count_lines_with(r.out, "tabv bag record: '/burst': "), 1) << r.out;
+  EXPECT_NE(r.out.find(" sample(s) lost: the recording is incomplete"), std::string::npos) << r.out;
+  ProcessResult info = tabv({"bag", "info", file});
+  EXPECT_EQ(info.code, 0) << info.out;
+  EXPECT_NE(info.out.find("best_effort, volatile"), std::string::npos) << info.out;
+}
+
 TEST_F(Bag, BadInputExitsTwoWithOneLine) {
   const std::string missing = dir_ + "/never.mcap";
   ProcessResult r = tabv({"bag", "record", "/nope", "-o", missing, "--wait", "0.5"});
@@ -317,6 +333,7 @@ TEST_F(Bag, BadInputExitsTwoWithOneLine) {
            {{"bag", "record"}, "tabv bag record: give either -a"},                 // neither -a nor topics
            {{"bag", "record", "-a", "/ping"}, "tabv bag record: give either -a"},  // both
            {{"bag", "record", "/ping", "--duration", "-1"}, "tabv bag record: --duration must be positive"},
+           {{"bag", "record", "/ping", "--max-queued", "0"}, "tabv bag record: --max-queued must be at least 1"},
            {{"bag", "record", "/ping", "--bogus"}, "tabv bag record: The following argument"},
            {{"bag", "info"}, "tabv bag info: file is required"},
            {{"bag", "play"}, "tabv bag play: file is required"},

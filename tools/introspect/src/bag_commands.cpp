@@ -39,10 +39,6 @@ namespace tabv::introspect {
 namespace {
 
 constexpr int kBatch = tabv::dds::LoanedSamples::kMaxBatch;
-/// A reader keeps every sample it has not handed over yet (KEEP_ALL) up to this many: a recorder
-/// that falls this far behind gets "sample rejected" (reported; a reliable writer resends them, a
-/// best-effort one's are lost), not an unbounded memory.
-constexpr int32_t kMaxQueuedSamples = 20000;
 constexpr dds_duration_t kHousekeepingPeriod = DDS_MSECS(200);
 
 // ---- what a channel's metadata keeps --------------------------------------------------------
@@ -114,14 +110,17 @@ QosChoice choose_qos(const std::vector<EndpointInfo>& pubs) {
   return q;
 }
 
-dds_qos_t* record_reader_qos(const QosChoice& q) {
+/// A reader keeps every sample it has not handed over yet (KEEP_ALL) up to `max_queued`: a
+/// recorder that falls this far behind gets "sample rejected" (reported; a reliable writer resends
+/// them, a best-effort one's are lost), not an unbounded memory.
+dds_qos_t* record_reader_qos(const QosChoice& q, int32_t max_queued) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, q.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_MSECS(100));
   dds_qset_durability(qos, q.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   // KEEP_ALL: a burst is queued, never overwritten silently; the limit makes a recorder that
   // cannot keep up visible as "sample rejected".
   dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
-  dds_qset_resource_limits(qos, kMaxQueuedSamples, DDS_LENGTH_UNLIMITED, kMaxQueuedSamples);
+  dds_qset_resource_limits(qos, max_queued, DDS_LENGTH_UNLIMITED, max_queued);
   return qos;
 }
 
@@ -187,7 +186,7 @@ class Recorder {
     const QosChoice q = choose_qos(pubs);
     r->reliable = q.reliable;
     r->reader = std::make_unique<Entity>(
-        dds_check(dds_create_reader(tool_.get(), r->topic->topic(), record_reader_qos(q), nullptr),
+        dds_check(dds_create_reader(tool_.get(), r->topic->topic(), record_reader_qos(q, o_.max_queued), nullptr),
                   "create a reader for '" + display + "'"));
     const dds_entity_t cond =
         dds_check(dds_create_readcondition(r->reader->get(), DDS_ANY_STATE), "create a read condition");
@@ -262,7 +261,7 @@ class Recorder {
                << r->lost << " lost, " << r->rejected << " rejected so far)" << std::endl;
       } else if (r->rejected > reported_rejected) {
         s_.err << kCommand << ": '" << r->display << "': " << r->rejected - reported_rejected
-               << " sample(s) rejected (the recorder is " << kMaxQueuedSamples
+               << " sample(s) rejected (the recorder is " << o_.max_queued
                << " samples behind), which the reliable writer resends" << std::endl;
       }
       reported_missing = r->missing();
@@ -483,6 +482,7 @@ int bag_record(const RecordOptions& o, Streams s) {
   return run_command(command, s, [&] {
     if (o.all == !o.topics.empty()) throw UsageError("give either -a (every topic) or the topics to record");
     if (o.duration_s < 0.0 || !std::isfinite(o.duration_s)) throw UsageError("--duration must be positive");
+    if (o.max_queued < 1) throw UsageError("--max-queued must be at least 1");
     std::vector<TopicArg> topics;
     for (const std::string& t : o.topics) topics.emplace_back(t);
     ToolParticipant tool(o, command);

@@ -89,6 +89,10 @@ void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::os
     cmd->add_option("--chunk-size", o->chunk_size_bytes, "Bytes of messages per MCAP chunk")
         ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
         ->capture_default_str();
+    cmd->add_option("--max-queued", o->max_queued,
+                    "Samples a topic may queue while the recorder is behind; beyond, they are rejected (lost on "
+                    "best-effort topics)")
+        ->capture_default_str();
     add_common_options(cmd, *o);
     on_run(cmd, o, bag_record, exit_code, out, err);
   }

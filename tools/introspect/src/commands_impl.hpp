@@ -2,6 +2,7 @@
 /// The introspection commands behind the CLI of commands.cpp, one function each. They return the
 /// exit code (0 ok, 1 runtime failure, 2 usage error) and write results to `out`, errors to `err`.
 #include <cstddef>
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -47,6 +48,7 @@ struct RecordOptions : CommonOptions {
   std::vector<std::string> topics;
   double duration_s = 0.0;  // 0: until interrupted
   std::size_t chunk_size_bytes = 1 << 20;
+  int32_t max_queued = 20000;  // samples a topic's reader queues before it rejects
 };
 
 struct BagInfoOptions {

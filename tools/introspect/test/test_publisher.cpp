@@ -1,7 +1,9 @@
 // A publisher in a separate process for tabv_introspect_commands_test: a component participant
 // "/remote_talker" writing tabv_msgs_Ping on a topic at a rate, so that the tool must resolve the
 // type over the network (type lookup) as it does against a real `tabv run`.
-//   tabv_introspect_test_publisher TOPIC RATE_HZ SECONDS
+//   tabv_introspect_test_publisher TOPIC RATE_HZ SECONDS [best_effort]
+// (best effort: a burst that a slow reader loses, for the loss reports of tabv bag record; a rate
+// above 1 MHz writes without pausing)
 // Domain and discovery tag come from TABV_DOMAIN_ID / TABV_DDS_TAG. Exits after SECONDS (bounded
 // even if the test that started it dies) or on SIGTERM.
 #include <dds/dds.h>
@@ -23,10 +25,11 @@ void on_signal(int /*signal*/) { g_stop = 1; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: %s TOPIC RATE_HZ SECONDS\n", argv[0]);
+  if (argc != 4 && !(argc == 5 && std::strcmp(argv[4], "best_effort") == 0)) {
+    std::fprintf(stderr, "usage: %s TOPIC RATE_HZ SECONDS [best_effort]\n", argv[0]);
     return 2;
   }
+  const bool best_effort = argc == 5;
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
   const std::string topic = argv[1];
@@ -43,7 +46,7 @@ int main(int argc, char** argv) {
         dds_create_topic(pp, &tabv_msgs_Ping_desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr),
         "create topic");
     dds_qos_t* qos = dds_create_qos();
-    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_reliability(qos, best_effort ? DDS_RELIABILITY_BEST_EFFORT : DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
     dds_qset_entity_name(qos, "/remote_talker/ping");
     const char* ud = "node=/remote_talker;";

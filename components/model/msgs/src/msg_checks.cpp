@@ -1,5 +1,7 @@
 #include "tabv/model/msg_checks.hpp"
 
+#include "tabv/model/msg_conversions.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -25,10 +27,10 @@ InputError check_vector(const std::string& field, const tabv_msgs_Vector3& v, do
   return check_value(field + ".z", v.z, limit, unit);
 }
 
-InputError check_mode(tabv_msgs_Mode mode) {
-  if (mode != tabv_msgs_MODE_TERRESTRIAL && mode != tabv_msgs_MODE_AERIAL) {
-    return "mode = " + std::to_string(static_cast<int>(mode)) + " is no mode";
-  }
+InputError check_mode(const tabv_msgs_Mode& mode) {
+  const std::int32_t v = enum_bits(mode);  // not loaded as the enum: any value may come
+  if (v != tabv_msgs_MODE_TERRESTRIAL && v != tabv_msgs_MODE_AERIAL)
+    return "mode = " + std::to_string(v) + " is no mode";
   return std::nullopt;
 }
 

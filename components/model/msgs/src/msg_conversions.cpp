@@ -11,14 +11,11 @@ double yaw_rad_from_msg(const tabv_msgs_Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
-Mode mode_from_msg(tabv_msgs_Mode mode) {
-  switch (mode) {
-    case tabv_msgs_MODE_TERRESTRIAL:
-      return Mode::kTerrestrial;
-    case tabv_msgs_MODE_AERIAL:
-      return Mode::kAerial;
-  }
-  throw std::invalid_argument("unknown mode value " + std::to_string(static_cast<int>(mode)));
+Mode mode_from_msg(const tabv_msgs_Mode& mode) {
+  const std::int32_t v = enum_bits(mode);
+  if (v == tabv_msgs_MODE_TERRESTRIAL) return Mode::kTerrestrial;
+  if (v == tabv_msgs_MODE_AERIAL) return Mode::kAerial;
+  throw std::invalid_argument("unknown mode value " + std::to_string(v));
 }
 
 tabv_msgs_Mode mode_to_msg(Mode mode) {
@@ -44,15 +41,13 @@ Trajectory trajectory_from_msg(const tabv_msgs_Trajectory& msg, const VehiclePar
     out.direction = in.direction;
   }
   YawPolicy policy;
-  switch (msg.yaw_policy) {
-    case tabv_msgs_YAW_ALONG_VELOCITY:
-      policy = YawPolicy::kAlongVelocity;
-      break;
-    case tabv_msgs_YAW_CONSTANT:
-      policy = YawPolicy::kConstant;
-      break;
-    default:
-      throw std::invalid_argument("trajectory: unknown yaw_policy " + std::to_string(static_cast<int>(msg.yaw_policy)));
+  const std::int32_t yaw_policy = enum_bits(msg.yaw_policy);
+  if (yaw_policy == tabv_msgs_YAW_ALONG_VELOCITY) {
+    policy = YawPolicy::kAlongVelocity;
+  } else if (yaw_policy == tabv_msgs_YAW_CONSTANT) {
+    policy = YawPolicy::kConstant;
+  } else {
+    throw std::invalid_argument("trajectory: unknown yaw_policy " + std::to_string(yaw_policy));
   }
   return Trajectory(std::move(pieces), policy, msg.yaw_rad, vehicle, flatness);
 }
@@ -89,7 +84,7 @@ bool state_from_odometry(const tabv_msgs_Odometry& msg, State* x, Mode* mode, st
   }
   s.segment<4>(3) /= qn;
   *x = s;
-  *mode = msg.mode == tabv_msgs_MODE_TERRESTRIAL ? Mode::kTerrestrial : Mode::kAerial;
+  *mode = enum_bits(msg.mode) == tabv_msgs_MODE_TERRESTRIAL ? Mode::kTerrestrial : Mode::kAerial;
   return true;
 }
 

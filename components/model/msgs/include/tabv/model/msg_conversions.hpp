@@ -2,6 +2,8 @@
 /// Conversions between the model library's types and the IDL messages, for component adapters
 /// (component.cpp files). The model library itself has no DDS code; this small library is the
 /// bridge, so that every component converts a trajectory or an odometry message the same way.
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -25,7 +27,19 @@ void trajectory_to_msg(const std::vector<TrajectoryPiece>& pieces, YawPolicy yaw
 /// the quaternion is degenerate. The quaternion is normalised.
 bool state_from_odometry(const tabv_msgs_Odometry& msg, State* x, Mode* mode, std::string* why = nullptr);
 
-Mode mode_from_msg(tabv_msgs_Mode mode);
+/// An IDL enum field's value as its 32-bit integer, read without loading the enum: a sample built
+/// by another program may hold any value there, and loading a value that is no enumerator is
+/// undefined behaviour in C++ (UBSan reports it). Compare the result with the enumerators.
+template <class Enum>
+std::int32_t enum_bits(const Enum& field) {
+  static_assert(sizeof(Enum) == sizeof(std::int32_t), "IDL enums are 32-bit");
+  std::int32_t value;
+  std::memcpy(&value, &field, sizeof value);
+  return value;
+}
+
+/// Throws std::invalid_argument for a value that is no mode.
+Mode mode_from_msg(const tabv_msgs_Mode& mode);
 /// Heading psi of an attitude message (the yaw of a z-y-x Euler decomposition), rad, in (-pi, pi].
 double yaw_rad_from_msg(const tabv_msgs_Quaternion& q_WB);
 tabv_msgs_Mode mode_to_msg(Mode mode);

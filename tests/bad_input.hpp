@@ -10,12 +10,15 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "tabv/msgs.hpp"
 #include "tabv/runtime/dds.hpp"
+#include "tabv/runtime/graph.hpp"
+#include "tabv/runtime/message.hpp"
 #include "tabv/testing/dds_isolation.hpp"
 
 namespace tabv::test {
@@ -29,6 +32,44 @@ inline double status_value(const tabv_msgs_Status& s, const std::string& name) {
     if (name == s.values._buffer[i].name) return s.values._buffer[i].value;
   }
   return kNaN;
+}
+
+/// The graph of `yaml` (one component on sim time, the test owning /clock) from the build's lib/,
+/// started; its inputs need no publisher in the graph (the test writes them).
+inline std::unique_ptr<Graph> start_alone(const std::string& yaml) {
+  RunOptions options;
+  options.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
+  options.check_unconnected = false;
+  auto g = std::make_unique<Graph>(parse_graph(yaml, "<test>"), options);
+  g->start();
+  return g;
+}
+
+/// At rest in the air at (0, 0, 1), level.
+inline void hover_odometry(int64_t stamp_ns, tabv_msgs_Odometry* m) {
+  *m = tabv_msgs_Odometry{};
+  m->header.stamp_ns = stamp_ns;
+  m->header.frame_id = const_cast<char*>("world");
+  m->p_W = {0.0, 0.0, 1.0};
+  m->q_WB = {1.0, 0.0, 0.0, 0.0};
+  m->mode = tabv_msgs_MODE_AERIAL;
+}
+
+/// Hover at (0, 0, 1) for 3000 s in `pieces` aerial pieces, starting at t = 0.
+inline void hover_trajectory(Message<tabv_msgs_Trajectory>* t, uint32_t pieces = 1) {
+  resize_sequence((*t)->pieces, pieces);
+  for (uint32_t i = 0; i < pieces; ++i) {
+    tabv_msgs_TrajectoryPiece& p = (*t)->pieces._buffer[i];
+    p = tabv_msgs_TrajectoryPiece{};
+    p.duration_s = 3000.0 / pieces;
+    p.coeffs[0] = {0.0, 0.0, 1.0};
+    p.mode = tabv_msgs_MODE_AERIAL;
+    p.direction = 1;
+  }
+  (*t)->header.stamp_ns = 0;
+  (*t)->start_time_ns = 0;
+  (*t)->yaw_policy = tabv_msgs_YAW_CONSTANT;
+  (*t)->yaw_rad = 0.0;
 }
 
 /// What the tests keep of a status sample.

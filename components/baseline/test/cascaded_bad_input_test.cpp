@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,30 +20,6 @@ namespace {
 
 constexpr int64_t kMs = 1'000'000;
 
-void hover_odometry(int64_t stamp_ns, tabv_msgs_Odometry* m) {
-  *m = tabv_msgs_Odometry{};
-  m->header.stamp_ns = stamp_ns;
-  m->p_W = {0.0, 0.0, 1.0};
-  m->q_WB = {1.0, 0.0, 0.0, 0.0};
-  m->mode = tabv_msgs_MODE_AERIAL;
-}
-
-void hover_trajectory(Message<tabv_msgs_Trajectory>* t, uint32_t pieces = 1) {
-  resize_sequence((*t)->pieces, pieces);
-  for (uint32_t i = 0; i < pieces; ++i) {
-    tabv_msgs_TrajectoryPiece& p = (*t)->pieces._buffer[i];
-    p = tabv_msgs_TrajectoryPiece{};
-    p.duration_s = 3000.0 / pieces;
-    p.coeffs[0] = {0.0, 0.0, 1.0};
-    p.mode = tabv_msgs_MODE_AERIAL;
-    p.direction = 1;
-  }
-  (*t)->header.stamp_ns = 0;
-  (*t)->start_time_ns = 0;
-  (*t)->yaw_policy = tabv_msgs_YAW_CONSTANT;
-  (*t)->yaw_rad = 0.0;
-}
-
 TEST(CascadedBadInput, RejectsBadPlansOdometryAndImuAndKeepsHovering) {
   Probe probe("/test_cascaded_bad_input");
   const dds_entity_t traj_wr = probe.writer(&tabv_msgs_Trajectory_desc, "/trajectory", true);
@@ -50,20 +27,14 @@ TEST(CascadedBadInput, RejectsBadPlansOdometryAndImuAndKeepsHovering) {
   const dds_entity_t imu_wr = probe.writer(&tabv_msgs_Imu_desc, "/imu");
   const dds_entity_t out_rd = probe.reader(&tabv_msgs_RotorThrustCommand_desc, "/rotor_thrust_cmd");
   const dds_entity_t status_rd = probe.reader(&tabv_msgs_Status_desc, "/cascaded/status");
-  GraphSpec spec = parse_graph(R"(
+  const std::unique_ptr<Graph> g = start_alone(R"(
 clock: sim
 components:
   - name: cascaded
     library: tabv_cascaded_component
-)",
-                               "<test>");
-  RunOptions opts;
-  opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
-  opts.check_unconnected = false;
-  Graph g(std::move(spec), opts);
-  SimClock* clock = g.sim_clock();
+)");
+  SimClock* clock = g->sim_clock();
   ASSERT_NE(clock, nullptr);
-  g.start();
   for (dds_entity_t w : {traj_wr, odom_wr, imu_wr}) ASSERT_TRUE(wait_writer_matched(w));
   ASSERT_TRUE(wait_reader_matched(out_rd));
   ASSERT_TRUE(wait_reader_matched(status_rd));
@@ -196,7 +167,7 @@ components:
   }
   std::printf("cascaded: %d bad inputs tried (odom %zu, imu %zu, trajectory %zu)\n", inputs, bad_odom.size(),
               bad_imu.size(), bad_plans.size());
-  g.stop();
+  g->stop();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,20 +26,14 @@ TEST(IndiBadInput, RejectsBadCommandsSpeedsAndImuAndKeepsTheHoverCommand) {
   const dds_entity_t imu_wr = probe.writer(&tabv_msgs_Imu_desc, "/imu");
   const dds_entity_t out_rd = probe.reader(&tabv_msgs_RotorThrustCommand_desc, "/rotor_thrust_cmd");
   const dds_entity_t status_rd = probe.reader(&tabv_msgs_Status_desc, "/indi/status");
-  GraphSpec spec = parse_graph(R"(
+  const std::unique_ptr<Graph> g = start_alone(R"(
 clock: sim
 components:
   - name: indi
     library: tabv_indi_component
-)",
-                               "<test>");
-  RunOptions opts;
-  opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
-  opts.check_unconnected = false;
-  Graph g(std::move(spec), opts);
-  SimClock* clock = g.sim_clock();
+)");
+  SimClock* clock = g->sim_clock();
   ASSERT_NE(clock, nullptr);
-  g.start();
   for (dds_entity_t w : {cmd_wr, speed_wr, imu_wr}) ASSERT_TRUE(wait_writer_matched(w));
   ASSERT_TRUE(wait_reader_matched(out_rd));
   ASSERT_TRUE(wait_reader_matched(status_rd));
@@ -187,7 +182,7 @@ components:
   }
   std::printf("indi: %d bad inputs tried (control_cmd %zu, rotor_speed %zu, imu %zu)\n", inputs, bad_cmds.size(),
               bad_speeds.size(), bad_imu.size());
-  g.stop();
+  g->stop();
 }
 
 }  // namespace

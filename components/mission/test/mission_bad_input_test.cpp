@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,22 +32,16 @@ TEST(MissionBadInput, RejectsBadOdometryAndKeepsTheGoal) {
   const dds_entity_t goal_rd = probe.reader(&tabv_msgs_Goal_desc, "/goal", true);
   const dds_entity_t ack_rd = probe.reader(&tabv_msgs_Clock_desc, "/mission_ack");
   const dds_entity_t status_rd = probe.reader(&tabv_msgs_Status_desc, "/mission/status");
-  GraphSpec spec = parse_graph(R"(
+  const std::unique_ptr<Graph> g = start_alone(R"(
 clock: sim
 components:
   - name: mission
     library: tabv_mission_component
     params: {goals_file: )" + goals +
-                                   R"(, start_delay_s: 0.0}
-)",
-                               "<test>");
-  RunOptions opts;
-  opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
-  opts.check_unconnected = false;
-  Graph g(std::move(spec), opts);
-  SimClock* clock = g.sim_clock();
+                                               R"(, start_delay_s: 0.0}
+)");
+  SimClock* clock = g->sim_clock();
   ASSERT_NE(clock, nullptr);
-  g.start();
   ASSERT_TRUE(wait_writer_matched(odom_wr));
   for (dds_entity_t r : {goal_rd, ack_rd, status_rd}) ASSERT_TRUE(wait_reader_matched(r));
 
@@ -127,7 +122,7 @@ components:
   EXPECT_GT(goal.id, first_id);
   EXPECT_DOUBLE_EQ(goal.p_W.x, 8.0);
   std::printf("mission: %d bad inputs tried (odom %zu)\n", inputs, bad.size());
-  g.stop();
+  g->stop();
   std::remove(goals.c_str());
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,53 +22,21 @@ using namespace std::chrono_literals;
 
 constexpr int64_t kMs = 1'000'000;
 
-void hover_odometry(int64_t stamp_ns, tabv_msgs_Odometry* m) {
-  *m = tabv_msgs_Odometry{};
-  m->header.stamp_ns = stamp_ns;
-  m->header.frame_id = const_cast<char*>("world");
-  m->p_W = {0.0, 0.0, 1.0};
-  m->q_WB = {1.0, 0.0, 0.0, 0.0};
-  m->mode = tabv_msgs_MODE_AERIAL;
-}
-
-// Hover at (0, 0, 1) for 3000 s: aerial pieces.
-void hover_trajectory(Message<tabv_msgs_Trajectory>* t, uint32_t pieces = 1) {
-  resize_sequence((*t)->pieces, pieces);
-  for (uint32_t i = 0; i < pieces; ++i) {
-    tabv_msgs_TrajectoryPiece& p = (*t)->pieces._buffer[i];
-    p = tabv_msgs_TrajectoryPiece{};
-    p.duration_s = 3000.0 / pieces;
-    p.coeffs[0] = {0.0, 0.0, 1.0};
-    p.mode = tabv_msgs_MODE_AERIAL;
-    p.direction = 1;
-  }
-  (*t)->header.stamp_ns = 0;
-  (*t)->start_time_ns = 0;
-  (*t)->yaw_policy = tabv_msgs_YAW_CONSTANT;
-  (*t)->yaw_rad = 0.0;
-}
-
 TEST(NmpcBadInput, RejectsBadOdometryAndTrajectoriesAndKeepsHovering) {
   Probe probe("/test_nmpc_bad_input");
   const dds_entity_t odom_wr = probe.writer(&tabv_msgs_Odometry_desc, "/odom");
   const dds_entity_t traj_wr = probe.writer(&tabv_msgs_Trajectory_desc, "/trajectory", true);
   const dds_entity_t cmd_rd = probe.reader(&tabv_msgs_ControlCommand_desc, "/control_cmd");
   const dds_entity_t status_rd = probe.reader(&tabv_msgs_Status_desc, "/nmpc/status");
-  GraphSpec spec = parse_graph(R"(
+  const std::unique_ptr<Graph> g = start_alone(R"(
 clock: sim
 components:
   - name: nmpc
     library: tabv_nmpc_component
     params: {status_period_s: 0.001}
-)",
-                               "<test>");
-  RunOptions opts;
-  opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
-  opts.check_unconnected = false;
-  Graph g(std::move(spec), opts);
-  SimClock* clock = g.sim_clock();
+)");
+  SimClock* clock = g->sim_clock();
   ASSERT_NE(clock, nullptr);
-  g.start();
   ASSERT_TRUE(wait_writer_matched(odom_wr));
   ASSERT_TRUE(wait_writer_matched(traj_wr));
   ASSERT_TRUE(wait_reader_matched(cmd_rd));
@@ -196,7 +165,7 @@ components:
   }
   std::printf("nmpc: %d bad inputs tried (odom %zu, trajectory %zu)\n", inputs, bad_fields.size() + bad_stamps.size(),
               bad_plans.size());
-  g.stop();
+  g->stop();
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // with a good stamp is still acknowledged on planner_ack, and a good goal afterwards is planned.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,21 +27,15 @@ TEST(PlannerBadInput, RejectsBadGoalsMapsAndOdometryAndPublishesNoTrajectoryForT
   const dds_entity_t traj_rd = probe.reader(&tabv_msgs_Trajectory_desc, "/trajectory", true);
   const dds_entity_t ack_rd = probe.reader(&tabv_msgs_Clock_desc, "/planner_ack");
   const dds_entity_t status_rd = probe.reader(&tabv_msgs_Status_desc, "/planner/status");
-  GraphSpec spec = parse_graph(R"(
+  const std::unique_ptr<Graph> g = start_alone(R"(
 clock: sim
 components:
   - name: planner
     library: tabv_planner_component
     params: {max_map_mb: 0.1}
-)",
-                               "<test>");
-  RunOptions opts;
-  opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
-  opts.check_unconnected = false;
-  Graph g(std::move(spec), opts);
-  SimClock* clock = g.sim_clock();
+)");
+  SimClock* clock = g->sim_clock();
   ASSERT_NE(clock, nullptr);
-  g.start();
   for (dds_entity_t w : {goal_wr, map_wr, odom_wr}) ASSERT_TRUE(wait_writer_matched(w));
   for (dds_entity_t r : {traj_rd, ack_rd, status_rd}) ASSERT_TRUE(wait_reader_matched(r));
 
@@ -181,7 +176,7 @@ components:
   EXPECT_EQ(traj_id, 2u) << "trajectories were published for bad input";
   std::printf("planner: %d bad inputs tried (goal %zu, occupancy %zu, odom %zu)\n", inputs, bad_goals.size(),
               bad_maps.size(), bad_odom.size());
-  g.stop();
+  g->stop();
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // reads its outputs and status. Every wait is for a positive event (a status saying "rejected", an
 // output stamped with a good sample's time) and is bounded.
 #include <dds/dds.h>
+#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
@@ -70,6 +71,14 @@ inline void hover_trajectory(Message<tabv_msgs_Trajectory>* t, uint32_t pieces =
   (*t)->start_time_ns = 0;
   (*t)->yaw_policy = tabv_msgs_YAW_CONSTANT;
   (*t)->yaw_rad = 0.0;
+}
+
+/// A level IMU sample at rest: the specific force g along z_B.
+inline tabv_msgs_Imu level_imu(int64_t stamp_ns, double gravity_mps2) {
+  tabv_msgs_Imu m{};
+  m.header.stamp_ns = stamp_ns;
+  m.accel_B = {0.0, 0.0, gravity_mps2};
+  return m;
 }
 
 /// What the tests keep of a status sample.
@@ -173,6 +182,22 @@ bool take_until(dds_entity_t reader, const std::function<bool(const T&)>& on,
     }
     if (std::chrono::steady_clock::now() >= until) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+/// Waits for the rotor command answering the sample stamped `stamp_ns` and checks that every
+/// rotor's thrust is finite and within 10 % of `rotor_N` (hover).
+inline void expect_rotor_answer(dds_entity_t reader, int64_t stamp_ns, double rotor_N, const std::string& what) {
+  tabv_msgs_RotorThrustCommand out{};
+  ASSERT_TRUE(take_until<tabv_msgs_RotorThrustCommand>(reader,
+                                                       [&](const tabv_msgs_RotorThrustCommand& c) {
+                                                         out = c;
+                                                         return c.header.stamp_ns == stamp_ns;
+                                                       }))
+      << what << ": no rotor command for the IMU sample";
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(std::isfinite(out.thrust_N[i])) << what;
+    EXPECT_NEAR(out.thrust_N[i], rotor_N, 0.1 * rotor_N) << what << ", rotor " << i + 1;
   }
 }
 

@@ -46,24 +46,9 @@ components:
   ASSERT_GE(dds_write(traj_wr, &*traj), 0);
 
   int64_t t_ns = 20'000 * kMs;
-  auto good_imu = [&](int64_t stamp) {
-    tabv_msgs_Imu m{};
-    m.header.stamp_ns = stamp;
-    m.accel_B = {0.0, 0.0, vehicle.gravity_mps2};
-    return m;
-  };
+  auto good_imu = [&](int64_t stamp) { return level_imu(stamp, vehicle.gravity_mps2); };
   auto expect_hover_answer = [&](int64_t stamp, const std::string& what) {
-    tabv_msgs_RotorThrustCommand out{};
-    ASSERT_TRUE(take_until<tabv_msgs_RotorThrustCommand>(out_rd,
-                                                         [&](const tabv_msgs_RotorThrustCommand& c) {
-                                                           out = c;
-                                                           return c.header.stamp_ns == stamp;
-                                                         }))
-        << what << ": no rotor command for the IMU sample";
-    for (int i = 0; i < 4; ++i) {
-      EXPECT_TRUE(std::isfinite(out.thrust_N[i])) << what;
-      EXPECT_NEAR(out.thrust_N[i], rotor_N, 0.1 * rotor_N) << what << ", rotor " << i + 1;
-    }
+    expect_rotor_answer(out_rd, stamp, rotor_N, what);
   };
   auto good_step = [&](const std::string& what) {
     t_ns += kMs;

@@ -133,7 +133,7 @@ components:
   std::this_thread::sleep_for(300ms);
   tabv_msgs_RotorThrustCommand cmd{};
   for (int i = 0; i < 4; ++i) cmd.thrust_N[i] = std::nan("");
-  cmd.header.stamp_ns = 1'000'000'000'000;
+  cmd.header.stamp_ns = 1;  // newer than none, and not after the simulator's time (that is refused first)
   dds_write(cmd_wr, &cmd);
   bool rejected = false, all_finite = true;
   const auto deadline = std::chrono::steady_clock::now() + 5s;

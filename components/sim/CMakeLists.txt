@@ -38,6 +38,11 @@ if(TABV_BUILD_TESTS)
   tabv_add_gtest(test_sim_no_allocation LABEL sim
     SOURCES test/no_allocation_test.cpp
     LIBS tabv::sim tabv::sim_world tabv::model tabv::test_support)
+  # Bad input on the component's inputs, from a DDS participant of the test (issue 16).
+  tabv_add_gtest(test_sim_bad_input LABEL sim SOURCES test/sim_bad_input_test.cpp
+    LIBS tabv::runtime tabv::msgs tabv::test_support)
+  target_include_directories(test_sim_bad_input PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  add_dependencies(test_sim_bad_input tabv_components)
 endif()
 
 # bench_sim [--json FILE]: real-time factors and depth frame time (tabv bench sim wraps it).

@@ -174,6 +174,7 @@ class SimComponent final : public Component {
     control_sub_ = ctx.subscribe<tabv_msgs_ControlCommand>(
         "control_cmd", QosProfile::reliable(),
         [this](const tabv_msgs_ControlCommand& m) {
+          if (from_the_future("control_cmd", m.header.stamp_ns)) return;
           last_control_stamp_ns_ = std::max(last_control_stamp_ns_, m.header.stamp_ns);
           if (started_) run();
         },
@@ -183,6 +184,7 @@ class SimComponent final : public Component {
     mapping_ack_sub_ = ctx.subscribe<tabv_msgs_Clock>(
         "mapping_ack", QosProfile::reliable(),
         [this](const tabv_msgs_Clock& m) {
+          if (from_the_future("mapping_ack", m.now_ns)) return;
           last_mapping_ack_ns_ = std::max(last_mapping_ack_ns_, m.now_ns);
           if (started_) run();
         },
@@ -190,6 +192,7 @@ class SimComponent final : public Component {
     planner_ack_sub_ = ctx.subscribe<tabv_msgs_Clock>(
         "planner_ack", QosProfile::reliable(),
         [this](const tabv_msgs_Clock& m) {
+          if (from_the_future("planner_ack", m.now_ns)) return;
           last_planner_ack_ns_ = std::max(last_planner_ack_ns_, m.now_ns);
           if (started_) run();
         },
@@ -197,6 +200,7 @@ class SimComponent final : public Component {
     mission_ack_sub_ = ctx.subscribe<tabv_msgs_Clock>(
         "mission_ack", QosProfile::reliable(),
         [this](const tabv_msgs_Clock& m) {
+          if (from_the_future("mission_ack", m.now_ns)) return;
           last_mission_ack_ns_ = std::max(last_mission_ack_ns_, m.now_ns);
           if (started_) run();
         },
@@ -257,6 +261,7 @@ class SimComponent final : public Component {
   void on_command(const tabv_msgs_RotorThrustCommand& m) {
     if (!started_) return;                                   // nothing was published yet: an early command has no tick
     if (m.header.stamp_ns < last_command_stamp_ns_) return;  // older than the one in force
+    if (from_the_future("rotor_thrust_cmd", m.header.stamp_ns)) return;
     const std::array<double, 4> t{m.thrust_N[0], m.thrust_N[1], m.thrust_N[2], m.thrust_N[3]};
     const CommandResult r = sim_->set_rotor_thrust_command(t);
     if (r.status != CommandStatus::kAccepted) {
@@ -269,6 +274,25 @@ class SimComponent final : public Component {
     }
     last_command_stamp_ns_ = std::max(last_command_stamp_ns_, m.header.stamp_ns);
     run();
+  }
+
+  // On sim time (the simulator's own, so every stamp of the graph is on it), an answer stamped after
+  // the simulator's time answers nothing it has published: it is rejected (with a warn status
+  // naming the topic, counted in rejected_stamps), or it would release the lockstep's waits for
+  // ticks not yet reached. The simulator's time is set on this thread.
+  bool from_the_future(const char* topic, int64_t stamp_ns) {
+    if (ctx_.clock().type() != ClockType::kSim) return false;
+    const int64_t now_ns = sim_->time_ns();
+    if (stamp_ns <= now_ns) return false;
+    ++rejected_stamps_;
+    if (rejected_stamps_ <= 20 || rejected_stamps_ % 1000 == 0) {
+      char text[200];
+      std::snprintf(text, sizeof text, "%s rejected: header stamp %.6f s is ahead of the simulator's time %.6f s",
+                    topic, static_cast<double>(stamp_ns) * 1e-9, static_cast<double>(now_ns) * 1e-9);
+      ctx_.log().warn("%s", text);
+      status_.publish(StatusLevel::kWarn, text, {{"rejected_stamps", static_cast<double>(rejected_stamps_)}});
+    }
+    return true;
   }
 
   bool answered() {
@@ -495,6 +519,7 @@ class SimComponent final : public Component {
   int64_t next_status_ns_ = 0;
   int64_t timeouts_ = 0;
   int64_t bad_commands_ = 0;
+  int64_t rejected_stamps_ = 0;  ///< answers stamped after the simulator's time (from_the_future)
 };
 
 }  // namespace tabv::sim

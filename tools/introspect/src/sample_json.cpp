@@ -19,45 +19,12 @@ namespace {
 using Node = SamplePrinter::Node;
 
 template <class T>
-T load(const uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-template <class T>
 void store(uint8_t* p, T v) {
   std::memcpy(p, &v, sizeof v);
 }
 
 bool is_bytes(const Node& n) {
   return (n.kind == Kind::kSequence || n.kind == Kind::kArray) && n.element->kind == Kind::kUInt8;
-}
-
-int64_t load_signed(const uint8_t* p, std::size_t size) {
-  switch (size) {
-    case 1:
-      return load<int8_t>(p);
-    case 2:
-      return load<int16_t>(p);
-    case 4:
-      return load<int32_t>(p);
-    default:
-      return load<int64_t>(p);
-  }
-}
-
-uint64_t load_unsigned(const uint8_t* p, std::size_t size) {
-  switch (size) {
-    case 1:
-      return load<uint8_t>(p);
-    case 2:
-      return load<uint16_t>(p);
-    case 4:
-      return load<uint32_t>(p);
-    default:
-      return load<uint64_t>(p);
-  }
 }
 
 // ---- sample -> JSON ---------------------------------------------------------------------------

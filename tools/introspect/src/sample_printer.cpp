@@ -424,39 +424,6 @@ class Builder {
 
 // ---- printing -------------------------------------------------------------------------------
 
-template <class T>
-T load(const uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-int64_t load_signed(const uint8_t* p, std::size_t size) {
-  switch (size) {
-    case 1:
-      return load<int8_t>(p);
-    case 2:
-      return load<int16_t>(p);
-    case 4:
-      return load<int32_t>(p);
-    default:
-      return load<int64_t>(p);
-  }
-}
-
-uint64_t load_unsigned(const uint8_t* p, std::size_t size) {
-  switch (size) {
-    case 1:
-      return load<uint8_t>(p);
-    case 2:
-      return load<uint16_t>(p);
-    case 4:
-      return load<uint32_t>(p);
-    default:
-      return load<uint64_t>(p);
-  }
-}
-
 struct Span {
   const uint8_t* data = nullptr;
   std::size_t count = 0;

@@ -3,6 +3,7 @@
 // it: sample_printer.cpp (builds it, prints YAML) and sample_json.cpp (JSON, JSON Schema).
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <utility>
@@ -52,5 +53,39 @@ struct SamplePrinter::Node {
   std::shared_ptr<const Node> element;  // kSequence, kArray
   std::size_t length = 0;               // kArray: number of elements (multi-dimensional: flattened)
 };
+
+/// A value of type T at p (any alignment).
+template <class T>
+T load(const uint8_t* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+/// A signed or unsigned integer of `size` bytes (1, 2, 4, else 8) at p.
+inline int64_t load_signed(const uint8_t* p, std::size_t size) {
+  switch (size) {
+    case 1:
+      return load<int8_t>(p);
+    case 2:
+      return load<int16_t>(p);
+    case 4:
+      return load<int32_t>(p);
+    default:
+      return load<int64_t>(p);
+  }
+}
+inline uint64_t load_unsigned(const uint8_t* p, std::size_t size) {
+  switch (size) {
+    case 1:
+      return load<uint8_t>(p);
+    case 2:
+      return load<uint16_t>(p);
+    case 4:
+      return load<uint32_t>(p);
+    default:
+      return load<uint64_t>(p);
+  }
+}
 
 }  // namespace tabv::introspect

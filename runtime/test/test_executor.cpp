@@ -32,6 +32,24 @@ bool wait_for(Pred pred, std::chrono::milliseconds timeout) {
   return pred();
 }
 
+// A reliable KEEP_ALL writer of Ping on `topic` ("rt/data") of participant pp; waits (5 s at
+// most) until a reader matched it, and returns 0 if none did.
+dds_entity_t matched_ping_writer(dds_entity_t pp, const char* topic) {
+  dds_qos_t* q = QosProfile::reliable().to_dds();
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  const dds_entity_t w =
+      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, topic, nullptr, nullptr), q, nullptr);
+  dds_delete_qos(q);
+  const bool matched = wait_for(
+      [&] {
+        dds_publication_matched_status_t st{};
+        dds_get_publication_matched_status(w, &st);
+        return st.current_count > 0;
+      },
+      5s);
+  return matched ? w : 0;
+}
+
 TEST(Executor, CallbacksOfOneComponentNeverOverlapAndArriveInOrder) {
   // A 1 kHz talker feeds both inputs of the probe, which also runs a 1 kHz timer; each callback
   // busy-waits 0.2 ms so overlaps would be caught.
@@ -185,21 +203,10 @@ components:
                       (use_poll ? "true" : "false") + "}\n");
   auto* probe = static_cast<test::Probe*>(g->component("/probe"));
   dds_entity_t pp = dds::create_participant(g->domain(), "/test_poll_pub", dds::kUserDataTool);
-  dds_qos_t* q = QosProfile::reliable().to_dds();
-  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  dds_entity_t data_w =
-      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
-  dds_entity_t trig_w =
-      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/trigger", nullptr, nullptr), q, nullptr);
-  dds_delete_qos(q);
-  ASSERT_TRUE(wait_for(
-      [&] {
-        dds_publication_matched_status_t a{}, b{};
-        dds_get_publication_matched_status(data_w, &a);
-        dds_get_publication_matched_status(trig_w, &b);
-        return a.current_count > 0 && b.current_count > 0;
-      },
-      5s));
+  const dds_entity_t data_w = matched_ping_writer(pp, "rt/data");
+  const dds_entity_t trig_w = matched_ping_writer(pp, "rt/trigger");
+  ASSERT_GT(data_w, 0);
+  ASSERT_GT(trig_w, 0);
   g->start();
   tabv_msgs_Ping msg{};
   for (int k = 0; k < 200; ++k) {
@@ -232,21 +239,10 @@ components:
 )");
   auto* probe = static_cast<test::Probe*>(g->component("/probe"));
   dds_entity_t pp = dds::create_participant(g->domain(), "/test_nowake_pub", dds::kUserDataTool);
-  dds_qos_t* q = QosProfile::reliable().to_dds();
-  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  dds_entity_t data_w =
-      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
-  dds_entity_t trig_w =
-      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/trigger", nullptr, nullptr), q, nullptr);
-  dds_delete_qos(q);
-  ASSERT_TRUE(wait_for(
-      [&] {
-        dds_publication_matched_status_t a{}, b{};
-        dds_get_publication_matched_status(data_w, &a);
-        dds_get_publication_matched_status(trig_w, &b);
-        return a.current_count > 0 && b.current_count > 0;
-      },
-      5s));
+  const dds_entity_t data_w = matched_ping_writer(pp, "rt/data");
+  const dds_entity_t trig_w = matched_ping_writer(pp, "rt/trigger");
+  ASSERT_GT(data_w, 0);
+  ASSERT_GT(trig_w, 0);
   g->start();
   tabv_msgs_Ping msg{};
   for (int k = 0; k < 5; ++k) {
@@ -281,18 +277,8 @@ components:
 )");
   auto* probe = static_cast<test::Probe*>(g->component("/probe"));
   dds_entity_t pp = dds::create_participant(g->domain(), "/test_filter_pub", dds::kUserDataTool);
-  dds_qos_t* q = QosProfile::reliable().to_dds();
-  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  dds_entity_t data_w =
-      dds_create_writer(pp, dds_create_topic(pp, &tabv_msgs_Ping_desc, "rt/data", nullptr, nullptr), q, nullptr);
-  dds_delete_qos(q);
-  ASSERT_TRUE(wait_for(
-      [&] {
-        dds_publication_matched_status_t a{};
-        dds_get_publication_matched_status(data_w, &a);
-        return a.current_count > 0;
-      },
-      5s));
+  const dds_entity_t data_w = matched_ping_writer(pp, "rt/data");
+  ASSERT_GT(data_w, 0);
   g->start();
   tabv_msgs_Ping msg{};
   for (int k = 0; k < 10; ++k) {

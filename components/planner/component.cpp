@@ -13,7 +13,6 @@
 // | planner_ack| out | tabv::msgs::Clock        | check_rate_hz (stamp checked)     | reliable |
 // | ~/status   | out | tabv::msgs::Status       | per plan attempt and status_period_s | reliable |
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>

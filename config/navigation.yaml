@@ -11,6 +11,11 @@ components:
     library: tabv_sim_component
     params:
       world_file: worlds/forest20.yaml
+      # The realistic plant (issue 14): seeded mass, inertia, thrust and centre-of-mass errors,
+      # rotor drag, ground effect, 10 ms odometry and 5 ms command latency, IMU vibration
+      # (components/sim/README.md). `plant: ideal` is the controllers' own model (and then INDI's
+      # lockstep_odometry_latency_s below is 0); `tabv run ... --plant ideal` switches both.
+      plant: realistic
       start_x_m: -8.0
       start_y_m: 0.0
       wait_control_command: true
@@ -57,4 +62,5 @@ components:
     library: tabv_indi_component
     params:
       lockstep_control_period_s: 0.005
+      lockstep_odometry_latency_s: 0.01  # = the realistic plant's odometry latency (checked by tabv run)
       lockstep_timeout_s: 5.0        # a loaded machine can hold the NMPC thread for longer than 0.5 s

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "process.hpp"
 
@@ -93,6 +94,35 @@ TEST(CliErrors, BadCommandLine) {
     EXPECT_EQ(r.code, 2) << r.out;
     EXPECT_FALSE(r.core);
   }
+}
+
+// --plant: a navigation graph's option only, one of two names; a plant whose odometry latency is not
+// INDI's lockstep_odometry_latency_s is refused before the graph runs (the run would depend on
+// thread timing).
+TEST(CliErrors, PlantOption) {
+  const std::string nav = std::string(TABV_SOURCE_DIR) + "/config/navigation.yaml";
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"run", nav, "--plant", "bogus"},
+           {"run", std::string(TABV_SOURCE_DIR) + "/config/graphs/hover.yaml", "--plant", "ideal"}}) {
+    ProcessResult r = run_tabv(args);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("plant"), std::string::npos) << r.out;
+  }
+  std::ostringstream read;
+  read << std::ifstream(nav).rdbuf();
+  std::string text = read.str();
+  const std::string from = "      plant: realistic\n";
+  ASSERT_NE(text.find(from), std::string::npos) << "config/navigation.yaml no longer sets the realistic plant";
+  text.replace(text.find(from), from.size(), "      plant: ideal\n");
+  const std::string path = write_graph("plant_mismatch", text);
+  ProcessResult r = run_tabv({"run", path, "--world", std::string(TABV_SOURCE_DIR) + "/config/worlds/forest20.yaml",
+                              "--goals", std::string(TABV_SOURCE_DIR) + "/config/goals/forest20.yaml"});
+  std::remove(path.c_str());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("component 'indi': lockstep_odometry_latency_s is 0.01 s but the simulator's ideal plant "
+                       "delivers odometry 0 s late"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(CliErrors, HelpOnEveryLevel) {

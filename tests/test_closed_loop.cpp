@@ -3,8 +3,11 @@
 // same seed give the same trajectory.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,21 +24,20 @@ using namespace std::chrono_literals;
 struct OdomSample {
   int64_t stamp_ns;
   double x, y, z;
+  double tilt_rad;  // angle between z_B and z_W
   bool operator==(const OdomSample& o) const { return stamp_ns == o.stamp_ns && x == o.x && y == o.y && z == o.z; }
 };
 
-// Runs the hover graph until sim time `until_s` and returns the odometry it published.
-std::vector<OdomSample> run_hover(double until_s, uint64_t seed,
-                                  std::string path = std::string(TABV_SOURCE_DIR) + "/config/graphs/hover.yaml") {
+// Runs a graph until sim time `until_s` and returns the samples of the Odometry topic `topic`.
+std::vector<OdomSample> run_graph(GraphSpec spec, double until_s, uint64_t seed, const char* topic = "rt/odom") {
   isolate_dds();
-  GraphSpec spec = load_graph_file(path);
   RunOptions opts;
   opts.seed = seed;
   opts.check_unconnected = false;  // the reduced test graphs leave some inputs open
   opts.library_dirs = {std::string(TABV_BINARY_DIR) + "/lib"};
   const dds_domainid_t domain = dds::resolve_domain_id(std::nullopt, spec.domain_id);
   dds_entity_t pp = dds::create_participant(domain, "/test_recorder", dds::kUserDataTool);
-  dds_entity_t tp = dds_create_topic(pp, &tabv_msgs_Odometry_desc, "rt/odom", nullptr, nullptr);
+  dds_entity_t tp = dds_create_topic(pp, &tabv_msgs_Odometry_desc, topic, nullptr, nullptr);
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
@@ -64,7 +66,9 @@ std::vector<OdomSample> run_hover(double until_s, uint64_t seed,
           done = true;
           continue;
         }
-        out.push_back({m->header.stamp_ns, m->p_W.x, m->p_W.y, m->p_W.z});
+        // z_W . z_B = R_22 = 1 - 2 (q_x^2 + q_y^2) for a unit quaternion.
+        const double c = 1.0 - 2.0 * (m->q_WB.x * m->q_WB.x + m->q_WB.y * m->q_WB.y);
+        out.push_back({m->header.stamp_ns, m->p_W.x, m->p_W.y, m->p_W.z, std::acos(std::clamp(c, -1.0, 1.0))});
       }
       if (n > 0) dds_return_loan(rd, samples, n);
       if (n <= 0) std::this_thread::sleep_for(1ms);
@@ -73,6 +77,10 @@ std::vector<OdomSample> run_hover(double until_s, uint64_t seed,
   }
   dds_delete(pp);
   return out;
+}
+
+std::vector<OdomSample> run_hover(double until_s, uint64_t seed) {
+  return run_graph(load_graph_file(std::string(TABV_SOURCE_DIR) + "/config/graphs/hover.yaml"), until_s, seed);
 }
 
 TEST(ClosedLoop, HoverHoldsThroughTheWholeGraph) {
@@ -92,6 +100,73 @@ TEST(ClosedLoop, SameSeedSameTrajectory) {
   ASSERT_GE(a.size(), 390u);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "sample " << i;
+}
+
+// Before any trajectory the NMPC holds the first measured pose (HoldReference). On the realistic
+// plant the centre of mass is 1-2 cm off the axle, so a vehicle idling on its two passive wheels
+// tips over; the second run, with the hold switched off, checks that this plant really does (so
+// that the first can fail).
+std::vector<OdomSample> run_idle_on_realistic_plant(bool hold, uint64_t seed) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("tabv_idle_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "sim.yaml") << "plant: realistic\ndepth: {enabled: false}\n";
+  const std::string graph = std::string(R"(
+clock: sim
+components:
+  - name: sim
+    library: tabv_sim_component
+    params: {wait_control_command: true, lockstep_timeout_s: 2.0, sim_file: )") +
+                            (dir / "sim.yaml").string() + R"(}
+  - name: nmpc
+    library: tabv_nmpc_component
+    params: {hold_before_first_trajectory: )" +
+                            (hold ? "true" : "false") + R"(}
+  - name: indi
+    library: tabv_indi_component
+    params: {lockstep_control_period_s: 0.005, lockstep_timeout_s: 2.0, lockstep_odometry_latency_s: 0.01}
+)";
+  auto samples = run_graph(parse_graph(graph, "<test>"), 3.0, seed, "rt/sim/ground_truth");
+  std::filesystem::remove_all(dir);
+  return samples;
+}
+
+TEST(ClosedLoop, RealisticVehicleStandsStillBeforeTheFirstTrajectory) {
+  for (uint64_t seed : {1u, 2u}) {
+    const auto held = run_idle_on_realistic_plant(true, seed);
+    ASSERT_GE(held.size(), 590u) << "seed " << seed;  // with the 200 Hz odometry for 3 s
+    double max_tilt = 0.0, max_drift = 0.0;
+    for (const auto& s : held) {
+      max_tilt = std::max(max_tilt, s.tilt_rad);
+      max_drift = std::max(max_drift, std::hypot(s.x - held.front().x, s.y - held.front().y));
+    }
+    // Measured: 0.019 / 0.080 rad and 1.0 / 3.4 mm (seeds 1, 2); bounds at 2-3 times the worst.
+    EXPECT_LT(max_tilt, 0.16) << "seed " << seed;
+    EXPECT_LT(max_drift, 0.01) << "seed " << seed;
+    std::printf("seed %llu held: max tilt %.4f rad, max drift %.4f m\n", static_cast<unsigned long long>(seed),
+                max_tilt, max_drift);
+    const auto idle = run_idle_on_realistic_plant(false, seed);
+    double idle_tilt = 0.0;
+    for (const auto& s : idle) idle_tilt = std::max(idle_tilt, s.tilt_rad);
+    std::printf("seed %llu idle: max tilt %.4f rad\n", static_cast<unsigned long long>(seed), idle_tilt);
+    // Measured 0.22 / 0.54 rad: the centre of mass lies below the axle in seed 1 (the vehicle leans to
+    // rest), above it in seed 2 (it tips until the rotors hit the floor).
+    EXPECT_GT(idle_tilt, 2.0 * std::max(max_tilt, 0.05))
+        << "seed " << seed << ": the idle vehicle no longer tips; the test cannot fail";
+  }
+}
+
+// Lockstep repeatability on the realistic plant (odometry and command latency, vibration, seeded
+// plant errors): the same seed gives the same trajectory. It failed within 0.1 s while INDI took
+// any control command up to its IMU stamp: with odometry latency the NMPC's answer to the state
+// delivered with an IMU sample raced that sample's answer.
+TEST(ClosedLoop, RealisticPlantSameSeedSameTrajectory) {
+  const auto a = run_idle_on_realistic_plant(true, 3);
+  const auto b = run_idle_on_realistic_plant(true, 3);
+  ASSERT_GE(a.size(), 590u);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(a[i], b[i]) << "sample " << i << " at " << a[i].stamp_ns * 1e-9 << " s";
 }
 
 }  // namespace

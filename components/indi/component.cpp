@@ -14,7 +14,8 @@
 // command and rotor speed inputs, so it always acts on the newest of each whatever order the
 // executor served them in (deterministic lockstep runs). A control command stamped later than the
 // IMU sample (the NMPC may answer a newer state while INDI still works on an older sample) is kept
-// until an IMU sample of its time arrives. Times are the message stamps.
+// until an IMU sample of its time arrives (in lockstep with odometry latency L, of its time + L: see
+// below). Times are the message stamps.
 //
 // Lockstep (`lockstep_control_period_s` > 0, sim graphs): the controller above answers states at
 // multiples of that period. An IMU sample at t is then answered only once the control command
@@ -178,7 +179,7 @@ class IndiComponent final : public Component {
     return expected <= 0 || newest_command_ns_ >= expected;
   }
 
-  // Hands INDI every pending command not newer than the IMU sample at t_ns, oldest first.
+  // Hands INDI every pending command stamped at most t_ns, oldest first.
   void apply_commands_up_to(int64_t t_ns) {
     int used = 0;
     while (used < pending_count_ && pending_[used].stamp_ns <= t_ns) {
@@ -221,7 +222,10 @@ class IndiComponent final : public Component {
     rate_.tick(m.header.stamp_ns, imu_written_ns_);
     control_sub_.poll();
     speed_sub_.poll();
-    apply_commands_up_to(m.header.stamp_ns);
+    // In lockstep with odometry latency L only the commands stamped up to t - L are owed by now (the
+    // one for the state delivered with this IMU sample may or may not have come): a newer one waits
+    // for the next sample, whichever thread was faster.
+    apply_commands_up_to(m.header.stamp_ns - (lockstep_period_ns_ > 0 ? lockstep_latency_ns_ : 0));
     measurement_.t_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
     measurement_.gyro_B_radps = {m.gyro_B.x, m.gyro_B.y, m.gyro_B.z};
     indi_.update(measurement_, &out_);

@@ -5,6 +5,7 @@ add_library(tabv_nmpc STATIC
   src/nmpc_params.cpp
   src/controller.cpp
   src/trajectory_reference.cpp
+  src/hold_reference.cpp
   src/closed_loop.cpp
   src/scenarios.cpp
   src/benchmark.cpp
@@ -21,7 +22,7 @@ if(TABV_BUILD_BENCHMARKS)
   target_link_libraries(bench_nmpc PRIVATE tabv::nmpc CLI11::CLI11 tabv::warnings)
 endif()
 
-tabv_add_gtest(test_nmpc_controller LABEL nmpc SOURCES test/test_controller.cpp test/test_contact_and_disturbance.cpp LIBS tabv::nmpc TIMEOUT 300)
+tabv_add_gtest(test_nmpc_controller LABEL nmpc SOURCES test/test_controller.cpp test/test_contact_and_disturbance.cpp test/test_hold_reference.cpp LIBS tabv::nmpc TIMEOUT 300)
 tabv_add_gtest(test_nmpc_no_allocation LABEL nmpc SOURCES test/test_no_allocation.cpp LIBS tabv::nmpc tabv::test_support)
 
 # The DDS component (the only file with runtime/DDS code): build/lib/libtabv_nmpc_component.so.

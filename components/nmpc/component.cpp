@@ -11,9 +11,10 @@
 // A tick runs when an odometry sample arrives at least one control period after the previous tick:
 // the feedback phase computes the command from that state (stamped with the state's time, which
 // the simulator's lockstep waits for), publishes it, then runs the preparation phase for the next
-// tick. A trajectory that arrived with the state is taken first. On the wall clock a watchdog timer at the control rate
-// keeps commands coming when odometry stops, and the controller's stale-state fallback takes over (the command says so
-// in the status).
+// tick. A trajectory that arrived with the state is taken first. Until the first trajectory the
+// controller holds the first measured pose (param hold_before_first_trajectory, HoldReference). On the wall clock a
+// watchdog timer at the control rate keeps commands coming when odometry stops, and the controller's stale-state
+// fallback takes over (the command says so in the status).
 //
 // The ticks are the loop "control", declared at control_rate_hz (Context::declare_rate): each is due
 // when the odometry sample it answers was written (the watchdog's at its own time), and
@@ -28,6 +29,7 @@
 #include "tabv/model/msg_conversions.hpp"
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/nmpc/controller.hpp"
+#include "tabv/nmpc/hold_reference.hpp"
 #include "tabv/nmpc/trajectory_reference.hpp"
 #include "tabv/runtime/component.hpp"
 #include "tabv/runtime/error.hpp"
@@ -43,6 +45,7 @@ struct NmpcComponentParams {
   NmpcParams nmpc;
   double status_period_s = 0.1;
   double terrestrial_thrust_N = model::FlatnessParams{}.terrestrial_thrust_N;
+  bool hold_before_first_trajectory = true;
   template <class V>
   void visit(V& v) {
     v("vehicle_file", vehicle_file,
@@ -50,6 +53,8 @@ struct NmpcComponentParams {
     v("", nmpc, {});
     v("status_period_s", status_period_s, {"s", 0.001, 3600.0, "status period"});
     v("terrestrial_thrust_N", terrestrial_thrust_N, {"N", 0.0, 100.0, "constant ground reference thrust"});
+    v("hold_before_first_trajectory", hold_before_first_trajectory,
+      {"", {}, {}, "until the first trajectory, hold the first measured pose (else rotors idle)"});
   }
 };
 
@@ -80,6 +85,7 @@ class NmpcComponent final : public Component {
         cmd_pub_(ctx.advertise<tabv_msgs_ControlCommand>("control_cmd")),
         status_(ctx) {
     flatness_.terrestrial_thrust_N = p_.terrestrial_thrust_N;
+    flatness_map_ = std::make_unique<model::FlatnessMap>(vehicle_, flatness_);
     set_string(cmd_->header.frame_id, "body");
     trajectory_sub_ = ctx.subscribe<tabv_msgs_Trajectory>("trajectory", QosProfile::latched(),
                                                           [this](const tabv_msgs_Trajectory& m) { on_trajectory(m); });
@@ -147,6 +153,13 @@ class NmpcComponent final : public Component {
     } else {
       estimate_.stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
       have_state_ = true;
+      // Before the first plan: stand still where the vehicle is (HoldReference), so that a centre
+      // of mass off the axle does not tip the idle vehicle over on its two wheels.
+      if (p_.hold_before_first_trajectory && !controller_.has_reference()) {
+        controller_.set_reference(std::make_shared<HoldReference>(*flatness_map_, estimate_));
+        ctx_.log().info("holding at (%.2f, %.2f, %.2f) m until the first trajectory", estimate_.x(0), estimate_.x(1),
+                        estimate_.x(2));
+      }
     }
     // Sim time: the tick time is the sample's time (lockstep). Wall time: the clock's now.
     const double stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
@@ -196,6 +209,7 @@ class NmpcComponent final : public Component {
   model::VehicleParams vehicle_;
   NmpcParams params_;
   model::FlatnessParams flatness_;
+  std::unique_ptr<model::FlatnessMap> flatness_map_;  // of flatness_: the hold reference's
   double status_period_s_;
   Controller controller_;
   double period_s_;

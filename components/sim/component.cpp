@@ -65,6 +65,7 @@ namespace tabv::sim {
 struct SimComponentParams {
   std::string vehicle_file;  ///< empty: model::VehicleParams{}, the paper's vehicle
   std::string sim_file;      ///< SimParams YAML; empty: defaults
+  std::string plant;         ///< "ideal" or "realistic" replaces the sim file's plant; empty: the file's
   std::string world_file;    ///< world YAML; empty: flat ground only
   double start_x_m = 0.0;
   double start_y_m = 0.0;
@@ -88,6 +89,7 @@ struct SimComponentParams {
     v("vehicle_file", vehicle_file,
       {"", {}, {}, "vehicle params file (model library format); empty: the paper's vehicle"});
     v("sim_file", sim_file, {"", {}, {}, "simulator parameters; empty: defaults"});
+    v("plant", plant, {"", {}, {}, "ideal or realistic: replaces sim_file's plant profile; empty: the file's"});
     v("world_file", world_file, {"", {}, {}, "world description; empty: flat ground"});
     v("start_x_m", start_x_m, {"m", -1e4, 1e4, ""});
     v("start_y_m", start_y_m, {"m", -1e4, 1e4, ""});
@@ -145,8 +147,15 @@ class SimComponent final : public Component {
     const model::VehicleParams vehicle =
         p_.vehicle_file.empty() ? model::VehicleParams{}
                                 : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"));
-    const SimParams sim_params =
+    SimParams sim_params =
         p_.sim_file.empty() ? SimParams{} : load_sim_params(ctx.resolve_path(p_.sim_file, "sim_file"));
+    if (p_.plant == "ideal") {
+      sim_params.plant = PlantProfile::kIdeal;
+    } else if (p_.plant == "realistic") {
+      sim_params.plant = PlantProfile::kRealistic;
+    } else if (!p_.plant.empty()) {
+      throw Error("component '" + ctx.name() + "': param plant: '" + p_.plant + "' is not ideal, realistic or empty");
+    }
     World world =
         p_.world_file.empty() ? World() : load_world(ctx.resolve_path(p_.world_file, "world_file"), ctx.seed());
     const InitialState initial =

@@ -68,6 +68,7 @@ struct RunArgs {
   std::string report;
   std::string world;
   std::string goals;
+  std::string plant;
   bool allow_library_paths = false;
 };
 
@@ -92,6 +93,7 @@ int run_navigation_graph(const RunArgs& args) {
   o.graph_file = args.graph;
   if (!args.world.empty()) o.world_file = args.world;
   if (!args.goals.empty()) o.goals_file = args.goals;
+  if (!args.plant.empty()) o.plant = args.plant;
   o.seed = args.seed;
   o.realtime = args.realtime;
   o.allow_library_paths = args.allow_library_paths;
@@ -140,8 +142,8 @@ int run(const RunArgs& args) {
 #ifdef TABV_HAVE_SYSTEM_BENCH
   if (args.only.empty() && has_component(spec, "tabv_mission_component")) return run_navigation_graph(args);
 #endif
-  if (!args.report.empty() || !args.world.empty() || !args.goals.empty()) {
-    throw Error("--report, --world and --goals need a navigation graph (one with tabv_mission_component)");
+  if (!args.report.empty() || !args.world.empty() || !args.goals.empty() || !args.plant.empty()) {
+    throw Error("--report, --world, --goals and --plant need a navigation graph (one with tabv_mission_component)");
   }
   RunOptions options;
   options.domain = args.domain;
@@ -224,6 +226,10 @@ void register_run_command(CLI::App& app, int* exit_code) {
   run_cmd->add_option("--world", args->world, "Navigation graphs: the simulator's world file")
       ->check(CLI::ExistingFile);
   run_cmd->add_option("--goals", args->goals, "Navigation graphs: the mission's goal file")->check(CLI::ExistingFile);
+  run_cmd
+      ->add_option("--plant", args->plant,
+                   "Navigation graphs: the simulator's plant profile, ideal or realistic (default: the graph's)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
   run_cmd->add_flag("--allow-library-paths", args->allow_library_paths,
                     "Accept 'library:' values that are paths (default: names, looked up in the build's lib/, then "
                     "the graph's 'libraries:')");

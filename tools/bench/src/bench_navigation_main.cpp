@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_navigation: autonomous navigation in seeded unknown forests (tabv bench navigation)"};
   int trials = 50;
   uint64_t seed = 1;
-  std::string json_file, world, goals, graph;
+  std::string json_file, world, goals, graph, plant;
   double max_sim_time_s = 150.0;
   app.add_option("--trials", trials, "number of seeded worlds")->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "seed of the first trial (trial i uses seed + i)");
@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--world", world, "world file (default: the graph's, config/worlds/forest20.yaml)");
   app.add_option("--goals", goals, "goal file (default: the graph's)");
   app.add_option("--graph", graph, "navigation graph (default: config/navigation.yaml)");
+  app.add_option("--plant", plant, "simulator plant profile, ideal or realistic (default: the graph's, realistic)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
   app.add_option("--max-sim-time", max_sim_time_s, "a trial fails when its mission is not over by then, s")
       ->check(CLI::Range(1.0, 1e5));
   try {
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
   std::vector<double> energy, speed, rtf, replans;
   std::map<std::string, int> failures;
   int successes = 0, collisions = 0;
+  std::string plant_used;
   double distance = 0.0, flight = 0.0;
   try {
     for (int i = 0; i < trials; ++i) {
@@ -62,11 +65,13 @@ int main(int argc, char** argv) {
       o.graph_file = graph;
       if (!world.empty()) o.world_file = world;
       if (!goals.empty()) o.goals_file = goals;
+      if (!plant.empty()) o.plant = plant;
       o.seed = seed + static_cast<uint64_t>(i);
       o.max_sim_time_s = max_sim_time_s;
       const tabv::bench::NavigationResult r = tabv::bench::run_navigation(o);
       nlohmann::json j = tabv::bench::to_json(r);
       per_trial.push_back(j);
+      plant_used = r.plant;
       successes += r.success ? 1 : 0;
       collisions += r.collisions;
       if (!r.success) {
@@ -94,6 +99,7 @@ int main(int argc, char** argv) {
   nlohmann::json out;
   out["trials"] = trials;
   out["seed"] = seed;
+  out["plant"] = plant_used;
   out["success_rate"] = static_cast<double>(successes) / trials;
   out["collisions"] = collisions;
   out["mean_speed_mps"] = mean(speed);
@@ -106,6 +112,7 @@ int main(int argc, char** argv) {
   out["failures"] = failures;
   out["per_trial"] = per_trial;
   std::printf("| metric | value |\n|---|---|\n");
+  std::printf("| plant | %s |\n", plant_used.c_str());
   std::printf("| trials | %d |\n| success rate | %.1f %% (paper: real flights, no rate given) |\n", trials,
               100.0 * successes / trials);
   std::printf("| collisions | %d |\n| mean speed | %.2f m/s |\n| flight fraction | %.2f |\n", collisions, mean(speed),

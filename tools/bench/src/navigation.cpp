@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -127,7 +129,34 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     planner_spec->params["planner"] = *options.planner;
   }
 
+  // The plant: the sim file's profile, or --plant. INDI's lockstep answers the state the odometry
+  // latency delivers, so its lockstep_odometry_latency_s must be the plant's (a mismatch makes the
+  // run depend on thread timing, or wait for a command that cannot come yet).
+  const std::string sim_file = param_string(*sim_c, "sim_file", "");
+  sim::SimParams sim_params = sim_file.empty() ? sim::SimParams{} : sim::load_sim_params(resolve(sim_file, graph_file));
+  const std::string plant = options.plant ? *options.plant : param_string(*sim_c, "plant", "");
+  if (plant == "ideal" || plant == "realistic") {
+    sim_params.plant = plant == "ideal" ? sim::PlantProfile::kIdeal : sim::PlantProfile::kRealistic;
+  } else if (!plant.empty()) {
+    throw Error("navigation: plant '" + plant + "' is not ideal or realistic");
+  }
+  if (options.plant) sim_c->params["plant"] = *options.plant;
+  if (ComponentSpec* indi_c = find_component(&spec, "tabv_indi_component")) {
+    if (options.plant) indi_c->params["lockstep_odometry_latency_s"] = sim_params.odometry_latency_s();
+    const std::string set = param_string(*indi_c, "lockstep_odometry_latency_s", "0");
+    char* end = nullptr;
+    const double set_s = std::strtod(set.c_str(), &end);  // not a number: the component's loader says so
+    if (end != set.c_str() && *end == '\0' && std::abs(set_s - sim_params.odometry_latency_s()) > 1e-9) {
+      char late[32];
+      std::snprintf(late, sizeof late, "%g", sim_params.odometry_latency_s());
+      throw Error(graph_file + ": component '" + indi_c->name + "': lockstep_odometry_latency_s is " + set +
+                  " s but the simulator's " + sim::to_string(sim_params.plant) + " plant delivers odometry " + late +
+                  " s late");
+    }
+  }
+
   NavigationResult result;
+  result.plant = sim::to_string(sim_params.plant);
   result.seed = options.seed;
   result.world_file = resolve(param_string(*sim_c, "world_file", ""), graph_file);
   // The world as the simulator builds it: its file with the sim component's seed.
@@ -472,6 +501,7 @@ nlohmann::json to_json(const NavigationResult& r) {
   j["energy_model"] = "ideal momentum theory per rotor, rho 1.225 kg/m^3, figure of merit 0.6";
   j["mode_switches"] = r.mode_switches;
   j["world_file"] = r.world_file;
+  j["plant"] = r.plant;
   j["seed"] = r.seed;
   return j;
 }

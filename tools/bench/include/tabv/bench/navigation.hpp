@@ -43,8 +43,11 @@ struct NavigationOptions {
   std::optional<std::string> world_file;  ///< replaces the sim component's world_file
   std::optional<std::string> goals_file;  ///< replaces the mission component's goals_file
   std::optional<std::string> planner;     ///< replaces the planner component's planner (proposed|previous)
-  std::uint64_t seed = 1;                 ///< the run's seed (the forest of a seeded world too)
-  double max_sim_time_s = 150.0;          ///< the run fails when the mission has not ended by then
+  /// Replaces the simulator's plant profile (ideal|realistic, sim param `plant`); INDI's
+  /// lockstep_odometry_latency_s is then set to the plant's odometry latency.
+  std::optional<std::string> plant;
+  std::uint64_t seed = 1;         ///< the run's seed (the forest of a seeded world too)
+  double max_sim_time_s = 150.0;  ///< the run fails when the mission has not ended by then
   double max_wall_time_s = 900.0;
   bool realtime = false;
   bool allow_library_paths = false;  ///< RunOptions::allow_library_paths (`--allow-library-paths`)
@@ -81,6 +84,7 @@ struct PlannedTrajectory {
 };
 
 struct NavigationResult {
+  std::string plant;     ///< the simulator's plant profile (ideal|realistic)
   bool success = false;  ///< every goal reached, no collision, no lockstep timeout, mission ended in time
   std::string failure;   ///< why not (empty on success)
   int goals_reached = 0;

@@ -1,0 +1,86 @@
+// HoldReference: the pose the NMPC holds before the first trajectory, against closed forms.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+#include "tabv/model/flatness.hpp"
+#include "tabv/model/vehicle_params.hpp"
+#include "tabv/nmpc/hold_reference.hpp"
+
+namespace tabv {
+namespace nmpc {
+namespace {
+
+StateEstimate estimate_at(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, model::Mode mode) {
+  StateEstimate e;
+  e.x.setZero();
+  e.x.segment<3>(model::kPos) = p;
+  e.x.segment<4>(model::kQuat) << q.w(), q.x(), q.y(), q.z();
+  e.x.segment<3>(model::kVel) << 0.3, -0.2, 0.1;  // the hold ignores the measured motion
+  e.mode = mode;
+  return e;
+}
+
+// ZYX Euler angles: q = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Quaterniond zyx(double yaw, double pitch, double roll) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+}
+
+TEST(HoldReference, HeadingIsTheZyxYaw) {
+  for (double yaw : {-3.0, -1.2, 0.0, 0.4, 2.9}) {
+    for (double pitch : {-0.4, 0.0, 0.3}) {
+      const Eigen::Quaterniond q = zyx(yaw, pitch, 0.2);
+      EXPECT_NEAR(heading_of_quaternion(q.w(), q.x(), q.y(), q.z()), yaw, 1e-12) << yaw << " " << pitch;
+    }
+  }
+}
+
+TEST(HoldReference, OnTheGroundStandsLevelAtTheContactHeightWithTheGroundThrust) {
+  const model::VehicleParams vehicle;
+  model::FlatnessParams params;
+  params.terrestrial_thrust_N = 3.0;
+  const model::FlatnessMap flatness(vehicle, params);
+  const double yaw = 0.7;
+  const HoldReference hold(flatness, estimate_at({1.0, -2.0, 0.3}, zyx(yaw, 0.15, 0.0), model::Mode::kTerrestrial));
+  ReferencePoint r;
+  hold.Evaluate(123.0, &r);
+  EXPECT_EQ(r.mode, model::Mode::kTerrestrial);
+  EXPECT_NEAR(r.x(0), 1.0, 1e-12);
+  EXPECT_NEAR(r.x(1), -2.0, 1e-12);
+  EXPECT_NEAR(r.x(2), vehicle.contact_height_m(), 1e-12);  // on the wheels, not the estimate's z
+  const Eigen::Quaterniond q_ref(r.x(3), r.x(4), r.x(5), r.x(6));
+  EXPECT_LT(q_ref.angularDistance(zyx(yaw, 0.0, 0.0)), 1e-9);  // level, same heading
+  EXPECT_LT(r.x.segment<6>(model::kVel).norm(), 1e-12);        // at rest
+  EXPECT_NEAR(r.u(0), 3.0, 1e-12);                             // T_c of Sec. III-B
+  EXPECT_LT(r.u.tail<3>().norm(), 1e-12);
+}
+
+TEST(HoldReference, InTheAirHoversLevelWithTheWeight) {
+  const model::VehicleParams vehicle;
+  const model::FlatnessMap flatness(vehicle);
+  const HoldReference hold(flatness, estimate_at({0.5, 0.5, 1.2}, zyx(-2.0, 0.1, -0.1), model::Mode::kAerial));
+  const ReferencePoint& r = hold.point();
+  EXPECT_EQ(r.mode, model::Mode::kAerial);
+  EXPECT_LT((r.x.head<3>() - Eigen::Vector3d(0.5, 0.5, 1.2)).norm(), 1e-12);
+  const Eigen::Quaterniond q_ref(r.x(3), r.x(4), r.x(5), r.x(6));
+  EXPECT_LT(q_ref.angularDistance(zyx(-2.0, 0.0, 0.0)), 1e-9);
+  EXPECT_NEAR(r.u(0), vehicle.mass_kg * vehicle.gravity_mps2, 1e-9);
+  EXPECT_LT(r.u.tail<3>().norm(), 1e-12);
+}
+
+TEST(HoldReference, RejectsAnUnusableEstimate) {
+  const model::FlatnessMap flatness{model::VehicleParams{}};
+  StateEstimate e = estimate_at({0, 0, 0}, Eigen::Quaterniond::Identity(), model::Mode::kTerrestrial);
+  e.x(0) = std::nan("");
+  EXPECT_THROW(HoldReference(flatness, e), std::invalid_argument);
+  e = estimate_at({0, 0, 0}, Eigen::Quaterniond::Identity(), model::Mode::kTerrestrial);
+  e.x.segment<4>(model::kQuat).setZero();
+  EXPECT_THROW(HoldReference(flatness, e), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nmpc
+}  // namespace tabv

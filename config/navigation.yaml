@@ -58,6 +58,13 @@ components:
       start_delay_s: 0.5
   - name: nmpc
     library: tabv_nmpc_component
+    params:
+      # Normal-force margin of the terrestrial stages (the default 0.5 N is for the controllers' own
+      # model). On the realistic plant the rotors' thrust errors (+-5 %) and the ground effect give
+      # up to about 1 N of lift the model does not have: driving at 0.5 N the wheels left the floor
+      # in turns, the measured contact chattered (32 mode switches in 0.3 s) and the vehicle tipped
+      # into a pillar (seed 16). 2 N is 22 % of the weight.
+      min_normal_force_N: 2.0
   - name: indi
     library: tabv_indi_component
     params:

@@ -95,5 +95,24 @@ TEST(Navigation, SameSeedSameRun) {
   EXPECT_EQ(b.lockstep_timeouts, 0);
 }
 
+// Issue 16, faults: with 20 % of the depth clouds, IMU samples and rotor-speed samples not published
+// (seeded drops in the simulator), the short navigation still reaches its goal without a collision.
+// The count checks that the drops happened (about 20 % of 1 kHz IMU and rotor speeds and 15 Hz clouds).
+TEST(Navigation, ShortRunSurvivesDroppedSensorSamples) {
+  isolate_dds();
+  bench::NavigationOptions o = Fence20(1, 70.0, 400.0);
+  for (const char* k : {"drop_cloud_fraction", "drop_imu_fraction", "drop_rotor_speed_fraction"}) o.sim_params[k] = 0.2;
+  const bench::NavigationResult r = bench::run_navigation(o);
+  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.lockstep_timeouts, 0);
+  EXPECT_GE(r.mode_switches, 2) << "takeoff and landing";
+  // 2 x 1 kHz + 15 Hz for the whole run, a fifth of it (the status comes at 1 Hz: the last second
+  // may be missing from the count).
+  EXPECT_GT(r.dropped_sensor_samples, 0.15 * 2015.0 * (r.sim_time_s - 1.0));
+  EXPECT_LT(r.dropped_sensor_samples, 0.25 * 2015.0 * r.sim_time_s);
+  std::printf("navigation with drops: %s\n", bench::to_json(r).dump().c_str());
+}
+
 }  // namespace
 }  // namespace tabv::test

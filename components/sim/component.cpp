@@ -57,6 +57,7 @@
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/message.hpp"
 #include "tabv/runtime/status.hpp"
+#include "tabv/sim/random.hpp"
 #include "tabv/sim/simulator.hpp"
 #include "tabv/sim/world_file.hpp"
 
@@ -84,6 +85,10 @@ struct SimComponentParams {
   Eigen::Vector3d disturbance_torque_B_Nm = Eigen::Vector3d::Zero();
   Eigen::Vector3d disturbance_force_W_N = Eigen::Vector3d::Zero();
   double disturbance_start_s = 0.0;
+  // Fault injection: these fractions of the sensor samples are not published (seeded draws).
+  double drop_cloud_fraction = 0.0;
+  double drop_imu_fraction = 0.0;
+  double drop_rotor_speed_fraction = 0.0;
   template <class V>
   void visit(V& v) {
     v("vehicle_file", vehicle_file,
@@ -116,6 +121,12 @@ struct SimComponentParams {
     v("disturbance_torque_B_Nm", disturbance_torque_B_Nm, {"N m", -100.0, 100.0, "constant torque in B"});
     v("disturbance_force_W_N", disturbance_force_W_N, {"N", -1000.0, 1000.0, "constant force in W"});
     v("disturbance_start_s", disturbance_start_s, {"s", 0.0, 1e6, "when the disturbance starts"});
+    v("drop_cloud_fraction", drop_cloud_fraction,
+      {"", 0.0, 0.9, "fault injection: fraction of depth clouds not published (seeded)"});
+    v("drop_imu_fraction", drop_imu_fraction,
+      {"", 0.0, 0.9, "fault injection: fraction of IMU samples not published (seeded)"});
+    v("drop_rotor_speed_fraction", drop_rotor_speed_fraction,
+      {"", 0.0, 0.9, "fault injection: fraction of rotor-speed samples not published (seeded)"});
   }
 };
 
@@ -320,6 +331,19 @@ class SimComponent final : public Component {
     return true;
   }
 
+  // Fault injection (drop_*_fraction): whether this sample is not published. One stream per topic,
+  // so that dropping one topic does not change which samples of another are dropped.
+  struct Drop {
+    Rng rng;
+    double fraction;
+    int64_t count = 0;
+  };
+  static bool dropped(Drop* d) {
+    if (d->fraction <= 0.0 || d->rng.uniform() >= d->fraction) return false;
+    ++d->count;
+    return true;
+  }
+
   bool answered() {
     if (!p_.lockstep) return true;
     if (p_.wait_control_command && expect_control_ns_ >= 0) control_sub_.poll();
@@ -414,7 +438,7 @@ class SimComponent final : public Component {
     expect_rotor_ns_ = -1;
     expect_control_ns_ = -1;
     expect_planner_ns_ = -1;  // expect_mapping_ns_ stays until acknowledged (mapping_ack_due)
-    if (out.rotor_speeds) {
+    if (out.rotor_speeds && !dropped(&drop_rotor_speed_)) {
       const RotorSpeedSample& s = sim_->rotor_speeds();
       speed_->header.stamp_ns = s.stamp_ns;
       for (int i = 0; i < 4; ++i) speed_->speed_rpm[i] = s.speed_rpm[static_cast<size_t>(i)];
@@ -448,14 +472,14 @@ class SimComponent final : public Component {
       odom_->mode = t.on_ground ? tabv_msgs_MODE_TERRESTRIAL : tabv_msgs_MODE_AERIAL;
       truth_pub_.publish(*odom_);
     }
-    if (out.depth) {
+    if (out.depth && !dropped(&drop_cloud_)) {
       request_render(sim_->depth_request());  // the render thread publishes the cloud
       // The mapping inserts a cloud once the pose after it has arrived: its ack is owed from the
       // next odometry sample on (above), not now.
       if (p_.wait_mapping) pending_mapping_ns_ = sim_->depth_request().stamp_ns;
     }
     // IMU last: it triggers the INDI step, which must find this step's rotor speeds already there.
-    if (out.imu) {
+    if (out.imu && !dropped(&drop_imu_)) {  // a dropped sample is not answered: no rotor command awaited
       const ImuSample& s = sim_->imu();
       imu_->header.stamp_ns = s.stamp_ns;
       imu_->gyro_B = {s.gyro_B.x(), s.gyro_B.y(), s.gyro_B.z()};
@@ -476,7 +500,10 @@ class SimComponent final : public Component {
                        {"lockstep_timeouts", static_cast<double>(timeouts_)},
                        {"bad_commands", static_cast<double>(bad_commands_)},
                        {"on_ground", st.on_ground ? 1.0 : 0.0},
-                       {"physics_warnings", static_cast<double>(sim_->physics_status().warnings)}});
+                       {"physics_warnings", static_cast<double>(sim_->physics_status().warnings)},
+                       {"dropped_clouds", static_cast<double>(drop_cloud_.count)},
+                       {"dropped_imu", static_cast<double>(drop_imu_.count)},
+                       {"dropped_rotor_speeds", static_cast<double>(drop_rotor_speed_.count)}});
     }
     waiting_since_ns_ = steady_ns();
   }
@@ -549,6 +576,10 @@ class SimComponent final : public Component {
   model::InputRejections rejected_stamps_;    ///< answers stamped after the simulator's time (from_the_future)
   model::InputRejections rejected_commands_;  ///< rotor commands of absurd magnitude (check_rotor_thrust_command)
   model::InputLimits limits_;
+  // Random streams of the drops: after the simulator's (simulator.cpp, 1-7).
+  Drop drop_cloud_{Rng(ctx_.seed(), 101), p_.drop_cloud_fraction};
+  Drop drop_imu_{Rng(ctx_.seed(), 102), p_.drop_imu_fraction};
+  Drop drop_rotor_speed_{Rng(ctx_.seed(), 103), p_.drop_rotor_speed_fraction};
 };
 
 }  // namespace tabv::sim

@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   app.add_option("--world", world, "world file (default: the graph's, config/worlds/forest20.yaml)");
   app.add_option("--goals", goals, "goal file (default: the graph's)");
   app.add_option("--graph", graph, "navigation graph (default: config/navigation.yaml)");
+  double drop = 0.0;
+  app.add_option("--drop-sensor-fraction", drop,
+                 "fault injection: this fraction of the depth clouds, IMU and rotor-speed samples is not published")
+      ->check(CLI::Range(0.0, 0.9));
   app.add_option("--plant", plant, "simulator plant profile, ideal or realistic (default: the graph's, realistic)")
       ->check(CLI::IsMember({"ideal", "realistic"}));
   app.add_option("--max-sim-time", max_sim_time_s, "a trial fails when its mission is not over by then, s")
@@ -66,6 +70,11 @@ int main(int argc, char** argv) {
       if (!world.empty()) o.world_file = world;
       if (!goals.empty()) o.goals_file = goals;
       if (!plant.empty()) o.plant = plant;
+      if (drop > 0.0) {
+        for (const char* k : {"drop_cloud_fraction", "drop_imu_fraction", "drop_rotor_speed_fraction"}) {
+          o.sim_params[k] = drop;
+        }
+      }
       o.seed = seed + static_cast<uint64_t>(i);
       o.max_sim_time_s = max_sim_time_s;
       const tabv::bench::NavigationResult r = tabv::bench::run_navigation(o);
@@ -100,6 +109,7 @@ int main(int argc, char** argv) {
   out["trials"] = trials;
   out["seed"] = seed;
   out["plant"] = plant_used;
+  out["drop_sensor_fraction"] = drop;
   out["success_rate"] = static_cast<double>(successes) / trials;
   out["collisions"] = collisions;
   out["mean_speed_mps"] = mean(speed);

@@ -54,6 +54,13 @@ std::string resolve(const std::string& path, const std::string& graph_file) {
   return (fs::absolute(graph_file).parent_path() / p).lexically_normal().string();
 }
 
+// 9 -> "9", 12.5 -> "12.5" (std::to_string writes "9.000000").
+std::string seconds_text(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", s);
+  return text;
+}
+
 std::string param_string(const ComponentSpec& c, const char* key, const std::string& fallback) {
   const YAML::Node n = config::detail::child(c.params, key);
   return n.IsDefined() && n.IsScalar() ? n.Scalar() : fallback;
@@ -141,17 +148,16 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     throw Error("navigation: plant '" + plant + "' is not ideal or realistic");
   }
   if (options.plant) sim_c->params["plant"] = *options.plant;
+  for (const auto& [key, value] : options.sim_params) sim_c->params[key] = value;
   if (ComponentSpec* indi_c = find_component(&spec, "tabv_indi_component")) {
     if (options.plant) indi_c->params["lockstep_odometry_latency_s"] = sim_params.odometry_latency_s();
     const std::string set = param_string(*indi_c, "lockstep_odometry_latency_s", "0");
     char* end = nullptr;
     const double set_s = std::strtod(set.c_str(), &end);  // not a number: the component's loader says so
     if (end != set.c_str() && *end == '\0' && std::abs(set_s - sim_params.odometry_latency_s()) > 1e-9) {
-      char late[32];
-      std::snprintf(late, sizeof late, "%g", sim_params.odometry_latency_s());
       throw Error(graph_file + ": component '" + indi_c->name + "': lockstep_odometry_latency_s is " + set +
-                  " s but the simulator's " + sim::to_string(sim_params.plant) + " plant delivers odometry " + late +
-                  " s late");
+                  " s but the simulator's " + sim::to_string(sim_params.plant) + " plant delivers odometry " +
+                  seconds_text(sim_params.odometry_latency_s()) + " s late");
     }
   }
 
@@ -395,6 +401,10 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         result.collisions = std::max(result.collisions, static_cast<int>(value_of(m, "collisions", 0.0)));
         result.lockstep_timeouts =
             std::max(result.lockstep_timeouts, static_cast<int>(value_of(m, "lockstep_timeouts", 0.0)));
+        result.dropped_sensor_samples =
+            std::max(result.dropped_sensor_samples,
+                     static_cast<int>(value_of(m, "dropped_clouds", 0.0) + value_of(m, "dropped_imu", 0.0) +
+                                      value_of(m, "dropped_rotor_speeds", 0.0)));
       });
       if (planner_status) {
         n += planner_status->take<tabv_msgs_Status>([&](const tabv_msgs_Status& m) {
@@ -426,11 +436,11 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         break;
       }
       if (sim_t > options.max_sim_time_s) {
-        result.failure = "mission not over after " + std::to_string(options.max_sim_time_s) + " s of sim time";
+        result.failure = "mission not over after " + seconds_text(options.max_sim_time_s) + " s of sim time";
         break;
       }
       if (result.wall_time_s > options.max_wall_time_s) {
-        result.failure = "mission not over after " + std::to_string(options.max_wall_time_s) + " s of wall time";
+        result.failure = "mission not over after " + seconds_text(options.max_wall_time_s) + " s of wall time";
         break;
       }
       if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -478,6 +488,7 @@ nlohmann::json to_json(const NavigationResult& r) {
   j["min_reference_clearance_m"] = r.min_reference_clearance_m;
   j["min_reference_clearance_time_s"] = r.min_reference_clearance_time_s;
   j["lockstep_timeouts"] = r.lockstep_timeouts;
+  j["dropped_sensor_samples"] = r.dropped_sensor_samples;
   j["distance_m"] = r.distance_m;
   j["flight_distance_m"] = r.flight_distance_m;
   j["sim_time_s"] = r.sim_time_s;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,8 @@ struct NavigationOptions {
   /// Replaces the simulator's plant profile (ideal|realistic, sim param `plant`); INDI's
   /// lockstep_odometry_latency_s is then set to the plant's odometry latency.
   std::optional<std::string> plant;
+  /// Replace these numeric params of the simulator component (e.g. the drop_*_fraction faults).
+  std::map<std::string, double> sim_params;
   std::uint64_t seed = 1;         ///< the run's seed (the forest of a seeded world too)
   double max_sim_time_s = 150.0;  ///< the run fails when the mission has not ended by then
   double max_wall_time_s = 900.0;
@@ -99,6 +102,7 @@ struct NavigationResult {
   double min_reference_clearance_m = std::numeric_limits<double>::infinity();
   double min_reference_clearance_time_s = 0.0;
   int lockstep_timeouts = 0;
+  int dropped_sensor_samples = 0;  ///< clouds, IMU and rotor-speed samples the simulator did not publish (faults)
   double distance_m = 0.0;
   double flight_distance_m = 0.0;
   double sim_time_s = 0.0;

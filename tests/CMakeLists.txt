@@ -99,6 +99,15 @@ if(TARGET tabv::system_bench)
   add_dependencies(test_navigation tabv_components)
 endif()
 
+# Faults in a split graph: the planner's process killed mid-mission and started again (issue 16).
+if(TARGET tabv_planner_component AND TARGET tabv_mission_component)
+  tabv_add_gtest(test_faults LABEL navigation TIMEOUT 600
+    SOURCES test_faults.cpp
+    LIBS tabv::runtime tabv::msgs tabv::test_support)
+  target_compile_definitions(test_faults PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")
+  add_dependencies(test_faults tabv tabv_components)
+endif()
+
 # The planning benchmark harness (tabv bench planning) on a few trials of a small forest (label bench).
 if(TARGET tabv::system_bench AND TARGET tabv::planning_bench)
   tabv_add_gtest(test_bench_planning LABEL bench TIMEOUT 300

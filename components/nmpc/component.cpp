@@ -12,9 +12,10 @@
 // the feedback phase computes the command from that state (stamped with the state's time, which
 // the simulator's lockstep waits for), publishes it, then runs the preparation phase for the next
 // tick. A trajectory that arrived with the state is taken first. Until the first trajectory the
-// controller holds the first measured pose (param hold_before_first_trajectory, HoldReference). On the wall clock a
-// watchdog timer at the control rate keeps commands coming when odometry stops, and the controller's stale-state
-// fallback takes over (the command says so in the status).
+// controller holds the first measured pose (param hold_before_first_trajectory, HoldReference); when
+// the trajectory's publisher leaves (the planner's process ended) it stops (stop_trajectory) and stays. On the wall
+// clock a watchdog timer at the control rate keeps commands coming when odometry stops, and the controller's
+// stale-state fallback takes over (the command says so in the status).
 //
 // The ticks are the loop "control", declared at control_rate_hz (Context::declare_rate): each is due
 // when the odometry sample it answers was written (the watchdog's at its own time), and
@@ -46,6 +47,7 @@ struct NmpcComponentParams {
   double status_period_s = 0.1;
   double terrestrial_thrust_N = model::FlatnessParams{}.terrestrial_thrust_N;
   bool hold_before_first_trajectory = true;
+  double stop_decel_mps2 = 1.0;
   template <class V>
   void visit(V& v) {
     v("vehicle_file", vehicle_file,
@@ -55,6 +57,8 @@ struct NmpcComponentParams {
     v("terrestrial_thrust_N", terrestrial_thrust_N, {"N", 0.0, 100.0, "constant ground reference thrust"});
     v("hold_before_first_trajectory", hold_before_first_trajectory,
       {"", {}, {}, "until the first trajectory, hold the first measured pose (else rotors idle)"});
+    v("stop_decel_mps2", stop_decel_mps2,
+      {"m/s^2", 0.05, 20.0, "peak deceleration of the stop when the trajectory's publisher leaves"});
   }
 };
 
@@ -136,6 +140,7 @@ class NmpcComponent final : public Component {
     if (pending_reference_ && pending_stamp_ns_ < m.header.stamp_ns) {
       controller_.set_reference(std::move(pending_reference_));
       pending_reference_.reset();
+      holding_for_lost_planner_ = false;
     }
     // A stamp from another clock is not a tick time: no answer (on the wall clock the watchdog
     // ticks on with the old estimate).
@@ -155,6 +160,20 @@ class NmpcComponent final : public Component {
       have_state_ = true;
       // Before the first plan: stand still where the vehicle is (HoldReference), so that a centre
       // of mass off the axle does not tip the idle vehicle over on its two wheels.
+      // The planner's process has gone (no publisher of the trajectory matched any more) while a
+      // plan it made on a map that stopped growing is still ahead: stop (stop_trajectory: brake on
+      // the ground, to a hover in the air) and stay until a new trajectory comes.
+      const bool planner_here = trajectory_sub_.matched() > 0;
+      if (had_planner_ && !planner_here && !holding_for_lost_planner_ && !pending_reference_) {
+        const double now_s = ctx_.clock().type() == ClockType::kSim ? estimate_.stamp_s : ctx_.clock().now_s();
+        auto stop = stop_trajectory(estimate_, vehicle_, flatness_, p_.stop_decel_mps2);
+        controller_.set_reference(std::make_shared<TrajectoryReference>(stop, now_s));
+        holding_for_lost_planner_ = true;
+        ctx_.log().warn("the trajectory's publisher left: stopping in %.2f s, then holding until a new trajectory",
+                        stop->duration_s());
+        status_.publish(StatusLevel::kWarn, "trajectory publisher lost: holding", {});
+      }
+      had_planner_ = had_planner_ || planner_here;
       if (p_.hold_before_first_trajectory && !controller_.has_reference()) {
         controller_.set_reference(std::make_shared<HoldReference>(*flatness_map_, estimate_));
         ctx_.log().info("holding at (%.2f, %.2f, %.2f) m until the first trajectory", estimate_.x(0), estimate_.x(1),
@@ -222,6 +241,8 @@ class NmpcComponent final : public Component {
   StateEstimate estimate_;
   ControlSummary summary_;
   bool have_state_ = false;
+  bool had_planner_ = false;               ///< a trajectory publisher was matched once
+  bool holding_for_lost_planner_ = false;  ///< HoldReference since it left (until a new trajectory)
   double last_tick_s_ = -1e18;
   double next_status_s_ = 0.0;
   model::InputLimits limits_;

@@ -344,6 +344,35 @@ class SimComponent final : public Component {
     return true;
   }
 
+  // A component whose ack the lockstep awaits (mapping, planner, mission) that has left the graph
+  // (its process ended: no publisher of the ack topic is matched any more) is not waited for, so
+  // that the vehicle's own loop goes on and its controllers can stop it safely. It is awaited again
+  // from its first ack after it left: a new process may match the ack topic before it receives the
+  // samples it answers, and waiting for an answer to a sample it never saw would time out. Only
+  // after the start: before it, started() waits for every one of them.
+  struct Acker {
+    const char* name;
+    bool gone = false;
+    int64_t left_ns = -1;
+  };
+  bool gone(Subscription& ack, int64_t last_ack_ns, Acker* a) {
+    const char* event = nullptr;
+    if (!a->gone && ack.matched() == 0) {
+      a->gone = true;
+      a->left_ns = sim_->time_ns();
+      event = "left the graph: the lockstep no longer waits for it";
+    } else if (a->gone && ack.matched() > 0 && last_ack_ns > a->left_ns) {
+      a->gone = false;
+      event = "is back: the lockstep waits for it again";
+    }
+    if (event != nullptr) {
+      const std::string text = std::string(a->name) + " " + event;
+      ctx_.log().warn("%s", text.c_str());
+      status_.publish(StatusLevel::kWarn, text, {{"time_s", sim_->time_s()}});
+    }
+    return a->gone;
+  }
+
   bool answered() {
     if (!p_.lockstep) return true;
     if (p_.wait_control_command && expect_control_ns_ >= 0) control_sub_.poll();
@@ -352,11 +381,17 @@ class SimComponent final : public Component {
         !p_.wait_control_command || expect_control_ns_ < 0 || last_control_stamp_ns_ >= expect_control_ns_;
     if (p_.wait_mapping && expect_mapping_ns_ >= 0) mapping_ack_sub_.poll();
     if (p_.wait_planner && expect_planner_ns_ >= 0) planner_ack_sub_.poll();
-    const bool mapping_ok =
+    bool mapping_ok =
         !p_.wait_mapping || expect_mapping_ns_ < 0 || last_mapping_ack_ns_ >= expect_mapping_ns_ || !mapping_ack_due();
-    const bool planner_ok = !p_.wait_planner || expect_planner_ns_ < 0 || last_planner_ack_ns_ >= expect_planner_ns_;
+    if (!mapping_ok && gone(mapping_ack_sub_, last_mapping_ack_ns_, &mapping_acker_)) {
+      expect_mapping_ns_ = -1;  // owed by a process that is gone: a new one will not know the cloud
+      mapping_ok = true;
+    }
+    const bool planner_ok = !p_.wait_planner || expect_planner_ns_ < 0 || last_planner_ack_ns_ >= expect_planner_ns_ ||
+                            gone(planner_ack_sub_, last_planner_ack_ns_, &planner_acker_);
     if (p_.wait_mission && expect_planner_ns_ >= 0) mission_ack_sub_.poll();
-    const bool mission_ok = !p_.wait_mission || expect_planner_ns_ < 0 || last_mission_ack_ns_ >= expect_planner_ns_;
+    const bool mission_ok = !p_.wait_mission || expect_planner_ns_ < 0 || last_mission_ack_ns_ >= expect_planner_ns_ ||
+                            gone(mission_ack_sub_, last_mission_ack_ns_, &mission_acker_);
     return rotor_ok && control_ok && mapping_ok && planner_ok && mission_ok;
   }
 
@@ -569,6 +604,8 @@ class SimComponent final : public Component {
   int64_t expect_control_ns_ = -1;
   int64_t waiting_since_ns_ = 0;
   bool in_run_ = false;  ///< inside run() (see there)
+  Acker mapping_acker_{"mapping (mapping_ack)"}, planner_acker_{"planner (planner_ack)"},
+      mission_acker_{"mission (mission_ack)"};  ///< see gone()
   int64_t wall_start_ns_ = -1;
   int64_t next_status_ns_ = 0;
   int64_t timeouts_ = 0;

@@ -1,7 +1,9 @@
 #include "tabv/nmpc/hold_reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace tabv {
 namespace nmpc {
@@ -32,6 +34,47 @@ HoldReference::HoldReference(const model::FlatnessMap& flatness, const StateEsti
   if (!point_.x.allFinite() || !point_.u.allFinite()) {
     throw std::invalid_argument("HoldReference: the flatness map gave a non-finite hold state");
   }
+}
+
+std::shared_ptr<const model::Trajectory> stop_trajectory(const StateEstimate& estimate,
+                                                         const model::VehicleParams& vehicle,
+                                                         const model::FlatnessParams& flatness, double max_decel_mps2,
+                                                         double min_duration_s) {
+  const model::State& x = estimate.x;
+  const Eigen::Vector4d q = x.segment<4>(model::kQuat);
+  if (!x.segment<3>(model::kPos).allFinite() || !x.segment<3>(model::kVel).allFinite() || !q.allFinite() ||
+      q.norm() < 1e-6) {
+    throw std::invalid_argument("stop_trajectory: the estimate's position, velocity or quaternion is not usable");
+  }
+  if (!(max_decel_mps2 > 0.0) || !(min_duration_s > 0.0)) {
+    throw std::invalid_argument("stop_trajectory: max_decel_mps2 and min_duration_s must be > 0");
+  }
+  const Eigen::Vector4d qn = q.normalized();
+  const double psi = heading_of_quaternion(qn(0), qn(1), qn(2), qn(3));
+  const bool ground = estimate.mode == model::Mode::kTerrestrial;
+  Eigen::Vector3d v0 = x.segment<3>(model::kVel);
+  if (ground) {  // on its wheels the vehicle moves along its heading only: the rest is slip
+    const Eigen::Vector3d heading(std::cos(psi), std::sin(psi), 0.0);
+    v0 = v0.dot(heading) * heading;
+  }
+  const double T = std::max(1.5 * v0.norm() / max_decel_mps2, min_duration_s);
+  model::TrajectoryPiece piece;
+  piece.duration_s = T;
+  piece.mode = estimate.mode;
+  const Eigen::Vector3d p0 = x.segment<3>(model::kPos);
+  // p(tau) = p0 + v0 tau - v0 tau^3 / T^2 + v0 tau^4 / (2 T^3).
+  piece.coeffs[0] = p0;
+  piece.coeffs[1] = v0;
+  piece.coeffs[3] = -v0 / (T * T);
+  piece.coeffs[4] = v0 / (2.0 * T * T * T);
+  if (ground) {
+    for (auto& c : piece.coeffs) c.z() = 0.0;
+    piece.coeffs[0].z() = vehicle.contact_height_m();
+    piece.direction = v0.head<2>().dot(Eigen::Vector2d(std::cos(psi), std::sin(psi))) < 0.0 ? -1 : 1;  // eta
+  }
+  return std::make_shared<const model::Trajectory>(
+      std::vector<model::TrajectoryPiece>{piece},
+      ground ? model::YawPolicy::kAlongVelocity : model::YawPolicy::kConstant, psi, vehicle, flatness);
 }
 
 void HoldReference::Evaluate(double /*t_s*/, ReferencePoint* out) const { *out = point_; }

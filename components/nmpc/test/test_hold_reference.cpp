@@ -1,4 +1,5 @@
 // HoldReference: the pose the NMPC holds before the first trajectory, against closed forms.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -79,6 +80,45 @@ TEST(HoldReference, RejectsAnUnusableEstimate) {
   e = estimate_at({0, 0, 0}, Eigen::Quaterniond::Identity(), model::Mode::kTerrestrial);
   e.x.segment<4>(model::kQuat).setZero();
   EXPECT_THROW(HoldReference(flatness, e), std::invalid_argument);
+}
+
+// stop_trajectory against its closed form: from v0 to rest in T = 1.5 |v0| / a_max with the peak
+// deceleration a_max at T / 2, zero acceleration at both ends, the stop at p0 + v0 T / 2.
+TEST(StopTrajectory, BrakesFromTheMeasuredVelocityWithThePeakDeceleration) {
+  const model::VehicleParams vehicle;
+  const model::FlatnessParams flatness;
+  for (const bool ground : {true, false}) {
+    const double yaw = 0.6;
+    StateEstimate e = estimate_at({1.0, 2.0, ground ? 0.3 : 1.5}, zyx(yaw, 0.0, 0.0),
+                                  ground ? model::Mode::kTerrestrial : model::Mode::kAerial);
+    const Eigen::Vector3d heading(std::cos(yaw), std::sin(yaw), 0.0);
+    const Eigen::Vector3d lateral(-std::sin(yaw), std::cos(yaw), 0.0);
+    // On the ground the lateral part is slip and is not "stopped" by the reference.
+    e.x.segment<3>(model::kVel) = 1.2 * heading + (ground ? 0.1 * lateral : Eigen::Vector3d(0.0, 0.3, -0.2));
+    const Eigen::Vector3d v0 = ground ? Eigen::Vector3d(1.2 * heading) : Eigen::Vector3d(e.x.segment<3>(model::kVel));
+    const auto stop = stop_trajectory(e, vehicle, flatness, 1.0);
+    const double T = 1.5 * v0.norm() / 1.0;
+    ASSERT_NEAR(stop->duration_s(), T, 1e-12);
+    double peak = 0.0;
+    for (int i = 0; i <= 200; ++i) {
+      const model::TrajectorySample s = stop->evaluate(T * i / 200.0);
+      peak = std::max(peak, s.flat.a_W.norm());
+      EXPECT_EQ(s.mode, ground ? model::Mode::kTerrestrial : model::Mode::kAerial);
+    }
+    EXPECT_NEAR(peak, 1.0, 1e-3);  // sampled at T/2 exactly (i = 100)
+    const model::TrajectorySample start = stop->evaluate(0.0), end = stop->evaluate(T);
+    EXPECT_LT((start.flat.v_W - v0).norm(), 1e-12);
+    EXPECT_LT(start.flat.a_W.norm(), 1e-12);
+    EXPECT_LT(end.flat.v_W.norm(), 1e-12);
+    EXPECT_LT(end.flat.a_W.norm(), 1e-12);
+    Eigen::Vector3d p_end = Eigen::Vector3d(1.0, 2.0, ground ? vehicle.contact_height_m() : 1.5) + 0.5 * T * v0;
+    EXPECT_LT((end.flat.p_W - p_end).norm(), 1e-9) << (ground ? "ground" : "air");
+  }
+  // Rolling backwards: eta = -1, the heading stays.
+  StateEstimate back = estimate_at({0, 0, 0.3}, zyx(0.2, 0.0, 0.0), model::Mode::kTerrestrial);
+  back.x.segment<3>(model::kVel) = -0.8 * Eigen::Vector3d(std::cos(0.2), std::sin(0.2), 0.0);
+  EXPECT_EQ(stop_trajectory(back, vehicle, flatness, 1.0)->pieces()[0].direction, -1);
+  EXPECT_THROW(stop_trajectory(back, vehicle, flatness, 0.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -6,7 +6,10 @@
 /// rotors on the ground, and a vehicle whose centre of mass is off the axle (every real one) then
 /// tips over on its two passive wheels.
 
+#include <memory>
+
 #include "tabv/model/flatness.hpp"
+#include "tabv/model/trajectory.hpp"
 #include "tabv/nmpc/controller.hpp"
 #include "tabv/nmpc/reference.hpp"
 
@@ -29,6 +32,19 @@ class HoldReference final : public Reference {
  private:
   ReferencePoint point_;
 };
+
+/// A stop from the estimate's motion: one quintic piece p(u) = p0 + v0 T (u - u^3 + u^4 / 2), u = tau / T,
+/// so v = v0 (1 - 3u^2 + 2u^3) goes from v0 to 0 and a is 0 at both ends with its peak 1.5 |v0| / T at
+/// u = 1/2; T = max(1.5 |v0| / max_decel_mps2, min_duration_s). In the estimate's mode: on the ground
+/// along the horizontal velocity (eta -1 when it points behind the heading), at the contact height;
+/// in the air in 3-D, with the heading held (YawPolicy::kConstant at the estimate's heading). What
+/// the NMPC tracks when the trajectory's publisher goes away: a step to a HoldReference at speed
+/// pitched the braking vehicle onto its rotors. Throws std::invalid_argument on an unusable
+/// estimate or a non-positive deceleration.
+std::shared_ptr<const model::Trajectory> stop_trajectory(const StateEstimate& estimate,
+                                                         const model::VehicleParams& vehicle,
+                                                         const model::FlatnessParams& flatness, double max_decel_mps2,
+                                                         double min_duration_s = 0.2);
 
 /// Heading psi of a body attitude q_WB = (w, x, y, z): the yaw of x_B projected onto the ground
 /// plane (ZYX Euler yaw), rad in (-pi, pi].

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "bag/mcap_core.hpp"
 #include "process.hpp"
 
 namespace tabv::test {
@@ -22,8 +23,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using nlohmann::json;
-
-const std::string kModules = TABV_BINARY_DIR "/npm/node_modules";
 
 ProcessResult tabv(const std::vector<std::string>& args, std::chrono::milliseconds timeout = 30s) {
   std::vector<std::string> all{TABV_EXE};
@@ -39,33 +38,6 @@ int line_count(const std::string& text) {
   return n;
 }
 
-/// The file as the independent reader sees it (call mcap_core_available() first).
-json read_with_mcap_core(const std::string& file) {
-  ProcessResult r = run_process({TABV_NODE_EXE, TABV_SOURCE_DIR "/tests/bag/read_mcap.js", kModules, file}, 60s);
-  EXPECT_EQ(r.code, 0) << r.out;
-  if (r.code != 0) return {};
-  try {
-    return json::parse(r.out);
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "the reader's output is no JSON: " << e.what() << "\n" << r.out;
-    return {};
-  }
-}
-
-bool mcap_core_available(std::string* why) {
-  const std::string node = TABV_NODE_EXE;
-  if (node.empty()) {
-    *why = "node is not installed (tools/setup.sh installs Debian's nodejs and npm where there are none)";
-    return false;
-  }
-  if (!std::filesystem::exists(kModules + "/@mcap/core/package.json")) {
-    *why = "@mcap/core is not installed in " + kModules +
-           " (tools/setup.sh installs it with npm; was the npm registry unreachable?)";
-    return false;
-  }
-  return true;
-}
-
 /// The example talker's content rule for message n (components/examples/talker/component.cpp).
 void expect_talker_message(const json& m, const std::string& text, int samples) {
   const double n = m.at("seq").get<double>();
@@ -77,37 +49,6 @@ void expect_talker_message(const json& m, const std::string& text, int samples) 
   ASSERT_EQ(m.at("samples").size(), static_cast<std::size_t>(samples)) << m;
   for (int k = 0; k < samples; ++k) EXPECT_EQ(m.at("samples")[k].get<double>(), n + 0.5 * k) << m;
   EXPECT_EQ(m.at("text"), text + " " + std::to_string(m.at("seq").get<long>())) << m;
-}
-
-/// Checks what every tabv recording must satisfy; returns the messages of `topic`.
-std::vector<json> check_file(const json& f, const std::string& topic) {
-  EXPECT_TRUE(f.at("magic").get<bool>());
-  EXPECT_GE(f.at("chunkIndexes").get<int>(), 1);
-  const json& st = f.at("statistics");
-  EXPECT_FALSE(st.is_null());
-  EXPECT_EQ(st.at("messageCount").get<std::size_t>(), f.at("messages").size());
-  EXPECT_EQ(st.at("channelCount").get<std::size_t>(), f.at("channels").size());
-  EXPECT_EQ(st.at("schemaCount").get<std::size_t>(), f.at("schemas").size());
-  for (const json& s : f.at("schemas")) {
-    EXPECT_EQ(s.at("encoding"), "jsonschema");
-    EXPECT_EQ(s.at("data").at("title"), s.at("name"));
-    EXPECT_EQ(s.at("data").at("type"), "object");
-  }
-  std::map<int, std::size_t> counted;
-  std::vector<json> out;
-  for (const json& m : f.at("messages")) {
-    for (const json& c : f.at("channels")) {
-      if (c.at("topic") == m.at("topic")) ++counted[c.at("id").get<int>()];
-    }
-    EXPECT_LE(std::stoull(m.at("publishTime").get<std::string>()), std::stoull(m.at("logTime").get<std::string>()));
-    if (m.at("topic") == topic) out.push_back(json::parse(m.at("text").get<std::string>()));
-  }
-  for (const json& c : f.at("channels")) {
-    const int id = c.at("id").get<int>();
-    EXPECT_EQ(st.at("channelMessageCounts").value(std::to_string(id), std::size_t{0}), counted[id]) << c;
-    EXPECT_EQ(c.at("messageEncoding"), "json");
-  }
-  return out;
 }
 
 /// The seq values are consecutive: no sample between the first and the last was lost.

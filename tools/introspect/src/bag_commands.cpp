@@ -28,6 +28,7 @@
 #include "commands_impl.hpp"
 #include "discovery.hpp"
 #include "dynamic_topic.hpp"
+#include "tabv/introspect/foxglove.hpp"
 #include "tabv/introspect/mcap.hpp"
 #include "tabv/introspect/sample_json.hpp"
 #include "tabv/introspect/sample_printer.hpp"
@@ -107,7 +108,22 @@ struct Recorded {
   uint16_t channel = 0;
   uint32_t sequence = 0;
   std::unique_ptr<LossMonitor> losses;
+  bool converted = false;            // --foxglove: a source of Foxglove channels
+  uint64_t conversion_failures = 0;  // its messages that did not convert
 };
+
+/// The conversion options of the command line as the converter's.
+foxglove::Options foxglove_options(const FoxgloveConversion& c, const std::string& default_tf) {
+  if (!(c.trajectory_step_s > 0.0) || !std::isfinite(c.trajectory_step_s)) {
+    throw UsageError("--trajectory-step must be positive");
+  }
+  if (c.body_frame.empty()) throw UsageError("--body-frame must not be empty");
+  foxglove::Options fo;
+  fo.tf_topic = c.tf_from.empty() ? default_tf : TopicArg(c.tf_from).display;
+  fo.body_frame = c.body_frame;
+  fo.trajectory_step_s = c.trajectory_step_s;
+  return fo;
+}
 
 class Recorder {
  public:
@@ -125,7 +141,9 @@ class Recorder {
     wo.chunk_size_bytes = o_.chunk_size_bytes;
     wo.library = "tabv bag record";
     writer_ = std::make_unique<mcap::Writer>(path, wo);
+    if (o_.foxglove) foxglove_ = std::make_unique<foxglove::ChannelWriter>(*writer_, foxglove_options_);
   }
+  void set_foxglove_options(foxglove::Options fo) { foxglove_options_ = std::move(fo); }
 
   /// Subscribes to `dds_topic` with the type and QoS of its publishers `pubs`. False (with a
   /// message) when its type cannot be resolved or written as JSON.
@@ -164,6 +182,16 @@ class Recorder {
     r->channel = writer_->add_channel(schema->second, display, "json", metadata);
     s_.out << kCommand << ": recording '" << display << "' (" << d.m_typename << ", " << metadata[meta::kReliability]
            << ", " << metadata[meta::kDurability] << ")" << std::endl;
+    if (foxglove_) {
+      const std::map<std::string, std::string> before = foxglove_->outputs();
+      r->converted = foxglove_->add_source(display, d.m_typename);
+      for (const auto& [topic, schema_name] : foxglove_->outputs()) {
+        if (before.count(topic) == 0) {
+          s_.out << kCommand << ": writing '" << topic << "' (" << schema_name << ") from '" << display << "'"
+                 << std::endl;
+        }
+      }
+    }
     recorded_.push_back(std::move(r));
     return true;
   }
@@ -193,14 +221,27 @@ class Recorder {
           if (!batch.info(i).valid_data) continue;
           json_.clear();
           append_json(*r->type, batch.sample(i), json_);
-          writer_->write_message(r->channel, r->sequence++, log_time,
-                                 static_cast<uint64_t>(batch.info(i).source_timestamp), json_);
+          const auto publish_time = static_cast<uint64_t>(batch.info(i).source_timestamp);
+          writer_->write_message(r->channel, r->sequence++, log_time, publish_time, json_);
           ++written;
+          if (r->converted) convert(*r, log_time, publish_time);
         }
         if (batch.size() < kBatch) break;
       }
     }
     return written;
+  }
+
+  /// --foxglove: the Foxglove messages of the sample in json_ (a failure is reported, once per topic;
+  /// the raw message is recorded anyway).
+  void convert(Recorded& r, uint64_t log_time, uint64_t publish_time) {
+    try {
+      foxglove_->write(r.display, json_, log_time, publish_time);
+    } catch (const foxglove::InputError& e) {
+      if (r.conversion_failures++ == 0) {
+        s_.err << kCommand << ": cannot convert a sample for Foxglove: " << e.what() << std::endl;
+      }
+    }
   }
 
   /// Reads the sample-lost and sample-rejected statuses; reports new losses on stderr.
@@ -216,18 +257,29 @@ class Recorder {
     check_losses();
     writer_->finish();
     uint64_t lost = 0;
-    for (const auto& r : recorded_) lost += r->losses->missing();
+    uint64_t unconverted = 0;
+    for (const auto& r : recorded_) {
+      lost += r->losses->missing();
+      unconverted += r->conversion_failures;
+    }
     const mcap::Statistics& st = writer_->statistics();
     char line[256];
     std::snprintf(line, sizeof line, "%s: %" PRIu64 " messages on %zu topic(s) in %.1f s, %.2f MB, to %s", kCommand,
                   st.message_count, recorded_.size(), seconds, static_cast<double>(writer_->bytes_written()) / 1e6,
                   path_.c_str());
     s_.out << line << std::endl;
+    if (foxglove_) {
+      s_.out << kCommand << ": " << foxglove_->messages_written() << " of them Foxglove messages on "
+             << foxglove_->outputs().size() << " topic(s)" << std::endl;
+    }
+    if (unconverted != 0) {
+      s_.err << kCommand << ": " << unconverted << " sample(s) not converted for Foxglove" << std::endl;
+    }
     if (lost != 0) {
       s_.err << kCommand << ": " << lost << " sample(s) lost: the recording is incomplete" << std::endl;
       return 1;
     }
-    return 0;
+    return unconverted != 0 ? 1 : 0;
   }
 
   static constexpr const char* kCommand = "tabv bag record";
@@ -240,8 +292,10 @@ class Recorder {
   Entity waitset_;
   std::string path_;
   std::unique_ptr<mcap::Writer> writer_;
-  std::map<std::string, uint16_t> schemas_;  // type name -> schema id
-  std::set<std::string> tried_;              // DDS topics subscribed to or given up
+  foxglove::Options foxglove_options_;
+  std::unique_ptr<foxglove::ChannelWriter> foxglove_;  // --foxglove; uses writer_
+  std::map<std::string, uint16_t> schemas_;            // type name -> schema id
+  std::set<std::string> tried_;                        // DDS topics subscribed to or given up
   std::vector<std::unique_ptr<Recorded>> recorded_;
   std::string json_;
 };
@@ -421,11 +475,13 @@ int bag_record(const RecordOptions& o, Streams s) {
     if (o.all == !o.topics.empty()) throw UsageError("give either -a (every topic) or the topics to record");
     if (o.duration_s < 0.0 || !std::isfinite(o.duration_s)) throw UsageError("--duration must be positive");
     if (o.max_queued < 1) throw UsageError("--max-queued must be at least 1");
+    const foxglove::Options fo = foxglove_options(o.conversion, "/odom");
     std::vector<TopicArg> topics;
     for (const std::string& t : o.topics) topics.emplace_back(t);
     ToolParticipant tool(o, command);
     Discovery discovery(tool.get());
     Recorder recorder(o, tool, discovery, s);
+    recorder.set_foxglove_options(fo);
 
     // The named topics must have publishers within --wait (bad input otherwise: no file is left).
     std::vector<std::pair<std::string, std::vector<EndpointInfo>>> found;
@@ -596,6 +652,34 @@ int bag_play(const PlayOptions& o, Streams s) {
     } while (o.loop && !g_interrupted);
     for (const auto& [id, p] : players) dds_wait_for_acks(p->writer(), DDS_SECS(2));
     s.out << command << ": published " << published << " messages on " << players.size() << " topic(s)" << std::endl;
+    return 0;
+  });
+}
+
+int bag_foxglove(const BagFoxgloveOptions& o, Streams s) {
+  const char* command = "tabv bag foxglove";
+  return run_command(command, s, [&] {
+    const foxglove::Options fo = foxglove_options(o.conversion, "");
+    std::string out = o.output;
+    if (out.empty()) {
+      const std::string stem = o.file.size() > 5 && o.file.compare(o.file.size() - 5, 5, ".mcap") == 0
+                                   ? o.file.substr(0, o.file.size() - 5)
+                                   : o.file;
+      out = stem + ".foxglove.mcap";
+    }
+    foxglove::ConvertSummary summary;
+    try {
+      summary = foxglove::convert_file(o.file, out, fo);
+    } catch (const mcap::FormatError& e) {
+      throw UsageError(e.what());
+    } catch (const foxglove::InputError& e) {
+      throw UsageError(e.what());
+    }
+    for (const auto& [topic, schema] : summary.outputs) {
+      s.out << command << ": wrote '" << topic << "' (" << schema << ")" << '\n';
+    }
+    s.out << command << ": " << summary.raw_messages << " messages copied and " << summary.foxglove_messages
+          << " Foxglove messages on " << summary.outputs.size() << " topic(s) written to " << out << std::endl;
     return 0;
   });
 }

@@ -34,6 +34,16 @@ void add_window_options(CLI::App* cmd, WindowOptions& o, const char* window_help
   add_max_queued(cmd, o.max_queued);
 }
 
+/// The options of the Foxglove conversion (bag foxglove, bag record --foxglove).
+void add_conversion_options(CLI::App* cmd, FoxgloveConversion& c, const char* tf_default) {
+  cmd->add_option(
+      "--tf-from", c.tf_from,
+      std::string("Odometry topic whose pose becomes the transform world -> body (default: ") + tf_default + ")");
+  cmd->add_option("--body-frame", c.body_frame, "Child frame of that transform")->capture_default_str();
+  cmd->add_option("--trajectory-step", c.trajectory_step_s, "Seconds between the points of the trajectory's line")
+      ->capture_default_str();
+}
+
 /// Sets the callback of `cmd`: runs `run(*options, streams)` and stores its exit code.
 template <class Options, class Run>
 void on_run(CLI::App* cmd, std::shared_ptr<Options> options, Run run, int* exit_code, std::ostream& out,
@@ -155,6 +165,9 @@ void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::os
                     "Samples a topic may queue while the recorder is behind; beyond, they are rejected (lost on "
                     "best-effort topics)")
         ->capture_default_str();
+    cmd->add_flag("--foxglove", o->foxglove,
+                  "Also write the pose, trajectory, clouds and occupancy as Foxglove's schemas (as `bag foxglove`)");
+    add_conversion_options(cmd, o->conversion, "/odom");
     add_common_options(cmd, *o);
     on_run(cmd, o, bag_record, exit_code, out, err);
   }
@@ -174,6 +187,18 @@ void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::os
     cmd->add_option("--topics", o->topics, "Play only these topics");
     add_common_options(cmd, *o);
     on_run(cmd, o, bag_play, exit_code, out, err);
+  }
+
+  {
+    auto o = std::make_shared<BagFoxgloveOptions>();
+    CLI::App* cmd = bag->add_subcommand(
+        "foxglove",
+        "Copy an MCAP file of `tabv bag record` with the vehicle pose, the trajectory, the clouds and the occupancy "
+        "added as Foxglove's schemas (PoseInFrame, FrameTransform, SceneUpdate, PointCloud) for its 3-D panel");
+    cmd->add_option("file", o->file, "MCAP file")->required();
+    cmd->add_option("-o,--output", o->output, "Output file (default: FILE without .mcap + .foxglove.mcap)");
+    add_conversion_options(cmd, o->conversion, "/odom, else /sim/ground_truth, else the first Odometry topic");
+    on_run(cmd, o, bag_foxglove, exit_code, out, err);
   }
 
   CLI::App* node = app.add_subcommand("node", "Inspect the components of a DDS domain");

@@ -85,6 +85,13 @@ struct InfoOptions : CommonOptions {
   bool verbose = false;
 };
 
+/// How `bag foxglove` and `bag record --foxglove` convert (tabv/introspect/foxglove.hpp).
+struct FoxgloveConversion {
+  std::string tf_from;  // the Odometry topic of the world -> body transform; "": /odom (foxglove: the file's choice)
+  std::string body_frame = "body";
+  double trajectory_step_s = 0.05;
+};
+
 struct RecordOptions : CommonOptions {
   std::string output;  // "": tabv_YYYY-MM-DD-HH-MM-SS.mcap
   bool all = false;
@@ -92,6 +99,14 @@ struct RecordOptions : CommonOptions {
   double duration_s = 0.0;  // 0: until interrupted
   std::size_t chunk_size_bytes = 1 << 20;
   int32_t max_queued = kDefaultMaxQueued;  // samples a topic's reader queues before it rejects
+  bool foxglove = false;                   // also write the Foxglove channels
+  FoxgloveConversion conversion;
+};
+
+struct BagFoxgloveOptions {
+  std::string file;
+  std::string output;  // "": FILE without .mcap + ".foxglove.mcap"
+  FoxgloveConversion conversion;
 };
 
 struct BagInfoOptions {
@@ -122,5 +137,6 @@ int interface_show(const InterfaceOptions& options, Streams s);
 int bag_record(const RecordOptions& options, Streams s);
 int bag_info(const BagInfoOptions& options, Streams s);
 int bag_play(const PlayOptions& options, Streams s);
+int bag_foxglove(const BagFoxgloveOptions& options, Streams s);
 
 }  // namespace tabv::introspect

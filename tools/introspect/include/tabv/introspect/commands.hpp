@@ -13,9 +13,10 @@
 ///   tabv node info NODE                                   a component's publishers and subscriptions
 ///   tabv param list NODE | get NODE NAME                  a component's params (value, unit, range)
 ///   tabv interface show TYPE                              a type as IDL
-///   tabv bag record [-o FILE] [-a | TOPIC...] [--duration S]   MCAP recording (JSON messages)
+///   tabv bag record [-o FILE] [-a | TOPIC...] [--duration S] [--foxglove]   MCAP recording (JSON messages)
 ///   tabv bag info FILE                                    duration, topics, types, message counts
 ///   tabv bag play FILE [--rate R] [--loop] [--topics T...]   republish with the recorded types and QoS
+///   tabv bag foxglove FILE [-o OUT] [--tf-from TOPIC]     a copy with Foxglove's 3-D schemas added
 /// Every subcommand has --help; those on the domain `--domain N` (default: $TABV_DOMAIN_ID, else 0)
 /// and `--wait S` (discovery window, default 1 s). The tools read any topic without generated code (XTypes type
 /// discovery). Topics are shown by their tabv names ("/ping" for the DDS topic "rt/ping").
@@ -29,7 +30,7 @@
 
 namespace tabv::introspect {
 
-/// Adds the `topic` (list, echo, hz, bw, delay, pub, type, find, info), `bag` (record, info, play),
+/// Adds the `topic` (list, echo, hz, bw, delay, pub, type, find, info), `bag` (record, info, play, foxglove),
 /// `node` (list, info), `param` (list, get) and `interface` (show) subcommands to `app`. When one
 /// of them runs, its exit code is written to *exit_code (0 ok, 1 runtime failure such as echo's or
 /// hz's topic not found within the discovery window or samples lost, 2 usage error such as an

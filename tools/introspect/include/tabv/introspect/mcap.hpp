@@ -19,7 +19,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tabv/runtime/error.hpp"
+#include "tabv/config/error.hpp"  // tabv::Error (no DDS here)
 
 namespace tabv::introspect::mcap {
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -181,6 +182,57 @@ TEST_F(Bag, RecordAllEndedByCtrlCIsAValidFile) {
   }
 }
 
+TEST_F(Bag, RecordWithFoxgloveWritesThePublishedPoseAsFoxglovesSchemas) {
+  // Odometry at 50 Hz from another process (tools/introspect/test/test_publisher.cpp: the k-th at
+  // stamp 2.5 s + k ms, p_W = (1.25, -2.5, 0.75 + 0.001 k), q_WB = (0.5, 0.5, -0.5, 0.5)).
+  const std::string file = dir_ + "/foxglove.mcap";
+  Process odom({TABV_TEST_PUBLISHER, "/fox_odom", "50", "30", "odometry"});
+  ProcessResult r = tabv({"bag", "record", "/fox_odom", "/ping", "-o", file, "--duration", "2", "--wait", "10",
+                          "--foxglove", "--tf-from", "/fox_odom"});
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("writing '/foxglove/fox_odom' (foxglove.PoseInFrame) from '/fox_odom'"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("writing '/foxglove/tf' (foxglove.FrameTransform) from '/fox_odom'"), std::string::npos)
+      << r.out;
+
+  std::string why;
+  if (!mcap_core_available(&why)) GTEST_SKIP() << why;
+  const json f = read_with_mcap_core(file);
+  ASSERT_FALSE(f.is_null());
+  std::map<std::string, std::string> schema_of;  // topic -> schema name
+  for (const json& c : f.at("channels")) {
+    for (const json& s : f.at("schemas")) {
+      if (s.at("id") == c.at("schemaId")) schema_of[c.at("topic")] = s.at("name");
+    }
+  }
+  EXPECT_EQ(schema_of, (std::map<std::string, std::string>{{"/fox_odom", "tabv::msgs::Odometry"},
+                                                           {"/ping", "tabv::msgs::Ping"},
+                                                           {"/foxglove/fox_odom", "foxglove.PoseInFrame"},
+                                                           {"/foxglove/tf", "foxglove.FrameTransform"}}));
+  const std::vector<json> raw = check_file(f, "/fox_odom");
+  const std::vector<json> pose = check_file(f, "/foxglove/fox_odom");
+  const std::vector<json> tf = check_file(f, "/foxglove/tf");
+  ASSERT_GE(raw.size(), 50u) << "2 s at 50 Hz";
+  ASSERT_EQ(pose.size(), raw.size());
+  ASSERT_EQ(tf.size(), raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const int64_t stamp = raw[i].at("header").at("stamp_ns").get<int64_t>();
+    const int64_t k = (stamp - 2500000000) / 1000000;
+    ASSERT_EQ(stamp, 2500000000 + k * 1000000) << raw[i];
+    const json position{{"x", 1.25}, {"y", -2.5}, {"z", 0.75 + 0.001 * static_cast<double>(k)}};
+    const json orientation{{"x", 0.5}, {"y", -0.5}, {"z", 0.5}, {"w", 0.5}};
+    const json time{{"sec", stamp / 1000000000}, {"nsec", stamp % 1000000000}};
+    EXPECT_EQ(pose[i], (json{{"timestamp", time},
+                             {"frame_id", "world"},
+                             {"pose", {{"position", position}, {"orientation", orientation}}}}));
+    EXPECT_EQ(tf[i], (json{{"timestamp", time},
+                           {"parent_frame_id", "world"},
+                           {"child_frame_id", "body"},
+                           {"translation", position},
+                           {"rotation", orientation}}));
+  }
+}
+
 /// The samples `tabv topic echo` printed: seq -> the sample's text (YAML-like, up to "---").
 std::map<long, std::string> echoed_by_seq(const std::string& out) {
   std::map<long, std::string> by_seq;
@@ -280,6 +332,11 @@ TEST_F(Bag, BadInputExitsTwoWithOneLine) {
            {{"bag", "play"}, "tabv bag play: file is required"},
            {{"bag", "play", graph_path_, "--rate", "0"}, "tabv bag play: --rate must be positive"},
            {{"bag", "play", graph_path_}, "not an MCAP file"},
+           {{"bag", "record", "/ping", "--foxglove", "--trajectory-step", "0"},
+            "tabv bag record: --trajectory-step must be positive"},
+           {{"bag", "foxglove"}, "tabv bag foxglove: file is required"},
+           {{"bag", "foxglove", graph_path_}, "not an MCAP file"},
+           {{"bag", "foxglove", missing}, "tabv bag foxglove: " + missing + ": cannot open"},
            {{"bag", "nope"}, "tabv bag: "}}) {
     ProcessResult b = tabv(args);
     EXPECT_EQ(b.code, 2) << args.back() << ": " << b.out;

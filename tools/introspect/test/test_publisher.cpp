@@ -1,10 +1,11 @@
 // A publisher in a separate process for tabv_introspect_commands_test: a component participant
 // "/remote_talker" writing tabv_msgs_Ping on a topic at a rate, so that the tool must resolve the
 // type over the network (type lookup) as it does against a real `tabv run`.
-//   tabv_introspect_test_publisher TOPIC RATE_HZ SECONDS [best_effort] [count]
+//   tabv_introspect_test_publisher TOPIC RATE_HZ SECONDS [best_effort] [count] [odometry]
 // (best effort: a burst that a slow reader loses, for the loss reports of tabv bag record and
 // topic echo; a rate above 1 MHz writes without pausing; count: seq is 0, 1, 2, ... instead of
-// always 9, so that a reader can tell whether it missed one)
+// always 9, so that a reader can tell whether it missed one; odometry: a tabv_msgs_Odometry instead,
+// p_W = (1.25, -2.5, 0.75 + 0.001 k), q_WB = (0.5, 0.5, -0.5, 0.5), stamp 2.5 s + k ms for the k-th)
 // Domain and discovery tag come from TABV_DOMAIN_ID / TABV_DDS_TAG. Exits after SECONDS (bounded
 // even if the test that started it dies) or on SIGTERM.
 #include <dds/dds.h>
@@ -28,12 +29,14 @@ void on_signal(int /*signal*/) { g_stop = 1; }
 int main(int argc, char** argv) {
   bool best_effort = false;
   bool count = false;
+  bool odometry = false;
   for (int i = 4; i < argc; ++i) {
     best_effort = best_effort || std::strcmp(argv[i], "best_effort") == 0;
     count = count || std::strcmp(argv[i], "count") == 0;
+    odometry = odometry || std::strcmp(argv[i], "odometry") == 0;
   }
-  if (argc < 4 || argc - 4 != int{best_effort} + int{count}) {
-    std::fprintf(stderr, "usage: %s TOPIC RATE_HZ SECONDS [best_effort] [count]\n", argv[0]);
+  if (argc < 4 || argc - 4 != int{best_effort} + int{count} + int{odometry}) {
+    std::fprintf(stderr, "usage: %s TOPIC RATE_HZ SECONDS [best_effort] [count] [odometry]\n", argv[0]);
     return 2;
   }
   std::signal(SIGTERM, on_signal);
@@ -48,9 +51,10 @@ int main(int argc, char** argv) {
   try {
     const dds_domainid_t domain = tabv::dds::resolve_domain_id(std::nullopt, std::nullopt);
     const dds_entity_t pp = tabv::dds::create_participant(domain, "/remote_talker", tabv::dds::kUserDataComponent);
-    const dds_entity_t tp = tabv::dds_check(
-        dds_create_topic(pp, &tabv_msgs_Ping_desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr),
-        "create topic");
+    const dds_entity_t tp =
+        tabv::dds_check(dds_create_topic(pp, odometry ? &tabv_msgs_Odometry_desc : &tabv_msgs_Ping_desc,
+                                         tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr),
+                        "create topic");
     dds_qos_t* qos = dds_create_qos();
     dds_qset_reliability(qos, best_effort ? DDS_RELIABILITY_BEST_EFFORT : DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
@@ -70,12 +74,23 @@ int main(int argc, char** argv) {
     msg.samples._buffer = samples;
     msg.samples._release = false;
     msg.text = const_cast<char*>("from another process");
+    tabv_msgs_Odometry odom{};
+    odom.header.frame_id = const_cast<char*>("world");
+    odom.p_W = {1.25, -2.5, 0.75};
+    odom.q_WB = {0.5, 0.5, -0.5, 0.5};
+    odom.mode = tabv_msgs_MODE_TERRESTRIAL;
 
     const dds_duration_t period = static_cast<dds_duration_t>(1e9 / rate_hz);
     const dds_time_t end = dds_time() + static_cast<dds_duration_t>(seconds * 1e9);
-    for (dds_time_t next = dds_time(); !g_stop && next < end; next += period) {
-      dds_write(wr, &msg);
-      if (count) ++msg.seq;
+    for (int64_t k = 0, next = dds_time(); !g_stop && next < end; next += period, ++k) {
+      if (odometry) {
+        odom.header.stamp_ns = 2500000000 + k * 1000000;
+        odom.p_W.z = 0.75 + 0.001 * static_cast<double>(k);
+        dds_write(wr, &odom);
+      } else {
+        dds_write(wr, &msg);
+        if (count) ++msg.seq;
+      }
       const dds_duration_t left = next + period - dds_time();
       if (left > 0) dds_sleepfor(left);
     }

@@ -163,9 +163,9 @@ TEST_F(CliLive, ParamListAndGetShowTheDeclaredParams) {
             "tabv param get: node '/talker' has no param 'rate' (params: rate_hz, text, samples, frame_id)\n");
 }
 
-TEST_F(CliLive, UnknownTopicExitsOneWithAMessage) {
+TEST_F(CliLive, UnknownTopicExitsTwoWithAMessage) {
   ProcessResult r = tabv({"topic", "echo", "/nope", "--once", "--wait", "0.5"});
-  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("no publisher of '/nope'"), std::string::npos) << r.out;
 }
 

@@ -68,7 +68,7 @@ void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::os
   }
   {
     auto o = std::make_shared<EchoOptions>();
-    CLI::App* cmd = topic->add_subcommand("echo", "Print the samples of a topic");
+    CLI::App* cmd = topic->add_subcommand("echo", "Print the samples of a topic; exit 1 if samples were lost");
     cmd->add_option("topic", o->topic, "Topic name, e.g. /odom")->required();
     add_common_options(cmd, *o);
     cmd->add_flag("--once", o->once, "Print one sample and exit");
@@ -86,7 +86,8 @@ void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::os
   {
     auto o = std::make_shared<WindowOptions>();
     o->window = 10000;
-    CLI::App* cmd = topic->add_subcommand("hz", "Print the message rate of a topic once per second");
+    CLI::App* cmd =
+        topic->add_subcommand("hz", "Print the message rate of a topic once per second; exit 1 if samples were lost");
     add_window_options(cmd, *o, "Number of intervals the statistics use");
     on_run(cmd, o, topic_hz, exit_code, out, err);
   }

@@ -31,29 +31,21 @@ namespace {
 
 constexpr uint32_t kBatch = 32;
 
-/// wait_for_publishers(), printing the one-line "no publisher" error when none is found.
-std::vector<EndpointInfo> find_publishers(Discovery& discovery, const TopicArg& topic, double wait_s,
-                                          const char* command, dds_domainid_t domain, Streams s) {
-  std::vector<EndpointInfo> pubs = wait_for_publishers(discovery, topic, wait_s);
-  if (pubs.empty()) {
-    s.err << command << ": no publisher of '" << topic.display << "' found on domain " << domain << " within "
-          << seconds_text(wait_s) << " s" << std::endl;
-  }
-  return pubs;
-}
-
 /// What the commands that read a topic share: its publishers found within --wait, its type
 /// resolved, a KEEP_ALL reader every publisher matches (keep_all_reader_qos) with a waitset on its
-/// data, and the accounting of the samples it loses. Without a publisher, found() is false and
-/// the one-line message is written.
+/// data, and the accounting of the samples it loses. A topic without a publisher within --wait is
+/// bad input (UsageError: exit 2, as for every command that names a topic).
 class TopicReader {
  public:
   TopicReader(const CommonOptions& o, const std::string& topic_arg, const char* command, int32_t max_queued,
-              bool durable, Streams s)
+              bool durable)
       : topic_(topic_arg), tool_(o, command), discovery_(tool_.get()) {
     if (max_queued < 1) throw UsageError("--max-queued must be at least 1");
-    pubs_ = find_publishers(discovery_, topic_, o.wait_s, command, tool_.domain(), s);
-    if (pubs_.empty()) return;
+    pubs_ = wait_for_publishers(discovery_, topic_, o.wait_s);
+    if (pubs_.empty()) {
+      throw UsageError("no publisher of '" + topic_.display + "' found on domain " + std::to_string(tool_.domain()) +
+                       " within " + seconds_text(o.wait_s) + " s");
+    }
     dynamic_ = std::make_unique<DynamicTopic>(tool_.get(), pubs_.front(), kTypeLookupTimeout);
     const QosChoice q = choose_qos(pubs_);
     dds_qos_t* qos = keep_all_reader_qos(q, max_queued, durable);
@@ -67,7 +59,6 @@ class TopicReader {
     const std::string who = command;  // "tabv topic echo"
     losses_ = std::make_unique<LossMonitor>(topic_.display, q.reliable, max_queued, "`" + who + "`");
   }
-  bool found() const { return !pubs_.empty(); }
   const TopicArg& topic() const { return topic_; }
   ToolParticipant& tool() { return tool_; }
   Discovery& discovery() { return discovery_; }
@@ -326,8 +317,7 @@ int topic_echo(const EchoOptions& o, Streams s) {
   return run_command(command, s, [&] {
     if (o.count < 0) throw UsageError("--count must be positive");
     if (o.timeout_s < 0.0) throw UsageError("--timeout must be positive");
-    TopicReader tr(o, o.topic, command, o.max_queued, true, s);
-    if (!tr.found()) return 1;
+    TopicReader tr(o, o.topic, command, o.max_queued, true);
     const TopicArg& topic = tr.topic();
     std::optional<SamplePrinter> printer;
     try {
@@ -380,8 +370,7 @@ int topic_hz(const WindowOptions& o, Streams s) {
     if (o.window == 0) throw UsageError("--window must be at least 1");
     if (o.duration_s < 0.0) throw UsageError("--duration must be positive");
     // Volatile on purpose: a burst of historical samples would distort the rate.
-    TopicReader tr(o, o.topic, command, o.max_queued, false, s);
-    if (!tr.found()) return 1;
+    TopicReader tr(o, o.topic, command, o.max_queued, false);
     RateStats stats(o.window);
     const dds_time_t start = dds_time();
     std::size_t printed_at = 0;
@@ -428,8 +417,7 @@ int topic_bw(const WindowOptions& o, Streams s) {
   return run_command(command, s, [&] {
     if (o.window < 2) throw UsageError("--window must be at least 2");
     if (o.duration_s < 0.0) throw UsageError("--duration must be positive");
-    TopicReader tr(o, o.topic, command, o.max_queued, false, s);
-    if (!tr.found()) return 2;
+    TopicReader tr(o, o.topic, command, o.max_queued, false);
     WindowStats sizes(o.window);
     WindowStats times(o.window);
     std::size_t received = 0;
@@ -526,8 +514,7 @@ int topic_delay(const DelayOptions& o, Streams s) {
     if (o.clock != "auto" && o.clock != "wall" && o.clock != "sim") {
       throw UsageError("--clock must be auto, wall or sim, not '" + o.clock + "'");
     }
-    TopicReader tr(o, o.topic, command, o.max_queued, false, s);
-    if (!tr.found()) return 2;
+    TopicReader tr(o, o.topic, command, o.max_queued, false);
     const SamplePrinter type(tr.dynamic().descriptor());
     const FieldPath stamp = stamp_field(type, tr.topic().display);
     std::unique_ptr<SimTime> sim;
@@ -644,9 +631,8 @@ int topic_info(const InfoOptions& o, Streams s) {
     const std::vector<EndpointInfo> pubs = matching(discovery, topic, true);
     const std::vector<EndpointInfo> subs = matching(discovery, topic, false);
     if (pubs.empty() && subs.empty()) {
-      s.err << command << ": no publisher or subscription of '" << topic.display << "' found on domain "
-            << tool.domain() << " within " << seconds_text(o.wait_s) << " s" << std::endl;
-      return 1;
+      throw UsageError("no publisher or subscription of '" + topic.display + "' found on domain " +
+                       std::to_string(tool.domain()) + " within " + seconds_text(o.wait_s) + " s");
     }
     std::vector<std::string> types;
     for (const auto* list : {&pubs, &subs}) {

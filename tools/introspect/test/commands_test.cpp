@@ -572,19 +572,23 @@ TEST_F(CommandsTest, NodeListShowsComponentsOnly) {
   EXPECT_EQ(own(r.out), expected);
 }
 
-TEST_F(CommandsTest, UnknownTopicExitsOneWithAClearMessage) {
+TEST_F(CommandsTest, UnknownTopicIsBadInputForEveryCommandThatReadsOne) {
+  // One rule (tools/introspect/README.md): a topic without a publisher within --wait is bad input,
+  // exit 2 with one line, for echo, hz, bw, delay and info alike.
   const std::string d = domain_arg();
   const Result echo = run({"topic", "echo", "/nope", "--domain", d, "--wait", "0.5"});
-  EXPECT_EQ(echo.code, 1);
+  EXPECT_EQ(echo.code, 2);
   EXPECT_EQ(echo.out, "");
   EXPECT_EQ(echo.err, "tabv topic echo: no publisher of '/nope' found on domain " + d + " within 0.5 s\n");
-
-  const Result hz = run({"topic", "hz", "/nope", "--wait", "0.2"});
-  EXPECT_EQ(hz.code, 1);
-  EXPECT_EQ(hz.err, "tabv topic hz: no publisher of '/nope' found on domain " + d + " within 0.2 s\n");
-
+  for (const char* command : {"hz", "bw", "delay"}) {
+    const Result r = run({"topic", command, "/nope", "--wait", "0.2"});
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_EQ(r.out, "") << command;
+    EXPECT_EQ(r.err, std::string("tabv topic ") + command + ": no publisher of '/nope' found on domain " + d +
+                         " within 0.2 s\n");
+  }
   const Result info = run({"topic", "info", "/nope", "--wait", "0.2"});
-  EXPECT_EQ(info.code, 1);
+  EXPECT_EQ(info.code, 2);
   EXPECT_EQ(info.err,
             "tabv topic info: no publisher or subscription of '/nope' found on domain " + d + " within 0.2 s\n");
 }
@@ -719,10 +723,10 @@ TEST_F(CommandsTest, EchoOfAFastTopicLosesNothing) {
   }
 }
 
-TEST_F(CommandsTest, EchoAndHzReportLostSamplesAndExitOne) {
+TEST_F(CommandsTest, EchoHzBwAndDelayReportLostSamplesAndExitOne) {
   // A best-effort burst against a reader that may queue 1 sample: it rejects most of them, and
-  // best-effort samples are not resent.
-  Child publisher({TABV_INTROSPECT_TEST_PUBLISHER, "/burst", "100000", "8", "best_effort"});
+  // best-effort samples are not resent. Lost samples are status 1 for all four (bad input is 2).
+  Child publisher({TABV_INTROSPECT_TEST_PUBLISHER, "/burst", "100000", "16", "best_effort"});
   ASSERT_TRUE(publisher.started());
   const Result echo =
       run({"topic", "echo", "/burst", "--field", "seq", "--max-queued", "1", "--wait", "6", "--timeout", "2"});
@@ -736,6 +740,14 @@ TEST_F(CommandsTest, EchoAndHzReportLostSamplesAndExitOne) {
   EXPECT_NE(hz.err.find("tabv topic hz: '/burst': "), std::string::npos) << hz.err;
   EXPECT_NE(hz.err.find("sample(s) of '/burst' lost: the figures count only those received\n"), std::string::npos)
       << hz.err;
+
+  for (const char* command : {"bw", "delay"}) {
+    const Result r = run({"topic", command, "/burst", "--max-queued", "1", "--wait", "6", "--duration", "2"});
+    EXPECT_EQ(r.code, 1) << command << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string("tabv topic ") + command + ": '/burst': "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("sample(s) of '/burst' lost: the figures count only those received\n"), std::string::npos)
+        << r.err;
+  }
 }
 
 // ---- bw, delay -------------------------------------------------------------------------------------
@@ -989,10 +1001,6 @@ TEST_F(CommandsTest, NewCommandsBadInputExitsTwoWithOneLine) {
             "tabv topic type: no publisher or subscription of '/nope' found on domain " + d + " within 0.2 s"},
            {{"topic", "find", "tabv::msgs::Nope", "--wait", "0.2"},
             "tabv topic find: no topic of type 'tabv::msgs::Nope' found on domain " + d + " within 0.2 s"},
-           {{"topic", "bw", "/nope", "--wait", "0.2"},
-            "tabv topic bw: no publisher of '/nope' found on domain " + d + " within 0.2 s"},
-           {{"topic", "delay", "/nope", "--wait", "0.2"},
-            "tabv topic delay: no publisher of '/nope' found on domain " + d + " within 0.2 s"},
            {{"topic", "delay", "/bi_clock", "--wait", "5"},
             "tabv topic delay: type tabv::msgs::Clock of '/bi_clock' has no header.stamp_ns: topic delay needs "
             "messages with a header"},

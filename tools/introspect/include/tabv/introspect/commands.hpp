@@ -32,10 +32,10 @@ namespace tabv::introspect {
 
 /// Adds the `topic` (list, echo, hz, bw, delay, pub, type, find, info), `bag` (record, info, play, foxglove),
 /// `node` (list, info), `param` (list, get) and `interface` (show) subcommands to `app`. When one
-/// of them runs, its exit code is written to *exit_code (0 ok, 1 runtime failure such as echo's or
-/// hz's topic not found within the discovery window or samples lost, 2 usage error such as an
-/// unknown topic, node, param or type for the other commands, a value that does not fit the type,
-/// or an unreadable MCAP file). Output goes to std::cout, errors to std::cerr.
+/// of them runs, its exit code is written to *exit_code (0 ok; 1 runtime failure: samples lost, no
+/// sample within echo's --timeout or the statistics' --duration; 2 bad input: an unknown topic
+/// (no publisher within --wait), node, param or type, a value that does not fit the type, an
+/// unreadable MCAP file, a bad option). Output goes to std::cout, errors to std::cerr.
 void register_commands(CLI::App& app, int* exit_code);
 
 /// Same, writing to `out` and `err` (which must outlive `app`), e.g. string streams in tests.

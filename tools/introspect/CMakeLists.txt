@@ -17,6 +17,7 @@ add_library(tabv_introspect STATIC
   src/rate_stats.cpp
   src/sample_json.cpp
   src/sample_printer.cpp
+  src/sim_clock.cpp
   src/topic_commands.cpp
   src/topic_pub.cpp
 )

@@ -122,6 +122,10 @@ void register_commands(CLI::App& app, int* exit_code, std::ostream& out, std::os
     cmd->add_flag("--once", o->once, "Publish once, then exit");
     cmd->add_option("--qos", o->qos,
                     "QoS profile: sensor, reliable or latched (default: the topic's publishers', else reliable)");
+    cmd->add_option("--clock", o->clock,
+                    "What an int64 field given as `now` is stamped with at each publish: auto (the sim time of /clock "
+                    "if it has a publisher, else the wall clock), wall or sim")
+        ->capture_default_str();
     on_run(cmd, o, topic_pub, exit_code, out, err);
   }
   {

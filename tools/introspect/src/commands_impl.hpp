@@ -66,6 +66,8 @@ struct PubOptions : CommonOptions {
   int times = 0;  // 0: until interrupted
   bool once = false;
   std::string qos;  // "": like the topic's publishers (else reliable); or a QosProfile name
+  std::string clock =
+      "auto";  // what a value `now` stamps: "wall", "sim" (/clock), "auto": sim if /clock has a publisher
 };
 
 struct NodeOptions : CommonOptions {

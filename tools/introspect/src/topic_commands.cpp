@@ -19,6 +19,7 @@
 #include "commands_impl.hpp"
 #include "discovery.hpp"
 #include "dynamic_topic.hpp"
+#include "sim_clock.hpp"
 #include "tabv/introspect/rate_stats.hpp"
 #include "tabv/introspect/sample_printer.hpp"
 #include "tabv/runtime/dds.hpp"
@@ -464,46 +465,6 @@ FieldPath stamp_field(const SamplePrinter& type, const std::string& topic) {
   return f;
 }
 
-/// The domain's sim time, from /clock (tabv::msgs::Clock's `now_ns`), read with the type its
-/// publisher announces.
-class SimTime {
- public:
-  SimTime(dds_entity_t participant, const EndpointInfo& clock_pub)
-      : topic_(participant, clock_pub, kTypeLookupTimeout), type_(topic_.descriptor()) {
-    try {
-      field_ = type_.field("now_ns");
-    } catch (const Error& e) {
-      throw UsageError("'/clock' (" + type_.type_name() + ") is no tabv clock: " + e.what());
-    }
-    dds_qos_t* qos = dds_create_qos();
-    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);  // matches any writer; only the newest matters
-    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
-    reader_ = std::make_unique<Entity>(dds_create_reader(participant, topic_.topic(), qos, nullptr));
-    dds_delete_qos(qos);
-    dds_check(reader_->get(), "create a reader for '/clock'");
-  }
-  /// The newest sim time seen, -1 before the first.
-  int64_t now_ns() {
-    for (;;) {
-      dds::LoanedSamples batch(reader_->get(), 8);
-      if (batch.size() == 0) break;
-      for (int i = 0; i < batch.size(); ++i) {
-        if (!batch.info(i).valid_data) continue;
-        const uint8_t* p = locate(type_.type_tree(), field_, static_cast<const uint8_t*>(batch.sample(i)));
-        if (p != nullptr) now_ns_ = std::max(now_ns_, load_signed(p, field_.node->size));
-      }
-    }
-    return now_ns_;
-  }
-
- private:
-  DynamicTopic topic_;
-  SamplePrinter type_;
-  FieldPath field_;
-  std::unique_ptr<Entity> reader_;
-  int64_t now_ns_ = -1;
-};
-
 }  // namespace
 
 int topic_delay(const DelayOptions& o, Streams s) {
@@ -511,27 +472,12 @@ int topic_delay(const DelayOptions& o, Streams s) {
   return run_command(command, s, [&] {
     if (o.window == 0) throw UsageError("--window must be at least 1");
     if (o.duration_s < 0.0) throw UsageError("--duration must be positive");
-    if (o.clock != "auto" && o.clock != "wall" && o.clock != "sim") {
-      throw UsageError("--clock must be auto, wall or sim, not '" + o.clock + "'");
-    }
+    check_clock_option(o.clock);
     TopicReader tr(o, o.topic, command, o.max_queued, false);
     const SamplePrinter type(tr.dynamic().descriptor());
     const FieldPath stamp = stamp_field(type, tr.topic().display);
-    std::unique_ptr<SimTime> sim;
-    if (o.clock != "wall") {
-      const TopicArg clock_topic("/clock");
-      std::vector<EndpointInfo> clock_pubs = matching(tr.discovery(), clock_topic, true);
-      if (clock_pubs.empty() && o.clock == "sim") {
-        // The topic's publishers were found; give /clock's the rest of the window.
-        clock_pubs = wait_for_publishers(tr.discovery(), clock_topic, o.wait_s);
-      }
-      if (!clock_pubs.empty()) {
-        sim = std::make_unique<SimTime>(tr.tool().get(), clock_pubs.front());
-      } else if (o.clock == "sim") {
-        throw UsageError("--clock sim: no publisher of '/clock' found on domain " + std::to_string(tr.tool().domain()) +
-                         " within " + seconds_text(o.wait_s) + " s");
-      }
-    }
+    // The topic's publishers were found: /clock's, if any, are known by now (--clock sim waits).
+    const std::unique_ptr<SimTime> sim = open_clock(o.clock, tr.discovery(), tr.tool(), o.wait_s);
     s.out << "delay of '" << tr.topic().display << "' from header.stamp_ns to "
           << (sim ? "the sim time of /clock" : "the wall clock") << std::endl;
     WindowStats delays(o.window);

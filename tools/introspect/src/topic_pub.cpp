@@ -1,7 +1,8 @@
 // `tabv topic pub TOPIC VALUES`: publishes a message of a type known only from discovery (the
 // XTypes type information of an endpoint of the topic), its fields given in YAML, like `ros2
 // topic pub`. A field that the type does not have, or a value of the wrong type, is bad input
-// (exit 2) naming the field.
+// (exit 2) naming the field. An int64 field given as the plain word `now` (e.g. header.stamp_ns) is
+// stamped at each publish with the domain's sim time (/clock) or the wall clock (--clock).
 #include <yaml-cpp/yaml.h>
 
 #include <dds/dds.h>
@@ -20,11 +21,13 @@
 #include "commands_impl.hpp"
 #include "discovery.hpp"
 #include "dynamic_topic.hpp"
+#include "sim_clock.hpp"
 #include "tabv/introspect/sample_json.hpp"
 #include "tabv/introspect/sample_printer.hpp"
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
 #include "tabv/runtime/qos.hpp"
+#include "type_tree.hpp"
 
 namespace tabv::introspect {
 
@@ -123,6 +126,51 @@ dds_qos_t* writer_qos(const std::string& profile, const std::vector<EndpointInfo
   return q.to_dds();
 }
 
+/// The values that are the string "now", with their member paths ("header.stamp_ns", "pieces[0].x").
+void find_now(nlohmann::json& j, const std::string& path, std::vector<std::pair<std::string, nlohmann::json*>>* out) {
+  if (j.is_string() && j.get_ref<const std::string&>() == "now") out->emplace_back(path, &j);
+  if (j.is_object()) {
+    for (auto& [key, value] : j.items()) find_now(value, path.empty() ? key : path + "." + key, out);
+  }
+  if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) find_now(j[i], path + "[" + std::to_string(i) + "]", out);
+  }
+}
+
+/// The int64 fields of `type` that `values` gives as `now` (set to 0 in `values`, to be stamped at
+/// each publish). A string field keeps the text "now"; another kind is bad input naming the field.
+std::vector<FieldPath> now_fields(const SamplePrinter& type, nlohmann::json* values) {
+  std::vector<std::pair<std::string, nlohmann::json*>> found;
+  find_now(*values, "", &found);
+  std::vector<FieldPath> out;
+  for (const auto& [path, value] : found) {
+    FieldPath f;
+    try {
+      f = type.field(path);
+    } catch (const Error&) {
+      continue;  // no such member: sample_from_json names it
+    }
+    const Kind kind = f.node->kind;
+    if (kind == Kind::kString || kind == Kind::kBoundedString) continue;
+    if (kind != Kind::kInt64) {
+      const std::string idl = idl_name(kind);
+      throw UsageError("field '" + path + "': now stamps int64 fields (nanoseconds), not " +
+                       (idl.empty() ? std::string("this member") : idl));
+    }
+    *value = 0;
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+/// Writes `now_ns` into each of `fields` of `sample`.
+void stamp(const SamplePrinter& type, const std::vector<FieldPath>& fields, int64_t now_ns, void* sample) {
+  for (const FieldPath& f : fields) {
+    const uint8_t* p = locate(type.type_tree(), f, static_cast<const uint8_t*>(sample));
+    if (p != nullptr) std::memcpy(const_cast<uint8_t*>(p), &now_ns, sizeof now_ns);
+  }
+}
+
 /// Frees a sample's contents at scope exit (sample_from_json allocates strings and sequences).
 struct OwnedSample {
   const dds_topic_descriptor_t& desc;
@@ -140,7 +188,8 @@ int topic_pub(const PubOptions& o, Streams s) {
     if (!(o.rate_hz > 0.0) || !std::isfinite(o.rate_hz)) throw UsageError("--rate must be positive");
     if (o.times < 0) throw UsageError("--times must not be negative");
     const int times = o.once ? 1 : o.times;
-    const nlohmann::json values = parse_values(o.values);
+    check_clock_option(o.clock);
+    nlohmann::json values = parse_values(o.values);
     const TopicArg topic(o.topic);
     // A component participant, so that echo and other tools see the publisher.
     ToolParticipant tool(o, kPubNode, tabv::dds::kUserDataComponent);
@@ -163,6 +212,7 @@ int topic_pub(const PubOptions& o, Streams s) {
     const EndpointInfo& typed = pubs.empty() ? subs.front() : pubs.front();
     DynamicTopic dynamic(tool.get(), typed, kTypeLookupTimeout);
     const SamplePrinter type(dynamic.descriptor());
+    const std::vector<FieldPath> stamped = now_fields(type, &values);
     OwnedSample sample(dynamic.descriptor());
     try {
       sample_from_json(type, values, sample.sample);
@@ -178,6 +228,22 @@ int topic_pub(const PubOptions& o, Streams s) {
     dds_delete_qos(qos);
     dds_check(writer.get(), "create a writer for '" + topic.display + "'");
 
+    // `now`: the domain's clock, read at each publish (its first value awaited within --wait).
+    std::unique_ptr<SimTime> sim;
+    if (!stamped.empty()) {
+      discovery.poll();  // what was discovered while the type was resolved (/clock's publisher)
+      sim = open_clock(o.clock, discovery, tool, o.wait_s);
+    }
+    auto clock_ns = [&]() -> int64_t {
+      if (!sim) return dds_time();  // system time, as the runtime's WallClock
+      for (const dds_time_t until = dds_time() + to_duration(o.wait_s); sim->now_ns() < 0 && dds_time() < until;) {
+        dds_sleepfor(DDS_MSECS(5));
+      }
+      const int64_t t = sim->now_ns();
+      if (t < 0) throw Error("no value of '/clock' within " + seconds_text(o.wait_s) + " s to stamp `now` with");
+      return t;
+    };
+
     InterruptGuard interrupt;
     // Writes before a subscription matched are lost (volatile): wait for the known ones.
     const auto wanted = static_cast<uint32_t>(subs.size());
@@ -186,12 +252,14 @@ int topic_pub(const PubOptions& o, Streams s) {
          dds_get_publication_matched_status(writer.get(), &st) == DDS_RETCODE_OK && st.current_count < wanted;) {
       dds_sleepfor(DDS_MSECS(10));
     }
+    if (!stamped.empty()) stamp(type, stamped, clock_ns(), sample.sample);  // the first write's, shown
     std::string json;
     append_json(type, sample.sample, json);
     s.out << kCommand << ": publishing " << type.type_name() << " on '" << topic.display << "': " << json << std::endl;
     const auto period = static_cast<dds_duration_t>(1e9 / o.rate_hz);
     dds_time_t next = dds_time();
     for (int n = 1; !g_interrupted && (times == 0 || n <= times); ++n) {
+      if (!stamped.empty() && n > 1) stamp(type, stamped, clock_ns(), sample.sample);
       dds_check(dds_write(writer.get(), sample.sample), "write on '" + topic.display + "'");
       s.out << "publishing #" << n << std::endl;
       if (times != 0 && n == times) break;

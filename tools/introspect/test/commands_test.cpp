@@ -919,6 +919,82 @@ TEST_F(CommandsTest, PubWritesTheGivenFieldsWithTheDiscoveredType) {
   EXPECT_EQ(got, 3);
 }
 
+/// A reader of Ping on `topic` as a component's subscription (what gives `topic pub` the type).
+dds_entity_t ping_subscription(dds_entity_t pp, const std::string& topic) {
+  const dds_entity_t tp =
+      dds_create_topic(pp, &tabv_msgs_Ping_desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_entity_name(qos, "/listener/ping");
+  const dds_entity_t rd = dds_create_reader(pp, tp, qos, nullptr);
+  dds_delete_qos(qos);
+  EXPECT_GT(rd, 0) << dds_strretcode(rd);
+  return rd;
+}
+
+/// The (stamp, text) of the Pings `rd` has, waiting up to 2 s for `n`.
+std::vector<std::pair<int64_t, std::string>> take_pings(dds_entity_t rd, std::size_t n) {
+  std::vector<std::pair<int64_t, std::string>> got;
+  for (int i = 0; i < 200 && got.size() < n; ++i) {
+    void* samples[4] = {};
+    dds_sample_info_t infos[4];
+    const dds_return_t k = dds_take(rd, samples, infos, 4, 4);
+    for (dds_return_t j = 0; j < k; ++j) {
+      if (!infos[j].valid_data) continue;
+      const auto* m = static_cast<const tabv_msgs_Ping*>(samples[j]);
+      got.emplace_back(m->header.stamp_ns, m->text);
+    }
+    if (k > 0) dds_return_loan(rd, samples, k);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return got;
+}
+
+TEST_F(CommandsTest, PubStampsNowOnTheWallClockAtEachPublish) {
+  // The reference: this process's system time before and after (the runtime's WallClock reads it
+  // too). A string field keeps the word.
+  const dds_entity_t rd = ping_subscription(participant("/listener"), "/pub_now");
+  const int64_t before = dds_time();
+  const Result r = run({"topic", "pub", "/pub_now", "{header: {stamp_ns: now}, text: now}", "--times", "3", "--rate",
+                        "10", "--clock", "wall", "--wait", "5"});
+  const int64_t after = dds_time();
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto got = take_pings(rd, 3);
+  ASSERT_EQ(got.size(), 3u);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_GE(got[i].first, before) << i;
+    EXPECT_LE(got[i].first, after) << i;
+    EXPECT_EQ(got[i].second, "now");
+    // Stamped at each publish, 0.1 s apart (--rate 10), not once.
+    if (i > 0) {
+      EXPECT_GE(got[i].first - got[i - 1].first, 80000000) << i;
+    }
+  }
+  // What pub prints is the first write's stamp.
+  const std::string shown = "{\"header\":{\"stamp_ns\":" + std::to_string(got[0].first) + "}";
+  EXPECT_NE(r.out.find(shown), std::string::npos) << r.out;
+}
+
+TEST_F(CommandsTest, PubStampsNowWithTheSimTimeOfClock) {
+  // A /clock standing at 4242.000000123 s of sim time: `now` is that, not the wall clock; also with
+  // --clock auto (the default), as /clock has a publisher.
+  const dds_entity_t sim = participant("/sim");
+  const dds_entity_t clock = writer(sim, &tabv_msgs_Clock_desc, "/clock", "/sim", "clock");
+  tabv_msgs_Clock c{};
+  c.now_ns = 4242000000123;
+  publish_periodically(clock, &c, std::chrono::milliseconds(5));
+  const dds_entity_t rd = ping_subscription(participant("/listener"), "/pub_sim_now");
+  for (const char* mode : {"sim", "auto"}) {
+    const Result r = run({"topic", "pub", "/pub_sim_now", "{header: {stamp_ns: now}, seq: 2}", "--once", "--clock",
+                          mode, "--wait", "5"});
+    ASSERT_EQ(r.code, 0) << mode << ": " << r.err;
+    const auto got = take_pings(rd, 1);
+    ASSERT_EQ(got.size(), 1u) << mode;
+    EXPECT_EQ(got[0].first, 4242000000123) << mode;
+  }
+}
+
 TEST_F(CommandsTest, PubBadInputExitsTwoWithOneLine) {
   const dds_entity_t pp = participant("/talker");
   writer(pp, &tabv_msgs_Ping_desc, "/pub_bad", "/talker", "ping");
@@ -942,6 +1018,14 @@ TEST_F(CommandsTest, PubBadInputExitsTwoWithOneLine) {
            {{"/pub_bad", "[1, 2]"}, "tabv topic pub: the values must be a YAML map of field: value"},
            {{"/pub_bad", "{}", "--qos", "fast"}, "tabv topic pub: --qos: "},
            {{"/pub_bad", "{}", "--rate", "0"}, "tabv topic pub: --rate must be positive"},
+           {{"/pub_bad", "{seq: now}"},
+            "tabv topic pub: field 'seq': now stamps int64 fields (nanoseconds), not uint64"},
+           {{"/pub_bad", "{position: {x: now}}"},
+            "tabv topic pub: field 'position.x': now stamps int64 fields (nanoseconds), not double"},
+           {{"/pub_bad", "{header: {stamp_ns: now}}", "--clock", "moon"},
+            "tabv topic pub: --clock must be auto, wall or sim, not 'moon'"},
+           {{"/pub_bad", "{header: {stamp_ns: now}}", "--clock", "sim"},
+            "tabv topic pub: --clock sim: no publisher of '/clock' found on domain "},
            {{"/pub_nope", "{}"}, "tabv topic pub: no publisher or subscription of '/pub_nope' found on domain "},
        }) {
     std::vector<std::string> args{"topic", "pub"};

@@ -118,10 +118,14 @@ foxglove::Options foxglove_options(const FoxgloveConversion& c, const std::strin
     throw UsageError("--trajectory-step must be positive");
   }
   if (c.body_frame.empty()) throw UsageError("--body-frame must not be empty");
+  if (!(c.occupancy_period_s >= 0.0) || !std::isfinite(c.occupancy_period_s)) {
+    throw UsageError("--occupancy-period must not be negative");
+  }
   foxglove::Options fo;
   fo.tf_topic = c.tf_from.empty() ? default_tf : TopicArg(c.tf_from).display;
   fo.body_frame = c.body_frame;
   fo.trajectory_step_s = c.trajectory_step_s;
+  fo.occupancy_period_s = c.occupancy_period_s;
   return fo;
 }
 

@@ -42,6 +42,9 @@ void add_conversion_options(CLI::App* cmd, FoxgloveConversion& c, const char* tf
   cmd->add_option("--body-frame", c.body_frame, "Child frame of that transform")->capture_default_str();
   cmd->add_option("--trajectory-step", c.trajectory_step_s, "Seconds between the points of the trajectory's line")
       ->capture_default_str();
+  cmd->add_option("--occupancy-period", c.occupancy_period_s,
+                  "Seconds of stamps between the occupancy maps drawn (each about 3 MB of cubes); 0: every map")
+      ->capture_default_str();
 }
 
 /// Sets the callback of `cmd`: runs `run(*options, streams)` and stores its exit code.

@@ -92,6 +92,7 @@ struct FoxgloveConversion {
   std::string tf_from;  // the Odometry topic of the world -> body transform; "": /odom (foxglove: the file's choice)
   std::string body_frame = "body";
   double trajectory_step_s = 0.05;
+  double occupancy_period_s = 1.0;
 };
 
 struct RecordOptions : CommonOptions {

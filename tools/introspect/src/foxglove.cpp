@@ -568,11 +568,26 @@ struct ChannelWriter::Source {
   Kind kind = Kind::kOdometry;
   Output* main = nullptr;
   Output* tf = nullptr;
+  int64_t last_stamp_ns = 0;  // occupancy: of the last map converted
+  bool converted_one = false;
 };
+
+namespace {
+/// header.stamp_ns of a source message (0 when it has none: the converter names the error).
+int64_t stamp_ns_of(const std::string& json) {
+  const Json m = Json::parse(json, nullptr, false);
+  if (!m.is_object() || !m.contains("header") || !m["header"].is_object()) return 0;
+  const Json& ns = m["header"].value("stamp_ns", Json(0));
+  return ns.is_number_integer() ? ns.get<int64_t>() : 0;
+}
+}  // namespace
 
 ChannelWriter::ChannelWriter(mcap::Writer& writer, Options options) : writer_(writer), options_(std::move(options)) {
   if (!(options_.trajectory_step_s > 0.0) || !std::isfinite(options_.trajectory_step_s)) {
     throw Error("the trajectory step must be positive");
+  }
+  if (!(options_.occupancy_period_s >= 0.0) || !std::isfinite(options_.occupancy_period_s)) {
+    throw Error("the occupancy period must not be negative");
   }
 }
 
@@ -636,9 +651,15 @@ void ChannelWriter::write(const std::string& topic, const std::string& json, uin
       case Kind::kPointCloud:
         put(*s.main, point_cloud(json));
         break;
-      case Kind::kOccupancy:
+      case Kind::kOccupancy: {
+        const int64_t t = stamp_ns_of(json);
+        const auto period_ns = static_cast<int64_t>(options_.occupancy_period_s * 1e9);
+        if (s.converted_one && t - s.last_stamp_ns < period_ns) break;
         put(*s.main, occupancy_scene(json));
+        s.last_stamp_ns = t;
+        s.converted_one = true;
         break;
+      }
     }
   } catch (const InputError& e) {
     throw InputError("'" + topic + "': " + e.what());

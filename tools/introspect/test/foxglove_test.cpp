@@ -447,7 +447,13 @@ TEST_F(Foxglove, OccupancyCubesAreTheVoxelsOctoMapHolds) {
     rec.write("/occupancy", &empty, 6000);
     rec.finish();
   }
-  const Result r = run({"bag", "foxglove", in, "-o", out});
+  // Every map (the default draws one per second of stamps: the second, 0.1 s later, is left out).
+  const Result thinned = run({"bag", "foxglove", in, "-o", out});
+  ASSERT_EQ(thinned.code, 0) << thinned.err;
+  EXPECT_NE(thinned.out.find("2 messages copied and 1 Foxglove messages on 1 topic(s)"), std::string::npos)
+      << thinned.out;
+  std::filesystem::remove(out);
+  const Result r = run({"bag", "foxglove", in, "-o", out, "--occupancy-period", "0"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string why;
   if (!test::mcap_core_available(&why)) GTEST_SKIP() << why;

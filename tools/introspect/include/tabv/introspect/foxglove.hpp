@@ -50,6 +50,9 @@ struct Options {
   std::string body_frame = "body";
   /// The trajectory's line samples each piece at ceil(duration_s / step) equal intervals, both ends included.
   double trajectory_step_s = 0.05;
+  /// An occupancy map is converted when its stamp is this much after the last converted one's (the
+  /// first always): about 3 MB of cubes each for the forest run. 0: every map.
+  double occupancy_period_s = 1.0;
   /// Output topics are this prefix + the source topic (and prefix + "/tf").
   std::string prefix = "/foxglove";
 };

@@ -57,21 +57,21 @@ Json time_schema(const char* description, bool signed_seconds) {
   return t;
 }
 
-Json xyz(const char* title, const char* description) {
+/// An object of number members, each with its description.
+Json numbers(const char* title, const char* description,
+             const std::vector<std::pair<const char*, const char*>>& members) {
   Json p;
-  p["x"] = typed("number", "x coordinate");
-  p["y"] = typed("number", "y coordinate");
-  p["z"] = typed("number", "z coordinate");
+  for (const auto& [name, what] : members) p[name] = typed("number", what);
   return object(title, description, std::move(p));
 }
 
+Json xyz(const char* title, const char* description) {
+  return numbers(title, description, {{"x", "x coordinate"}, {"y", "y coordinate"}, {"z", "z coordinate"}});
+}
+
 Json quaternion_schema(const char* description) {
-  Json p;
-  p["x"] = typed("number", "x value");
-  p["y"] = typed("number", "y value");
-  p["z"] = typed("number", "z value");
-  p["w"] = typed("number", "w value");
-  return object("foxglove.Quaternion", description, std::move(p));
+  return numbers("foxglove.Quaternion", description,
+                 {{"x", "x value"}, {"y", "y value"}, {"z", "z value"}, {"w", "w value"}});
 }
 
 Json pose_schema(const char* description) {
@@ -82,12 +82,11 @@ Json pose_schema(const char* description) {
 }
 
 Json color_schema(const char* description) {
-  Json p;
-  p["r"] = typed("number", "Red value between 0 and 1");
-  p["g"] = typed("number", "Green value between 0 and 1");
-  p["b"] = typed("number", "Blue value between 0 and 1");
-  p["a"] = typed("number", "Alpha value between 0 and 1");
-  return object("foxglove.Color", description, std::move(p));
+  return numbers("foxglove.Color", description,
+                 {{"r", "Red value between 0 and 1"},
+                  {"g", "Green value between 0 and 1"},
+                  {"b", "Blue value between 0 and 1"},
+                  {"a", "Alpha value between 0 and 1"}});
 }
 
 Json line_primitive_schema() {
@@ -209,9 +208,9 @@ const Json& member(const Json& parent, const char* key, const std::string& path)
 
 std::string join(const std::string& path, const char* key) { return path.empty() ? key : path + "." + key; }
 
-/// A number as sample_json writes it: a JSON number, or "NaN", "Infinity", "-Infinity".
-double number(const Json& parent, const char* key, const std::string& path) {
-  const Json& v = member(parent, key, path);
+/// A number as sample_json writes it: a JSON number, or "NaN", "Infinity", "-Infinity"; `where`
+/// names the member in the error.
+double number_value(const Json& v, const std::string& where) {
   if (v.is_number()) return v.get<double>();
   if (v.is_string()) {
     const std::string& s = v.get_ref<const std::string&>();
@@ -219,18 +218,11 @@ double number(const Json& parent, const char* key, const std::string& path) {
     if (s == "Infinity") return std::numeric_limits<double>::infinity();
     if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
   }
-  throw InputError("member '" + join(path, key) + "': expected a number, not " + v.dump());
+  throw InputError("member '" + where + "': expected a number, not " + v.dump());
 }
 
-double element(const Json& v, std::size_t i, const char* path) {
-  if (v.is_number()) return v.get<double>();
-  if (v.is_string()) {
-    const std::string& s = v.get_ref<const std::string&>();
-    if (s == "NaN") return std::numeric_limits<double>::quiet_NaN();
-    if (s == "Infinity") return std::numeric_limits<double>::infinity();
-    if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
-  }
-  throw InputError("member '" + std::string(path) + "[" + std::to_string(i) + "]': expected a number, not " + v.dump());
+double number(const Json& parent, const char* key, const std::string& path) {
+  return number_value(member(parent, key, path), join(path, key));
 }
 
 const std::string& text(const Json& parent, const char* key, const std::string& path) {
@@ -418,7 +410,11 @@ std::string point_cloud(const std::string& cloud_json) {
   bytes.reserve(xyz.size() * sizeof(float));
   for (std::size_t i = 0; i < xyz.size(); i += 3) {
     float p[3];
-    for (std::size_t a = 0; a < 3; ++a) p[a] = static_cast<float>(element(xyz[i + a], i + a, "xyz"));
+    for (std::size_t a = 0; a < 3; ++a) {
+      const Json& v = xyz[i + a];  // a number, but for NaN and +-Infinity
+      p[a] =
+          static_cast<float>(v.is_number() ? v.get<double>() : number_value(v, "xyz[" + std::to_string(i + a) + "]"));
+    }
     // No return (+Inf) and no measurement (NaN) pixels are no points.
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
     for (const float v : p) {  // FLOAT32, little-endian

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "everything_sample.hpp"
+#include "run_commands.hpp"
 #include "tabv/msgs.hpp"
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
@@ -38,26 +39,6 @@ extern char** environ;
 
 namespace tabv::introspect {
 namespace {
-
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-/// Runs `tabv <args...>` in-process.
-Result run(const std::vector<std::string>& args) {
-  CLI::App app("tabv");
-  Result r;
-  int exit_code = -1;
-  std::ostringstream out;
-  std::ostringstream err;
-  register_commands(app, &exit_code, out, err);
-  r.code = parse_and_run(app, args, &exit_code, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
 
 /// Runs the command up to `attempts` times until `done(result)` holds; returns the last result.
 Result run_until(const std::vector<std::string>& args, const std::function<bool(const Result&)>& done,
@@ -878,6 +859,45 @@ TEST_F(CommandsTest, NodeInfoListsItsEndpoints) {
 
 // ---- pub ---------------------------------------------------------------------------------------------
 
+/// A reader of Ping on `topic` as a component's subscription (what gives `topic pub` the type).
+dds_entity_t ping_subscription(dds_entity_t pp, const std::string& topic) {
+  const dds_entity_t tp =
+      dds_create_topic(pp, &tabv_msgs_Ping_desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_entity_name(qos, "/listener/ping");
+  const dds_entity_t rd = dds_create_reader(pp, tp, qos, nullptr);
+  dds_delete_qos(qos);
+  EXPECT_GT(rd, 0) << dds_strretcode(rd);
+  return rd;
+}
+
+/// Calls `each` with every Ping `rd` takes, waiting up to 2 s until `n` came; returns how many.
+std::size_t take_pings(dds_entity_t rd, std::size_t n, const std::function<void(const tabv_msgs_Ping&)>& each) {
+  std::size_t got = 0;
+  for (int i = 0; i < 200 && got < n; ++i) {
+    void* samples[4] = {};
+    dds_sample_info_t infos[4];
+    const dds_return_t k = dds_take(rd, samples, infos, 4, 4);
+    for (dds_return_t j = 0; j < k; ++j) {
+      if (!infos[j].valid_data) continue;
+      each(*static_cast<const tabv_msgs_Ping*>(samples[j]));
+      ++got;
+    }
+    if (k > 0) dds_return_loan(rd, samples, k);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return got;
+}
+
+/// The (stamp, text) of the Pings `rd` takes, waiting up to 2 s for `n`.
+std::vector<std::pair<int64_t, std::string>> take_stamps(dds_entity_t rd, std::size_t n) {
+  std::vector<std::pair<int64_t, std::string>> got;
+  take_pings(rd, n, [&](const tabv_msgs_Ping& m) { got.emplace_back(m.header.stamp_ns, m.text); });
+  return got;
+}
+
 TEST_F(CommandsTest, PubWritesTheGivenFieldsWithTheDiscoveredType) {
   // A subscription alone gives the type; its reader gets exactly what the YAML says.
   const dds_entity_t pp = participant("/listener");
@@ -893,62 +913,19 @@ TEST_F(CommandsTest, PubWritesTheGivenFieldsWithTheDiscoveredType) {
                         "--times", "3", "--rate", "20", "--wait", "5"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("publishing #3\n"), std::string::npos) << r.out;
-  int got = 0;
-  for (int i = 0; i < 200 && got < 3; ++i) {
-    void* samples[4] = {};
-    dds_sample_info_t infos[4];
-    const dds_return_t n = dds_take(rd, samples, infos, 4, 4);
-    for (dds_return_t k = 0; k < n; ++k) {
-      if (!infos[k].valid_data) continue;
-      const auto* m = static_cast<const tabv_msgs_Ping*>(samples[k]);
-      EXPECT_EQ(m->header.stamp_ns, -5);
-      EXPECT_STREQ(m->header.frame_id, "odom");
-      EXPECT_EQ(m->seq, 7u);
-      EXPECT_EQ(m->position.x, 1.5);
-      EXPECT_EQ(m->position.y, 0.0);  // not given: zero
-      EXPECT_EQ(m->position.z, -2.0);
-      ASSERT_EQ(m->samples._length, 2u);
-      EXPECT_EQ(m->samples._buffer[0], 0.25);
-      EXPECT_EQ(m->samples._buffer[1], 3.0);
-      EXPECT_STREQ(m->text, "it's 7");
-      ++got;
-    }
-    if (n > 0) dds_return_loan(rd, samples, n);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  EXPECT_EQ(got, 3);
-}
-
-/// A reader of Ping on `topic` as a component's subscription (what gives `topic pub` the type).
-dds_entity_t ping_subscription(dds_entity_t pp, const std::string& topic) {
-  const dds_entity_t tp =
-      dds_create_topic(pp, &tabv_msgs_Ping_desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
-  dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
-  dds_qset_entity_name(qos, "/listener/ping");
-  const dds_entity_t rd = dds_create_reader(pp, tp, qos, nullptr);
-  dds_delete_qos(qos);
-  EXPECT_GT(rd, 0) << dds_strretcode(rd);
-  return rd;
-}
-
-/// The (stamp, text) of the Pings `rd` has, waiting up to 2 s for `n`.
-std::vector<std::pair<int64_t, std::string>> take_pings(dds_entity_t rd, std::size_t n) {
-  std::vector<std::pair<int64_t, std::string>> got;
-  for (int i = 0; i < 200 && got.size() < n; ++i) {
-    void* samples[4] = {};
-    dds_sample_info_t infos[4];
-    const dds_return_t k = dds_take(rd, samples, infos, 4, 4);
-    for (dds_return_t j = 0; j < k; ++j) {
-      if (!infos[j].valid_data) continue;
-      const auto* m = static_cast<const tabv_msgs_Ping*>(samples[j]);
-      got.emplace_back(m->header.stamp_ns, m->text);
-    }
-    if (k > 0) dds_return_loan(rd, samples, k);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return got;
+  const std::size_t got = take_pings(rd, 3, [](const tabv_msgs_Ping& m) {
+    EXPECT_EQ(m.header.stamp_ns, -5);
+    EXPECT_STREQ(m.header.frame_id, "odom");
+    EXPECT_EQ(m.seq, 7u);
+    EXPECT_EQ(m.position.x, 1.5);
+    EXPECT_EQ(m.position.y, 0.0);  // not given: zero
+    EXPECT_EQ(m.position.z, -2.0);
+    ASSERT_EQ(m.samples._length, 2u);
+    EXPECT_EQ(m.samples._buffer[0], 0.25);
+    EXPECT_EQ(m.samples._buffer[1], 3.0);
+    EXPECT_STREQ(m.text, "it's 7");
+  });
+  EXPECT_EQ(got, 3u);
 }
 
 TEST_F(CommandsTest, PubStampsNowOnTheWallClockAtEachPublish) {
@@ -960,7 +937,7 @@ TEST_F(CommandsTest, PubStampsNowOnTheWallClockAtEachPublish) {
                         "10", "--clock", "wall", "--wait", "5"});
   const int64_t after = dds_time();
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto got = take_pings(rd, 3);
+  const auto got = take_stamps(rd, 3);
   ASSERT_EQ(got.size(), 3u);
   for (std::size_t i = 0; i < got.size(); ++i) {
     EXPECT_GE(got[i].first, before) << i;
@@ -989,7 +966,7 @@ TEST_F(CommandsTest, PubStampsNowWithTheSimTimeOfClock) {
     const Result r = run({"topic", "pub", "/pub_sim_now", "{header: {stamp_ns: now}, seq: 2}", "--once", "--clock",
                           mode, "--wait", "5"});
     ASSERT_EQ(r.code, 0) << mode << ": " << r.err;
-    const auto got = take_pings(rd, 1);
+    const auto got = take_stamps(rd, 1);
     ASSERT_EQ(got.size(), 1u) << mode;
     EXPECT_EQ(got[0].first, 4242000000123) << mode;
   }

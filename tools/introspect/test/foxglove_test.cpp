@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "bag/mcap_core.hpp"
+#include "run_commands.hpp"
 #include "tabv/introspect/commands.hpp"
 #include "tabv/introspect/mcap.hpp"
 #include "tabv/introspect/sample_json.hpp"
@@ -36,26 +37,6 @@ namespace tabv::introspect {
 namespace {
 
 using nlohmann::json;
-
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-/// Runs `tabv <args...>` in-process, as main() does.
-Result run(const std::vector<std::string>& args) {
-  CLI::App app("tabv");
-  Result r;
-  int exit_code = -1;
-  std::ostringstream out;
-  std::ostringstream err;
-  register_commands(app, &exit_code, out, err);
-  r.code = parse_and_run(app, args, &exit_code, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
 
 std::string dir() {
   static const std::string d = [] {
@@ -131,6 +112,8 @@ std::vector<uint8_t> decode_base64(const std::string& s) {
   }
   return out;
 }
+
+tabv_msgs_Header header_at(int64_t stamp_ns) { return tabv_msgs_Header{stamp_ns, const_cast<char*>("world")}; }
 
 tabv_msgs_Odometry odometry(int64_t stamp_ns, double x, double y, double z, double qw, double qx, double qy,
                             double qz) {
@@ -214,8 +197,7 @@ TEST_F(Foxglove, ConvertedFilePassesTheIndependentReaderAndEqualsTheReferences) 
   const std::vector<Point> finite{
       {0.5f, -1.25f, 2.0f}, {3.1f, 0.2f, -0.7f}, {1e-3f, 7.5f, 0.0f}, {-4.f, 2.5f, 1.f}, {0.333f, 0.666f, 0.999f}};
   tabv_msgs_PointCloud cloud{};
-  cloud.header.stamp_ns = 2550000000;
-  cloud.header.frame_id = const_cast<char*>("world");
+  cloud.header = header_at(2550000000);
   cloud.width = 7;
   cloud.height = 1;
   cloud.xyz._length = cloud.xyz._maximum = 21;
@@ -240,8 +222,7 @@ TEST_F(Foxglove, ConvertedFilePassesTheIndependentReaderAndEqualsTheReferences) 
     pieces[p].direction = 1;
   }
   tabv_msgs_Trajectory traj{};
-  traj.header.stamp_ns = 2400000000;
-  traj.header.frame_id = const_cast<char*>("world");
+  traj.header = header_at(2400000000);
   traj.id = 17;
   traj.start_time_ns = 2450000000;
   traj.pieces._length = traj.pieces._maximum = 2;
@@ -434,15 +415,13 @@ TEST_F(Foxglove, OccupancyCubesAreTheVoxelsOctoMapHolds) {
     Recording rec(in);
     rec.add("/occupancy", tabv_msgs_OccupancyMap_desc);
     tabv_msgs_OccupancyMap m{};
-    m.header.stamp_ns = 3000000000;
-    m.header.frame_id = const_cast<char*>("world");
+    m.header = header_at(3000000000);
     m.resolution_m = 0.1;
     m.octomap_binary._length = m.octomap_binary._maximum = static_cast<uint32_t>(binary.size());
     m.octomap_binary._buffer = binary.data();
     rec.write("/occupancy", &m, 5000);
     tabv_msgs_OccupancyMap empty{};  // the empty map: a scene with no cubes
-    empty.header.stamp_ns = 3100000000;
-    empty.header.frame_id = const_cast<char*>("world");
+    empty.header = header_at(3100000000);
     empty.resolution_m = 0.1;
     rec.write("/occupancy", &empty, 6000);
     rec.finish();

@@ -9,12 +9,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "bag/mcap_core.hpp"
 #include "process.hpp"
 
 namespace tabv::test {
@@ -22,8 +24,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using nlohmann::json;
-
-const std::string kModules = TABV_BINARY_DIR "/npm/node_modules";
 
 ProcessResult tabv(const std::vector<std::string>& args, std::chrono::milliseconds timeout = 30s) {
   std::vector<std::string> all{TABV_EXE};
@@ -39,33 +39,6 @@ int line_count(const std::string& text) {
   return n;
 }
 
-/// The file as the independent reader sees it (call mcap_core_available() first).
-json read_with_mcap_core(const std::string& file) {
-  ProcessResult r = run_process({TABV_NODE_EXE, TABV_SOURCE_DIR "/tests/bag/read_mcap.js", kModules, file}, 60s);
-  EXPECT_EQ(r.code, 0) << r.out;
-  if (r.code != 0) return {};
-  try {
-    return json::parse(r.out);
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "the reader's output is no JSON: " << e.what() << "\n" << r.out;
-    return {};
-  }
-}
-
-bool mcap_core_available(std::string* why) {
-  const std::string node = TABV_NODE_EXE;
-  if (node.empty()) {
-    *why = "node is not installed (tools/setup.sh installs Debian's nodejs and npm where there are none)";
-    return false;
-  }
-  if (!std::filesystem::exists(kModules + "/@mcap/core/package.json")) {
-    *why = "@mcap/core is not installed in " + kModules +
-           " (tools/setup.sh installs it with npm; was the npm registry unreachable?)";
-    return false;
-  }
-  return true;
-}
-
 /// The example talker's content rule for message n (components/examples/talker/component.cpp).
 void expect_talker_message(const json& m, const std::string& text, int samples) {
   const double n = m.at("seq").get<double>();
@@ -77,37 +50,6 @@ void expect_talker_message(const json& m, const std::string& text, int samples) 
   ASSERT_EQ(m.at("samples").size(), static_cast<std::size_t>(samples)) << m;
   for (int k = 0; k < samples; ++k) EXPECT_EQ(m.at("samples")[k].get<double>(), n + 0.5 * k) << m;
   EXPECT_EQ(m.at("text"), text + " " + std::to_string(m.at("seq").get<long>())) << m;
-}
-
-/// Checks what every tabv recording must satisfy; returns the messages of `topic`.
-std::vector<json> check_file(const json& f, const std::string& topic) {
-  EXPECT_TRUE(f.at("magic").get<bool>());
-  EXPECT_GE(f.at("chunkIndexes").get<int>(), 1);
-  const json& st = f.at("statistics");
-  EXPECT_FALSE(st.is_null());
-  EXPECT_EQ(st.at("messageCount").get<std::size_t>(), f.at("messages").size());
-  EXPECT_EQ(st.at("channelCount").get<std::size_t>(), f.at("channels").size());
-  EXPECT_EQ(st.at("schemaCount").get<std::size_t>(), f.at("schemas").size());
-  for (const json& s : f.at("schemas")) {
-    EXPECT_EQ(s.at("encoding"), "jsonschema");
-    EXPECT_EQ(s.at("data").at("title"), s.at("name"));
-    EXPECT_EQ(s.at("data").at("type"), "object");
-  }
-  std::map<int, std::size_t> counted;
-  std::vector<json> out;
-  for (const json& m : f.at("messages")) {
-    for (const json& c : f.at("channels")) {
-      if (c.at("topic") == m.at("topic")) ++counted[c.at("id").get<int>()];
-    }
-    EXPECT_LE(std::stoull(m.at("publishTime").get<std::string>()), std::stoull(m.at("logTime").get<std::string>()));
-    if (m.at("topic") == topic) out.push_back(json::parse(m.at("text").get<std::string>()));
-  }
-  for (const json& c : f.at("channels")) {
-    const int id = c.at("id").get<int>();
-    EXPECT_EQ(st.at("channelMessageCounts").value(std::to_string(id), std::size_t{0}), counted[id]) << c;
-    EXPECT_EQ(c.at("messageEncoding"), "json");
-  }
-  return out;
 }
 
 /// The seq values are consecutive: no sample between the first and the last was lost.
@@ -240,6 +182,57 @@ TEST_F(Bag, RecordAllEndedByCtrlCIsAValidFile) {
   }
 }
 
+TEST_F(Bag, RecordWithFoxgloveWritesThePublishedPoseAsFoxglovesSchemas) {
+  // Odometry at 50 Hz from another process (tools/introspect/test/test_publisher.cpp: the k-th at
+  // stamp 2.5 s + k ms, p_W = (1.25, -2.5, 0.75 + 0.001 k), q_WB = (0.5, 0.5, -0.5, 0.5)).
+  const std::string file = dir_ + "/foxglove.mcap";
+  Process odom({TABV_TEST_PUBLISHER, "/fox_odom", "50", "30", "odometry"});
+  ProcessResult r = tabv({"bag", "record", "/fox_odom", "/ping", "-o", file, "--duration", "2", "--wait", "10",
+                          "--foxglove", "--tf-from", "/fox_odom"});
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("writing '/foxglove/fox_odom' (foxglove.PoseInFrame) from '/fox_odom'"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("writing '/foxglove/tf' (foxglove.FrameTransform) from '/fox_odom'"), std::string::npos)
+      << r.out;
+
+  std::string why;
+  if (!mcap_core_available(&why)) GTEST_SKIP() << why;
+  const json f = read_with_mcap_core(file);
+  ASSERT_FALSE(f.is_null());
+  std::map<std::string, std::string> schema_of;  // topic -> schema name
+  for (const json& c : f.at("channels")) {
+    for (const json& s : f.at("schemas")) {
+      if (s.at("id") == c.at("schemaId")) schema_of[c.at("topic")] = s.at("name");
+    }
+  }
+  EXPECT_EQ(schema_of, (std::map<std::string, std::string>{{"/fox_odom", "tabv::msgs::Odometry"},
+                                                           {"/ping", "tabv::msgs::Ping"},
+                                                           {"/foxglove/fox_odom", "foxglove.PoseInFrame"},
+                                                           {"/foxglove/tf", "foxglove.FrameTransform"}}));
+  const std::vector<json> raw = check_file(f, "/fox_odom");
+  const std::vector<json> pose = check_file(f, "/foxglove/fox_odom");
+  const std::vector<json> tf = check_file(f, "/foxglove/tf");
+  ASSERT_GE(raw.size(), 50u) << "2 s at 50 Hz";
+  ASSERT_EQ(pose.size(), raw.size());
+  ASSERT_EQ(tf.size(), raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const int64_t stamp = raw[i].at("header").at("stamp_ns").get<int64_t>();
+    const int64_t k = (stamp - 2500000000) / 1000000;
+    ASSERT_EQ(stamp, 2500000000 + k * 1000000) << raw[i];
+    const json position{{"x", 1.25}, {"y", -2.5}, {"z", 0.75 + 0.001 * static_cast<double>(k)}};
+    const json orientation{{"x", 0.5}, {"y", -0.5}, {"z", 0.5}, {"w", 0.5}};
+    const json time{{"sec", stamp / 1000000000}, {"nsec", stamp % 1000000000}};
+    EXPECT_EQ(pose[i], (json{{"timestamp", time},
+                             {"frame_id", "world"},
+                             {"pose", {{"position", position}, {"orientation", orientation}}}}));
+    EXPECT_EQ(tf[i], (json{{"timestamp", time},
+                           {"parent_frame_id", "world"},
+                           {"child_frame_id", "body"},
+                           {"translation", position},
+                           {"rotation", orientation}}));
+  }
+}
+
 /// The samples `tabv topic echo` printed: seq -> the sample's text (YAML-like, up to "---").
 std::map<long, std::string> echoed_by_seq(const std::string& out) {
   std::map<long, std::string> by_seq;
@@ -339,6 +332,11 @@ TEST_F(Bag, BadInputExitsTwoWithOneLine) {
            {{"bag", "play"}, "tabv bag play: file is required"},
            {{"bag", "play", graph_path_, "--rate", "0"}, "tabv bag play: --rate must be positive"},
            {{"bag", "play", graph_path_}, "not an MCAP file"},
+           {{"bag", "record", "/ping", "--foxglove", "--trajectory-step", "0"},
+            "tabv bag record: --trajectory-step must be positive"},
+           {{"bag", "foxglove"}, "tabv bag foxglove: file is required"},
+           {{"bag", "foxglove", graph_path_}, "not an MCAP file"},
+           {{"bag", "foxglove", missing}, "tabv bag foxglove: " + missing + ": cannot open"},
            {{"bag", "nope"}, "tabv bag: "}}) {
     ProcessResult b = tabv(args);
     EXPECT_EQ(b.code, 2) << args.back() << ": " << b.out;

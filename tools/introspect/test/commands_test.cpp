@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "everything_sample.hpp"
+#include "run_commands.hpp"
 #include "tabv/msgs.hpp"
 #include "tabv/runtime/dds.hpp"
 #include "tabv/runtime/error.hpp"
@@ -38,26 +39,6 @@ extern char** environ;
 
 namespace tabv::introspect {
 namespace {
-
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-/// Runs `tabv <args...>` in-process.
-Result run(const std::vector<std::string>& args) {
-  CLI::App app("tabv");
-  Result r;
-  int exit_code = -1;
-  std::ostringstream out;
-  std::ostringstream err;
-  register_commands(app, &exit_code, out, err);
-  r.code = parse_and_run(app, args, &exit_code, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
 
 /// Runs the command up to `attempts` times until `done(result)` holds; returns the last result.
 Result run_until(const std::vector<std::string>& args, const std::function<bool(const Result&)>& done,
@@ -572,19 +553,23 @@ TEST_F(CommandsTest, NodeListShowsComponentsOnly) {
   EXPECT_EQ(own(r.out), expected);
 }
 
-TEST_F(CommandsTest, UnknownTopicExitsOneWithAClearMessage) {
+TEST_F(CommandsTest, UnknownTopicIsBadInputForEveryCommandThatReadsOne) {
+  // One rule (tools/introspect/README.md): a topic without a publisher within --wait is bad input,
+  // exit 2 with one line, for echo, hz, bw, delay and info alike.
   const std::string d = domain_arg();
   const Result echo = run({"topic", "echo", "/nope", "--domain", d, "--wait", "0.5"});
-  EXPECT_EQ(echo.code, 1);
+  EXPECT_EQ(echo.code, 2);
   EXPECT_EQ(echo.out, "");
   EXPECT_EQ(echo.err, "tabv topic echo: no publisher of '/nope' found on domain " + d + " within 0.5 s\n");
-
-  const Result hz = run({"topic", "hz", "/nope", "--wait", "0.2"});
-  EXPECT_EQ(hz.code, 1);
-  EXPECT_EQ(hz.err, "tabv topic hz: no publisher of '/nope' found on domain " + d + " within 0.2 s\n");
-
+  for (const char* command : {"hz", "bw", "delay"}) {
+    const Result r = run({"topic", command, "/nope", "--wait", "0.2"});
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_EQ(r.out, "") << command;
+    EXPECT_EQ(r.err, std::string("tabv topic ") + command + ": no publisher of '/nope' found on domain " + d +
+                         " within 0.2 s\n");
+  }
   const Result info = run({"topic", "info", "/nope", "--wait", "0.2"});
-  EXPECT_EQ(info.code, 1);
+  EXPECT_EQ(info.code, 2);
   EXPECT_EQ(info.err,
             "tabv topic info: no publisher or subscription of '/nope' found on domain " + d + " within 0.2 s\n");
 }
@@ -719,10 +704,10 @@ TEST_F(CommandsTest, EchoOfAFastTopicLosesNothing) {
   }
 }
 
-TEST_F(CommandsTest, EchoAndHzReportLostSamplesAndExitOne) {
+TEST_F(CommandsTest, EchoHzBwAndDelayReportLostSamplesAndExitOne) {
   // A best-effort burst against a reader that may queue 1 sample: it rejects most of them, and
-  // best-effort samples are not resent.
-  Child publisher({TABV_INTROSPECT_TEST_PUBLISHER, "/burst", "100000", "8", "best_effort"});
+  // best-effort samples are not resent. Lost samples are status 1 for all four (bad input is 2).
+  Child publisher({TABV_INTROSPECT_TEST_PUBLISHER, "/burst", "100000", "16", "best_effort"});
   ASSERT_TRUE(publisher.started());
   const Result echo =
       run({"topic", "echo", "/burst", "--field", "seq", "--max-queued", "1", "--wait", "6", "--timeout", "2"});
@@ -736,6 +721,14 @@ TEST_F(CommandsTest, EchoAndHzReportLostSamplesAndExitOne) {
   EXPECT_NE(hz.err.find("tabv topic hz: '/burst': "), std::string::npos) << hz.err;
   EXPECT_NE(hz.err.find("sample(s) of '/burst' lost: the figures count only those received\n"), std::string::npos)
       << hz.err;
+
+  for (const char* command : {"bw", "delay"}) {
+    const Result r = run({"topic", command, "/burst", "--max-queued", "1", "--wait", "6", "--duration", "2"});
+    EXPECT_EQ(r.code, 1) << command << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string("tabv topic ") + command + ": '/burst': "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("sample(s) of '/burst' lost: the figures count only those received\n"), std::string::npos)
+        << r.err;
+  }
 }
 
 // ---- bw, delay -------------------------------------------------------------------------------------
@@ -866,6 +859,45 @@ TEST_F(CommandsTest, NodeInfoListsItsEndpoints) {
 
 // ---- pub ---------------------------------------------------------------------------------------------
 
+/// A reader of Ping on `topic` as a component's subscription (what gives `topic pub` the type).
+dds_entity_t ping_subscription(dds_entity_t pp, const std::string& topic) {
+  const dds_entity_t tp =
+      dds_create_topic(pp, &tabv_msgs_Ping_desc, tabv::dds::to_dds_topic_name(topic).c_str(), nullptr, nullptr);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_entity_name(qos, "/listener/ping");
+  const dds_entity_t rd = dds_create_reader(pp, tp, qos, nullptr);
+  dds_delete_qos(qos);
+  EXPECT_GT(rd, 0) << dds_strretcode(rd);
+  return rd;
+}
+
+/// Calls `each` with every Ping `rd` takes, waiting up to 2 s until `n` came; returns how many.
+std::size_t take_pings(dds_entity_t rd, std::size_t n, const std::function<void(const tabv_msgs_Ping&)>& each) {
+  std::size_t got = 0;
+  for (int i = 0; i < 200 && got < n; ++i) {
+    void* samples[4] = {};
+    dds_sample_info_t infos[4];
+    const dds_return_t k = dds_take(rd, samples, infos, 4, 4);
+    for (dds_return_t j = 0; j < k; ++j) {
+      if (!infos[j].valid_data) continue;
+      each(*static_cast<const tabv_msgs_Ping*>(samples[j]));
+      ++got;
+    }
+    if (k > 0) dds_return_loan(rd, samples, k);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return got;
+}
+
+/// The (stamp, text) of the Pings `rd` takes, waiting up to 2 s for `n`.
+std::vector<std::pair<int64_t, std::string>> take_stamps(dds_entity_t rd, std::size_t n) {
+  std::vector<std::pair<int64_t, std::string>> got;
+  take_pings(rd, n, [&](const tabv_msgs_Ping& m) { got.emplace_back(m.header.stamp_ns, m.text); });
+  return got;
+}
+
 TEST_F(CommandsTest, PubWritesTheGivenFieldsWithTheDiscoveredType) {
   // A subscription alone gives the type; its reader gets exactly what the YAML says.
   const dds_entity_t pp = participant("/listener");
@@ -881,30 +913,63 @@ TEST_F(CommandsTest, PubWritesTheGivenFieldsWithTheDiscoveredType) {
                         "--times", "3", "--rate", "20", "--wait", "5"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("publishing #3\n"), std::string::npos) << r.out;
-  int got = 0;
-  for (int i = 0; i < 200 && got < 3; ++i) {
-    void* samples[4] = {};
-    dds_sample_info_t infos[4];
-    const dds_return_t n = dds_take(rd, samples, infos, 4, 4);
-    for (dds_return_t k = 0; k < n; ++k) {
-      if (!infos[k].valid_data) continue;
-      const auto* m = static_cast<const tabv_msgs_Ping*>(samples[k]);
-      EXPECT_EQ(m->header.stamp_ns, -5);
-      EXPECT_STREQ(m->header.frame_id, "odom");
-      EXPECT_EQ(m->seq, 7u);
-      EXPECT_EQ(m->position.x, 1.5);
-      EXPECT_EQ(m->position.y, 0.0);  // not given: zero
-      EXPECT_EQ(m->position.z, -2.0);
-      ASSERT_EQ(m->samples._length, 2u);
-      EXPECT_EQ(m->samples._buffer[0], 0.25);
-      EXPECT_EQ(m->samples._buffer[1], 3.0);
-      EXPECT_STREQ(m->text, "it's 7");
-      ++got;
+  const std::size_t got = take_pings(rd, 3, [](const tabv_msgs_Ping& m) {
+    EXPECT_EQ(m.header.stamp_ns, -5);
+    EXPECT_STREQ(m.header.frame_id, "odom");
+    EXPECT_EQ(m.seq, 7u);
+    EXPECT_EQ(m.position.x, 1.5);
+    EXPECT_EQ(m.position.y, 0.0);  // not given: zero
+    EXPECT_EQ(m.position.z, -2.0);
+    ASSERT_EQ(m.samples._length, 2u);
+    EXPECT_EQ(m.samples._buffer[0], 0.25);
+    EXPECT_EQ(m.samples._buffer[1], 3.0);
+    EXPECT_STREQ(m.text, "it's 7");
+  });
+  EXPECT_EQ(got, 3u);
+}
+
+TEST_F(CommandsTest, PubStampsNowOnTheWallClockAtEachPublish) {
+  // The reference: this process's system time before and after (the runtime's WallClock reads it
+  // too). A string field keeps the word.
+  const dds_entity_t rd = ping_subscription(participant("/listener"), "/pub_now");
+  const int64_t before = dds_time();
+  const Result r = run({"topic", "pub", "/pub_now", "{header: {stamp_ns: now}, text: now}", "--times", "3", "--rate",
+                        "10", "--clock", "wall", "--wait", "5"});
+  const int64_t after = dds_time();
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto got = take_stamps(rd, 3);
+  ASSERT_EQ(got.size(), 3u);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_GE(got[i].first, before) << i;
+    EXPECT_LE(got[i].first, after) << i;
+    EXPECT_EQ(got[i].second, "now");
+    // Stamped at each publish, 0.1 s apart (--rate 10), not once.
+    if (i > 0) {
+      EXPECT_GE(got[i].first - got[i - 1].first, 80000000) << i;
     }
-    if (n > 0) dds_return_loan(rd, samples, n);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  EXPECT_EQ(got, 3);
+  // What pub prints is the first write's stamp.
+  const std::string shown = "{\"header\":{\"stamp_ns\":" + std::to_string(got[0].first) + "}";
+  EXPECT_NE(r.out.find(shown), std::string::npos) << r.out;
+}
+
+TEST_F(CommandsTest, PubStampsNowWithTheSimTimeOfClock) {
+  // A /clock standing at 4242.000000123 s of sim time: `now` is that, not the wall clock; also with
+  // --clock auto (the default), as /clock has a publisher.
+  const dds_entity_t sim = participant("/sim");
+  const dds_entity_t clock = writer(sim, &tabv_msgs_Clock_desc, "/clock", "/sim", "clock");
+  tabv_msgs_Clock c{};
+  c.now_ns = 4242000000123;
+  publish_periodically(clock, &c, std::chrono::milliseconds(5));
+  const dds_entity_t rd = ping_subscription(participant("/listener"), "/pub_sim_now");
+  for (const char* mode : {"sim", "auto"}) {
+    const Result r = run({"topic", "pub", "/pub_sim_now", "{header: {stamp_ns: now}, seq: 2}", "--once", "--clock",
+                          mode, "--wait", "5"});
+    ASSERT_EQ(r.code, 0) << mode << ": " << r.err;
+    const auto got = take_stamps(rd, 1);
+    ASSERT_EQ(got.size(), 1u) << mode;
+    EXPECT_EQ(got[0].first, 4242000000123) << mode;
+  }
 }
 
 TEST_F(CommandsTest, PubBadInputExitsTwoWithOneLine) {
@@ -930,6 +995,14 @@ TEST_F(CommandsTest, PubBadInputExitsTwoWithOneLine) {
            {{"/pub_bad", "[1, 2]"}, "tabv topic pub: the values must be a YAML map of field: value"},
            {{"/pub_bad", "{}", "--qos", "fast"}, "tabv topic pub: --qos: "},
            {{"/pub_bad", "{}", "--rate", "0"}, "tabv topic pub: --rate must be positive"},
+           {{"/pub_bad", "{seq: now}"},
+            "tabv topic pub: field 'seq': now stamps int64 fields (nanoseconds), not uint64"},
+           {{"/pub_bad", "{position: {x: now}}"},
+            "tabv topic pub: field 'position.x': now stamps int64 fields (nanoseconds), not double"},
+           {{"/pub_bad", "{header: {stamp_ns: now}}", "--clock", "moon"},
+            "tabv topic pub: --clock must be auto, wall or sim, not 'moon'"},
+           {{"/pub_bad", "{header: {stamp_ns: now}}", "--clock", "sim"},
+            "tabv topic pub: --clock sim: no publisher of '/clock' found on domain "},
            {{"/pub_nope", "{}"}, "tabv topic pub: no publisher or subscription of '/pub_nope' found on domain "},
        }) {
     std::vector<std::string> args{"topic", "pub"};
@@ -989,10 +1062,6 @@ TEST_F(CommandsTest, NewCommandsBadInputExitsTwoWithOneLine) {
             "tabv topic type: no publisher or subscription of '/nope' found on domain " + d + " within 0.2 s"},
            {{"topic", "find", "tabv::msgs::Nope", "--wait", "0.2"},
             "tabv topic find: no topic of type 'tabv::msgs::Nope' found on domain " + d + " within 0.2 s"},
-           {{"topic", "bw", "/nope", "--wait", "0.2"},
-            "tabv topic bw: no publisher of '/nope' found on domain " + d + " within 0.2 s"},
-           {{"topic", "delay", "/nope", "--wait", "0.2"},
-            "tabv topic delay: no publisher of '/nope' found on domain " + d + " within 0.2 s"},
            {{"topic", "delay", "/bi_clock", "--wait", "5"},
             "tabv topic delay: type tabv::msgs::Clock of '/bi_clock' has no header.stamp_ns: topic delay needs "
             "messages with a header"},

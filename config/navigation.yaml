@@ -13,8 +13,9 @@ components:
       world_file: worlds/forest20.yaml
       # The realistic plant (issue 14): seeded mass, inertia, thrust and centre-of-mass errors,
       # rotor drag, ground effect, 10 ms odometry and 5 ms command latency, IMU vibration
-      # (components/sim/README.md). `plant: ideal` is the controllers' own model (and then INDI's
-      # lockstep_odometry_latency_s below is 0); `tabv run ... --plant ideal` switches both.
+      # (components/sim/README.md). `plant: ideal` is the controllers' own model: INDI's
+      # lockstep_odometry_latency_s below must then be 0 (tabv run refuses a mismatch);
+      # `tabv run ... --plant ideal` switches both.
       plant: realistic
       start_x_m: -8.0
       start_y_m: 0.0

@@ -1,6 +1,7 @@
 // The whole control loop through DDS, in one process: sim -> nmpc -> indi -> sim in sim-time
-// lockstep (config/graphs/hover.yaml). Checks that it holds the hover and that two runs with the
-// same seed give the same trajectory.
+// lockstep. On config/graphs/hover.yaml: it holds the hover and two runs with the same seed give the
+// same trajectory. On the realistic plant without a trajectory: the vehicle stands still (the NMPC's
+// HoldReference) and the same seed gives the same trajectory (INDI's lockstep under odometry latency).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -111,6 +111,9 @@ TEST(Navigation, ShortRunSurvivesDroppedSensorSamples) {
   // may be missing from the count).
   EXPECT_GT(r.dropped_sensor_samples, 0.15 * 2015.0 * (r.sim_time_s - 1.0));
   EXPECT_LT(r.dropped_sensor_samples, 0.25 * 2015.0 * r.sim_time_s);
+  // The clouds on their own (15 Hz): the IMU and rotor speeds would hide a cloud drop that fails.
+  EXPECT_GT(r.dropped_clouds, 0.1 * 15.0 * (r.sim_time_s - 1.0));
+  EXPECT_LT(r.dropped_clouds, 0.3 * 15.0 * r.sim_time_s);
   std::printf("navigation with drops: %s\n", bench::to_json(r).dump().c_str());
 }
 

@@ -30,6 +30,7 @@
 // written (so a wait for the control command counts as lateness), and `tabv run --realtime`
 // reports whether it kept the rate. The wall timer below is only the lockstep timeout's watchdog.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -79,13 +80,22 @@ class IndiComponent final : public Component {
                      : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"))),
         params_(p_.indi),
         status_period_s_(p_.status_period_s),
-        lockstep_period_ns_(static_cast<int64_t>(1e9 * p_.lockstep_control_period_s)),
-        lockstep_timeout_ns_(static_cast<int64_t>(1e9 * p_.lockstep_timeout_s)),
+        lockstep_period_ns_(static_cast<int64_t>(std::llround(1e9 * p_.lockstep_control_period_s))),
+        lockstep_timeout_ns_(static_cast<int64_t>(std::llround(1e9 * p_.lockstep_timeout_s))),
         lockstep_latency_ns_(static_cast<int64_t>(std::llround(1e9 * p_.lockstep_odometry_latency_s))),
         indi_(make_indi(vehicle_, params_)),
         rate_(ctx.declare_rate("control", params_.rate_hz)),
         cmd_pub_(ctx.advertise<tabv_msgs_RotorThrustCommand>("rotor_thrust_cmd")),
         status_(ctx) {
+    // In lockstep the newest command INDI may use is up to L + one period old: it must not be
+    // stale already, or INDI would run on its safe command for the whole run.
+    if (p_.lockstep_control_period_s > 0.0 &&
+        p_.lockstep_odometry_latency_s + p_.lockstep_control_period_s >= params_.stale_command_timeout_s) {
+      throw Error("component '" + ctx.name() + "': lockstep_odometry_latency_s + lockstep_control_period_s (" +
+                  std::to_string(p_.lockstep_odometry_latency_s + p_.lockstep_control_period_s) +
+                  " s) must be below stale_command_timeout_s (" + std::to_string(params_.stale_command_timeout_s) +
+                  " s)");
+    }
     set_string(cmd_->header.frame_id, "body");
     control_sub_ = ctx.subscribe<tabv_msgs_ControlCommand>(
         "control_cmd", QosProfile::reliable(), [this](const tabv_msgs_ControlCommand& m) { on_control(m); });

@@ -158,11 +158,10 @@ class NmpcComponent final : public Component {
     } else {
       estimate_.stamp_s = static_cast<double>(m.header.stamp_ns) * 1e-9;
       have_state_ = true;
-      // Before the first plan: stand still where the vehicle is (HoldReference), so that a centre
-      // of mass off the axle does not tip the idle vehicle over on its two wheels.
       // The planner's process has gone (no publisher of the trajectory matched any more) while a
       // plan it made on a map that stopped growing is still ahead: stop (stop_trajectory: brake on
-      // the ground, to a hover in the air) and stay until a new trajectory comes.
+      // the ground, to a hover in the air) and stay until a new trajectory comes. Any publisher of
+      // `trajectory` that ends counts (a `tabv topic pub --once`, a `bag play`).
       const bool planner_here = trajectory_sub_.matched() > 0;
       if (had_planner_ && !planner_here && !holding_for_lost_planner_ && !pending_reference_) {
         const double now_s = ctx_.clock().type() == ClockType::kSim ? estimate_.stamp_s : ctx_.clock().now_s();
@@ -171,9 +170,11 @@ class NmpcComponent final : public Component {
         holding_for_lost_planner_ = true;
         ctx_.log().warn("the trajectory's publisher left: stopping in %.2f s, then holding until a new trajectory",
                         stop->duration_s());
-        status_.publish(StatusLevel::kWarn, "trajectory publisher lost: holding", {});
+        status_.publish(StatusLevel::kWarn, "trajectory publisher lost: stopping", {});
       }
       had_planner_ = had_planner_ || planner_here;
+      // Before the first plan: stand still where the vehicle is (HoldReference), so that a centre
+      // of mass off the axle does not tip the idle vehicle over on its two wheels.
       if (p_.hold_before_first_trajectory && !controller_.has_reference()) {
         controller_.set_reference(std::make_shared<HoldReference>(*flatness_map_, estimate_));
         ctx_.log().info("holding at (%.2f, %.2f, %.2f) m until the first trajectory", estimate_.x(0), estimate_.x(1),
@@ -242,7 +243,7 @@ class NmpcComponent final : public Component {
   ControlSummary summary_;
   bool have_state_ = false;
   bool had_planner_ = false;               ///< a trajectory publisher was matched once
-  bool holding_for_lost_planner_ = false;  ///< HoldReference since it left (until a new trajectory)
+  bool holding_for_lost_planner_ = false;  ///< stopped (stop_trajectory) since it left, until a new trajectory
   double last_tick_s_ = -1e18;
   double next_status_s_ = 0.0;
   model::InputLimits limits_;

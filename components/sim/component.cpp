@@ -34,6 +34,10 @@
 // at those checks, so with either of the latter a cloud's ack is awaited only before the step to
 // the next check tick or to the next depth frame: the mapping inserts the cloud while the physics
 // and the controllers run on, and every check still sees the same map.
+// A mapping, planner or mission whose process ends (no publisher of its ack topic matched) is not
+// waited for until its first ack after it is back (Acker, track()); the drop_*_fraction faults leave
+// seeded shares of the clouds, IMU and rotor-speed samples unpublished, and no answer is awaited for
+// a dropped one.
 // The depth frames are rendered on a thread of the component's own (Simulator::set_depth_deferred):
 // the ray casting (about 2 ms a frame) runs beside the next steps instead of holding the step that
 // is due the frame, and the cloud goes out when it is done (in order, one at a time: the same
@@ -352,16 +356,21 @@ class SimComponent final : public Component {
   // after the start: before it, started() waits for every one of them.
   struct Acker {
     const char* name;
+    bool seen = false;  ///< matched once (one that never connected has not "left")
     bool gone = false;
     int64_t left_ns = -1;
   };
-  bool gone(Subscription& ack, int64_t last_ack_ns, Acker* a) {
+  // Follows the acker's presence; called on every answered(), waited for or not, so that each
+  // departure and return is seen (and left_ns is that of the last departure).
+  void track(Subscription& ack, int64_t last_ack_ns, Acker* a) {
+    const bool matched = ack.matched() > 0;
+    a->seen = a->seen || matched;
     const char* event = nullptr;
-    if (!a->gone && ack.matched() == 0) {
+    if (!a->gone && a->seen && !matched) {
       a->gone = true;
       a->left_ns = sim_->time_ns();
       event = "left the graph: the lockstep no longer waits for it";
-    } else if (a->gone && ack.matched() > 0 && last_ack_ns > a->left_ns) {
+    } else if (a->gone && matched && last_ack_ns > a->left_ns) {
       a->gone = false;
       event = "is back: the lockstep waits for it again";
     }
@@ -370,7 +379,6 @@ class SimComponent final : public Component {
       ctx_.log().warn("%s", text.c_str());
       status_.publish(StatusLevel::kWarn, text, {{"time_s", sim_->time_s()}});
     }
-    return a->gone;
   }
 
   bool answered() {
@@ -381,17 +389,18 @@ class SimComponent final : public Component {
         !p_.wait_control_command || expect_control_ns_ < 0 || last_control_stamp_ns_ >= expect_control_ns_;
     if (p_.wait_mapping && expect_mapping_ns_ >= 0) mapping_ack_sub_.poll();
     if (p_.wait_planner && expect_planner_ns_ >= 0) planner_ack_sub_.poll();
-    bool mapping_ok =
-        !p_.wait_mapping || expect_mapping_ns_ < 0 || last_mapping_ack_ns_ >= expect_mapping_ns_ || !mapping_ack_due();
-    if (!mapping_ok && gone(mapping_ack_sub_, last_mapping_ack_ns_, &mapping_acker_)) {
-      expect_mapping_ns_ = -1;  // owed by a process that is gone: a new one will not know the cloud
-      mapping_ok = true;
-    }
-    const bool planner_ok = !p_.wait_planner || expect_planner_ns_ < 0 || last_planner_ack_ns_ >= expect_planner_ns_ ||
-                            gone(planner_ack_sub_, last_planner_ack_ns_, &planner_acker_);
     if (p_.wait_mission && expect_planner_ns_ >= 0) mission_ack_sub_.poll();
-    const bool mission_ok = !p_.wait_mission || expect_planner_ns_ < 0 || last_mission_ack_ns_ >= expect_planner_ns_ ||
-                            gone(mission_ack_sub_, last_mission_ack_ns_, &mission_acker_);
+    if (p_.wait_mapping) track(mapping_ack_sub_, last_mapping_ack_ns_, &mapping_acker_);
+    if (p_.wait_planner) track(planner_ack_sub_, last_planner_ack_ns_, &planner_acker_);
+    if (p_.wait_mission) track(mission_ack_sub_, last_mission_ack_ns_, &mission_acker_);
+    // An ack owed by a mapping that is gone: a new process will not know the cloud.
+    if (mapping_acker_.gone) expect_mapping_ns_ = -1;
+    const bool mapping_ok =
+        !p_.wait_mapping || expect_mapping_ns_ < 0 || last_mapping_ack_ns_ >= expect_mapping_ns_ || !mapping_ack_due();
+    const bool planner_ok =
+        !p_.wait_planner || expect_planner_ns_ < 0 || last_planner_ack_ns_ >= expect_planner_ns_ || planner_acker_.gone;
+    const bool mission_ok =
+        !p_.wait_mission || expect_planner_ns_ < 0 || last_mission_ack_ns_ >= expect_planner_ns_ || mission_acker_.gone;
     return rotor_ok && control_ok && mapping_ok && planner_ok && mission_ok;
   }
 
@@ -613,10 +622,10 @@ class SimComponent final : public Component {
   model::InputRejections rejected_stamps_;    ///< answers stamped after the simulator's time (from_the_future)
   model::InputRejections rejected_commands_;  ///< rotor commands of absurd magnitude (check_rotor_thrust_command)
   model::InputLimits limits_;
-  // Random streams of the drops: after the simulator's (simulator.cpp, 1-7).
-  Drop drop_cloud_{Rng(ctx_.seed(), 101), p_.drop_cloud_fraction};
-  Drop drop_imu_{Rng(ctx_.seed(), 102), p_.drop_imu_fraction};
-  Drop drop_rotor_speed_{Rng(ctx_.seed(), 103), p_.drop_rotor_speed_fraction};
+  // Random streams of the drops (random.hpp's table).
+  Drop drop_cloud_{Rng(ctx_.seed(), stream::kDropCloud), p_.drop_cloud_fraction};
+  Drop drop_imu_{Rng(ctx_.seed(), stream::kDropImu), p_.drop_imu_fraction};
+  Drop drop_rotor_speed_{Rng(ctx_.seed(), stream::kDropRotorSpeed), p_.drop_rotor_speed_fraction};
 };
 
 }  // namespace tabv::sim

@@ -57,7 +57,14 @@ std::shared_ptr<const model::Trajectory> stop_trajectory(const StateEstimate& es
     const Eigen::Vector3d heading(std::cos(psi), std::sin(psi), 0.0);
     v0 = v0.dot(heading) * heading;
   }
-  const double T = std::max(1.5 * v0.norm() / max_decel_mps2, min_duration_s);
+  double T = std::max(1.5 * v0.norm() / max_decel_mps2, min_duration_s);
+  // In the air the stop sinks by v0_z T / 2: not below the wheels' contact height plus a margin
+  // (a shorter, harder stop instead; from below that height, the shortest one).
+  constexpr double kGroundMarginM = 0.05;
+  const double room_m = x(model::kPos + 2) - vehicle.contact_height_m() - kGroundMarginM;
+  if (!ground && v0.z() < 0.0 && x(model::kPos + 2) + 0.5 * v0.z() * T < vehicle.contact_height_m() + kGroundMarginM) {
+    T = std::max(2.0 * std::max(room_m, 0.0) / -v0.z(), min_duration_s);
+  }
   model::TrajectoryPiece piece;
   piece.duration_s = T;
   piece.mode = estimate.mode;

@@ -121,6 +121,25 @@ TEST(StopTrajectory, BrakesFromTheMeasuredVelocityWithThePeakDeceleration) {
   EXPECT_THROW(stop_trajectory(back, vehicle, flatness, 0.0), std::invalid_argument);
 }
 
+// From rest the stop lasts min_duration_s and stays put; a sinking stop in the air ends above the floor.
+TEST(StopTrajectory, FromRestHoldsAndASinkingStopEndsAboveTheFloor) {
+  const model::VehicleParams vehicle;
+  const model::FlatnessParams flatness;
+  StateEstimate rest = estimate_at({1.0, 1.0, 0.8}, zyx(0.3, 0.0, 0.0), model::Mode::kAerial);
+  rest.x.segment<3>(model::kVel).setZero();
+  const auto hold = stop_trajectory(rest, vehicle, flatness, 1.0, 0.2);
+  EXPECT_NEAR(hold->duration_s(), 0.2, 1e-12);
+  EXPECT_LT((hold->evaluate(0.2).flat.p_W - Eigen::Vector3d(1.0, 1.0, 0.8)).norm(), 1e-12);
+  StateEstimate sink = estimate_at({0.0, 0.0, 0.4}, zyx(0.0, 0.0, 0.0), model::Mode::kAerial);
+  sink.x.segment<3>(model::kVel) << 0.8, 0.0, -0.6;  // |v0| = 1: T = 1.5 s would sink 0.45 m
+  const auto stop = stop_trajectory(sink, vehicle, flatness, 1.0);
+  const double floor_m = vehicle.contact_height_m() + 0.05;
+  EXPECT_NEAR(stop->duration_s(), 2.0 * (0.4 - floor_m) / 0.6, 1e-12);
+  double lowest = 1e9;
+  for (int i = 0; i <= 100; ++i) lowest = std::min(lowest, stop->evaluate(stop->duration_s() * i / 100.0).flat.p_W.z());
+  EXPECT_NEAR(lowest, floor_m, 1e-9);
+}
+
 }  // namespace
 }  // namespace nmpc
 }  // namespace tabv

@@ -5,7 +5,7 @@
 namespace tabv::sim {
 namespace {
 
-constexpr std::uint64_t kPlantErrorStream = 5;  // the Simulator's streams are 1-4 (simulator.cpp)
+constexpr std::uint64_t kPlantErrorStream = stream::kPlantError;  // random.hpp's table
 
 }  // namespace
 

@@ -17,14 +17,13 @@
 namespace tabv::sim {
 namespace {
 
-// Random stream ids (one per noise source, see random.hpp).
-constexpr std::uint64_t kImuStream = 1;
-constexpr std::uint64_t kOdometryStream = 2;
-constexpr std::uint64_t kRotorStream = 3;
-constexpr std::uint64_t kDepthStream = 4;
-// 5: the parameter errors (plant_effects.cpp).
-constexpr std::uint64_t kWindStream = 6;
-constexpr std::uint64_t kVibrationStream = 7;
+// Random stream ids (one per noise source): random.hpp's table.
+constexpr std::uint64_t kImuStream = stream::kImu;
+constexpr std::uint64_t kOdometryStream = stream::kOdometry;
+constexpr std::uint64_t kRotorStream = stream::kRotorSpeed;
+constexpr std::uint64_t kDepthStream = stream::kDepth;
+constexpr std::uint64_t kWindStream = stream::kWind;
+constexpr std::uint64_t kVibrationStream = stream::kVibration;
 
 constexpr int kParts = 7;  // frame, rotor1..4, wheel_left, wheel_right
 constexpr const char* kPartNames[kParts] = {"frame",  "rotor1",     "rotor2",     "rotor3",

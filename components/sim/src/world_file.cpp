@@ -13,7 +13,7 @@
 namespace tabv::sim {
 namespace {
 
-constexpr std::uint64_t kForestStream = 101;
+constexpr std::uint64_t kForestStream = stream::kForest;  // random.hpp's table
 /// The generator's bounds on work: pillars per forest, and distance checks between candidates and
 /// the pillars near them (a dense forest that cannot be placed would otherwise take hours to give
 /// up; shipped worlds need well under 10^6).

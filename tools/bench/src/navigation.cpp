@@ -54,13 +54,6 @@ std::string resolve(const std::string& path, const std::string& graph_file) {
   return (fs::absolute(graph_file).parent_path() / p).lexically_normal().string();
 }
 
-// 9 -> "9", 12.5 -> "12.5" (std::to_string writes "9.000000").
-std::string seconds_text(double s) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", s);
-  return text;
-}
-
 std::string param_string(const ComponentSpec& c, const char* key, const std::string& fallback) {
   const YAML::Node n = config::detail::child(c.params, key);
   return n.IsDefined() && n.IsScalar() ? n.Scalar() : fallback;
@@ -145,7 +138,7 @@ NavigationResult run_navigation(const NavigationOptions& options) {
   if (plant == "ideal" || plant == "realistic") {
     sim_params.plant = plant == "ideal" ? sim::PlantProfile::kIdeal : sim::PlantProfile::kRealistic;
   } else if (!plant.empty()) {
-    throw Error("navigation: plant '" + plant + "' is not ideal or realistic");
+    throw Error(graph_file + ": component '" + sim_c->name + "': plant '" + plant + "' is not ideal or realistic");
   }
   if (options.plant) sim_c->params["plant"] = *options.plant;
   for (const auto& [key, value] : options.sim_params) sim_c->params[key] = value;
@@ -154,10 +147,12 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     const std::string set = param_string(*indi_c, "lockstep_odometry_latency_s", "0");
     char* end = nullptr;
     const double set_s = std::strtod(set.c_str(), &end);  // not a number: the component's loader says so
-    if (end != set.c_str() && *end == '\0' && std::abs(set_s - sim_params.odometry_latency_s()) > 1e-9) {
+    // Used only in INDI's lockstep (lockstep_control_period_s > 0).
+    const bool lockstep = std::strtod(param_string(*indi_c, "lockstep_control_period_s", "0").c_str(), nullptr) > 0.0;
+    if (lockstep && end != set.c_str() && *end == '\0' && std::abs(set_s - sim_params.odometry_latency_s()) > 1e-9) {
       throw Error(graph_file + ": component '" + indi_c->name + "': lockstep_odometry_latency_s is " + set +
                   " s but the simulator's " + sim::to_string(sim_params.plant) + " plant delivers odometry " +
-                  seconds_text(sim_params.odometry_latency_s()) + " s late");
+                  config::detail::number_text(sim_params.odometry_latency_s()) + " s late");
     }
   }
 
@@ -401,6 +396,7 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         result.collisions = std::max(result.collisions, static_cast<int>(value_of(m, "collisions", 0.0)));
         result.lockstep_timeouts =
             std::max(result.lockstep_timeouts, static_cast<int>(value_of(m, "lockstep_timeouts", 0.0)));
+        result.dropped_clouds = std::max(result.dropped_clouds, static_cast<int>(value_of(m, "dropped_clouds", 0.0)));
         result.dropped_sensor_samples =
             std::max(result.dropped_sensor_samples,
                      static_cast<int>(value_of(m, "dropped_clouds", 0.0) + value_of(m, "dropped_imu", 0.0) +
@@ -436,11 +432,13 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         break;
       }
       if (sim_t > options.max_sim_time_s) {
-        result.failure = "mission not over after " + seconds_text(options.max_sim_time_s) + " s of sim time";
+        result.failure =
+            "mission not over after " + config::detail::number_text(options.max_sim_time_s) + " s of sim time";
         break;
       }
       if (result.wall_time_s > options.max_wall_time_s) {
-        result.failure = "mission not over after " + seconds_text(options.max_wall_time_s) + " s of wall time";
+        result.failure =
+            "mission not over after " + config::detail::number_text(options.max_wall_time_s) + " s of wall time";
         break;
       }
       if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -489,6 +487,7 @@ nlohmann::json to_json(const NavigationResult& r) {
   j["min_reference_clearance_time_s"] = r.min_reference_clearance_time_s;
   j["lockstep_timeouts"] = r.lockstep_timeouts;
   j["dropped_sensor_samples"] = r.dropped_sensor_samples;
+  j["dropped_clouds"] = r.dropped_clouds;
   j["distance_m"] = r.distance_m;
   j["flight_distance_m"] = r.flight_distance_m;
   j["sim_time_s"] = r.sim_time_s;

@@ -33,11 +33,14 @@ class HoldReference final : public Reference {
   ReferencePoint point_;
 };
 
-/// A stop from the estimate's motion: one quintic piece p(u) = p0 + v0 T (u - u^3 + u^4 / 2), u = tau / T,
-/// so v = v0 (1 - 3u^2 + 2u^3) goes from v0 to 0 and a is 0 at both ends with its peak 1.5 |v0| / T at
-/// u = 1/2; T = max(1.5 |v0| / max_decel_mps2, min_duration_s). In the estimate's mode: on the ground
-/// along the horizontal velocity (eta -1 when it points behind the heading), at the contact height;
-/// in the air in 3-D, with the heading held (YawPolicy::kConstant at the estimate's heading). What
+/// A stop from the estimate's motion: one trajectory piece (quartic: c5 = 0) p(u) = p0 + v0 T (u - u^3 +
+/// u^4 / 2), u = tau / T, so v = v0 (1 - 3u^2 + 2u^3) goes from v0 to 0 and a is 0 at both ends with its
+/// peak 1.5 |v0| / T at u = 1/2 (the jerk jumps to -6 v0 / T^2 at the start); T = max(1.5 |v0| /
+/// max_decel_mps2, min_duration_s). In the estimate's mode: on the ground along the heading (the
+/// velocity's component along it; eta -1 when it points behind), at the contact height; in the air in
+/// 3-D, with the heading held (YawPolicy::kConstant at the estimate's heading), and a sinking stop
+/// shortened so that it ends no lower than 5 cm above the contact height. A straight stop, not one
+/// along the path the planner checked: at most 0.75 |v0|^2 / max_decel_mps2 long. What
 /// the NMPC tracks when the trajectory's publisher goes away: a step to a HoldReference at speed
 /// pitched the braking vehicle onto its rotors. Throws std::invalid_argument on an unusable
 /// estimate or a non-positive deceleration.

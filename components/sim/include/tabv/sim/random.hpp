@@ -10,6 +10,21 @@
 
 namespace tabv::sim {
 
+/// Every stream id of the simulator's random numbers, in one place so that no two sources share one.
+namespace stream {
+constexpr std::uint64_t kImu = 1;          ///< IMU noise (simulator.cpp)
+constexpr std::uint64_t kOdometry = 2;     ///< odometry noise
+constexpr std::uint64_t kRotorSpeed = 3;   ///< rotor-speed noise
+constexpr std::uint64_t kDepth = 4;        ///< depth noise
+constexpr std::uint64_t kPlantError = 5;   ///< the realistic plant's parameter errors (plant_effects.cpp)
+constexpr std::uint64_t kWind = 6;         ///< gusts
+constexpr std::uint64_t kVibration = 7;    ///< IMU vibration noise
+constexpr std::uint64_t kForest = 101;     ///< a seeded forest's placement (world_file.cpp)
+constexpr std::uint64_t kDropCloud = 201;  ///< the sim component's fault injection (drop_*_fraction)
+constexpr std::uint64_t kDropImu = 202;
+constexpr std::uint64_t kDropRotorSpeed = 203;
+}  // namespace stream
+
 /// SplitMix64 finaliser: a well-mixed 64-bit hash, used to derive stream seeds.
 inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
   std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);

@@ -102,6 +102,7 @@ struct NavigationResult {
   double min_reference_clearance_m = std::numeric_limits<double>::infinity();
   double min_reference_clearance_time_s = 0.0;
   int lockstep_timeouts = 0;
+  int dropped_clouds = 0;          ///< of which depth clouds
   int dropped_sensor_samples = 0;  ///< clouds, IMU and rotor-speed samples the simulator did not publish (faults)
   double distance_m = 0.0;
   double flight_distance_m = 0.0;

@@ -52,6 +52,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -164,12 +165,12 @@ class SimComponent final : public Component {
                                 : model::load_vehicle_params(ctx.resolve_path(p_.vehicle_file, "vehicle_file"));
     SimParams sim_params =
         p_.sim_file.empty() ? SimParams{} : load_sim_params(ctx.resolve_path(p_.sim_file, "sim_file"));
-    if (p_.plant == "ideal") {
-      sim_params.plant = PlantProfile::kIdeal;
-    } else if (p_.plant == "realistic") {
-      sim_params.plant = PlantProfile::kRealistic;
-    } else if (!p_.plant.empty()) {
-      throw Error("component '" + ctx.name() + "': param plant: '" + p_.plant + "' is not ideal, realistic or empty");
+    if (!p_.plant.empty()) {
+      const std::optional<PlantProfile> plant = plant_from_name(p_.plant);
+      if (!plant) {
+        throw Error("component '" + ctx.name() + "': param plant: '" + p_.plant + "' is not ideal, realistic or empty");
+      }
+      sim_params.plant = *plant;
     }
     World world =
         p_.world_file.empty() ? World() : load_world(ctx.resolve_path(p_.world_file, "world_file"), ctx.seed());

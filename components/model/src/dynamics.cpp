@@ -230,6 +230,11 @@ void ChainStage(const FullJacobian& jac, const FullJacobian& S, FullJacobian* ou
 
 const char* ToString(Mode mode) { return mode == Mode::kTerrestrial ? "terrestrial" : "aerial"; }
 
+double yaw_rad_of_quaternion(double qw, double qx, double qy, double qz) {
+  // x_B = R e1; its ground-plane direction is (R_00, R_10).
+  return std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
+}
+
 bool DynamicsParams::IsValid(std::string* error) const {
   if (!std::isfinite(constraint_stabilization_rate_radps) || constraint_stabilization_rate_radps < 0.0) {
     if (error != nullptr) {

@@ -3,28 +3,37 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace tabv {
 namespace nmpc {
+namespace {
 
-double heading_of_quaternion(double qw, double qx, double qy, double qz) {
-  // x_B = R e1; its ground-plane direction is (R_00, R_10).
-  return std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
+// The heading of an estimate whose position and attitude (and, with `velocity`, velocity) are
+// usable; throws std::invalid_argument naming `who` otherwise.
+double usable_heading(const StateEstimate& estimate, bool velocity, const char* who) {
+  const model::State& x = estimate.x;
+  const Eigen::Vector4d q = x.segment<4>(model::kQuat);
+  if (!x.segment<3>(model::kPos).allFinite() || (velocity && !x.segment<3>(model::kVel).allFinite()) ||
+      !q.allFinite() || q.norm() < 1e-6) {
+    throw std::invalid_argument(std::string(who) + ": the estimate's position" + (velocity ? ", velocity" : "") +
+                                " or quaternion is not usable");
+  }
+  const Eigen::Vector4d qn = q.normalized();
+  return model::yaw_rad_of_quaternion(qn(0), qn(1), qn(2), qn(3));
 }
+
+}  // namespace
 
 HoldReference::HoldReference(const model::FlatnessMap& flatness, const StateEstimate& estimate) {
   const model::State& x = estimate.x;
-  const Eigen::Vector4d q = x.segment<4>(model::kQuat);
-  if (!x.segment<3>(model::kPos).allFinite() || !q.allFinite() || q.norm() < 1e-6) {
-    throw std::invalid_argument("HoldReference: the estimate's position or quaternion is not usable");
-  }
-  const Eigen::Vector4d qn = q.normalized();
+  const double psi = usable_heading(estimate, false, "HoldReference");
   model::FlatOutput in;
   in.p_W = x.segment<3>(model::kPos);
   in.mode = estimate.mode;
   in.heading = model::HeadingSource::kGiven;
-  in.psi_rad = heading_of_quaternion(qn(0), qn(1), qn(2), qn(3));
+  in.psi_rad = psi;
   in.psi_hint_rad = in.psi_rad;  // the terrestrial map holds the hint when the vehicle stands still
   model::FlatState out;
   flatness.evaluate(in, &out);
@@ -41,16 +50,10 @@ std::shared_ptr<const model::Trajectory> stop_trajectory(const StateEstimate& es
                                                          const model::FlatnessParams& flatness, double max_decel_mps2,
                                                          double min_duration_s) {
   const model::State& x = estimate.x;
-  const Eigen::Vector4d q = x.segment<4>(model::kQuat);
-  if (!x.segment<3>(model::kPos).allFinite() || !x.segment<3>(model::kVel).allFinite() || !q.allFinite() ||
-      q.norm() < 1e-6) {
-    throw std::invalid_argument("stop_trajectory: the estimate's position, velocity or quaternion is not usable");
-  }
+  const double psi = usable_heading(estimate, true, "stop_trajectory");
   if (!(max_decel_mps2 > 0.0) || !(min_duration_s > 0.0)) {
     throw std::invalid_argument("stop_trajectory: max_decel_mps2 and min_duration_s must be > 0");
   }
-  const Eigen::Vector4d qn = q.normalized();
-  const double psi = heading_of_quaternion(qn(0), qn(1), qn(2), qn(3));
   const bool ground = estimate.mode == model::Mode::kTerrestrial;
   Eigen::Vector3d v0 = x.segment<3>(model::kVel);
   if (ground) {  // on its wheels the vehicle moves along its heading only: the rest is slip

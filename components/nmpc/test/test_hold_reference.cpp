@@ -30,11 +30,11 @@ Eigen::Quaterniond zyx(double yaw, double pitch, double roll) {
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
 }
 
-TEST(HoldReference, HeadingIsTheZyxYaw) {
+TEST(HoldReference, HeadingOfAQuaternionIsTheZyxYaw) {
   for (double yaw : {-3.0, -1.2, 0.0, 0.4, 2.9}) {
     for (double pitch : {-0.4, 0.0, 0.3}) {
       const Eigen::Quaterniond q = zyx(yaw, pitch, 0.2);
-      EXPECT_NEAR(heading_of_quaternion(q.w(), q.x(), q.y(), q.z()), yaw, 1e-12) << yaw << " " << pitch;
+      EXPECT_NEAR(model::yaw_rad_of_quaternion(q.w(), q.x(), q.y(), q.z()), yaw, 1e-12) << yaw << " " << pitch;
     }
   }
 }

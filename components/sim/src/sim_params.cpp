@@ -19,6 +19,13 @@ bool fail(std::string* error, const std::string& field, const std::string& reaso
 const char* to_string(Integrator integrator) { return config::detail::enum_name(integrator); }
 const char* to_string(PlantProfile plant) { return config::detail::enum_name(plant); }
 
+std::optional<PlantProfile> plant_from_name(const std::string& name) {
+  for (const auto& [value, value_name] : config::EnumNames<PlantProfile>::kValues) {
+    if (name == value_name) return value;
+  }
+  return std::nullopt;
+}
+
 bool ParameterErrorParams::check_consistency(std::string* error) const {
   if (com_offset_max_m < com_offset_min_m) return fail(error, "com_offset_max_m", "must be >= com_offset_min_m");
   return true;

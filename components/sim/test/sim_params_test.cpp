@@ -95,6 +95,15 @@ TEST(SimParams, YamlSelectsThePlantProfile) {
 
 // The sim README's table of the plant profile's params is what describe() lists, so that the two
 // cannot drift (the failure prints the table to paste between the README's markers).
+TEST(SimParams, PlantNamesRoundTripAndOthersAreRefused) {
+  for (PlantProfile plant : {PlantProfile::kIdeal, PlantProfile::kRealistic}) {
+    ASSERT_TRUE(plant_from_name(to_string(plant)).has_value()) << to_string(plant);
+    EXPECT_EQ(*plant_from_name(to_string(plant)), plant);
+  }
+  EXPECT_EQ(*plant_from_name("realistic"), PlantProfile::kRealistic);
+  for (const char* bad : {"", "Ideal", "realistic ", "real", "?"}) EXPECT_FALSE(plant_from_name(bad)) << bad;
+}
+
 TEST(SimParams, ReadmeTableOfThePlantProfileIsCurrent) {
   std::vector<config::Field> fields;
   for (const config::Field& f : config::describe<SimParams>()) {

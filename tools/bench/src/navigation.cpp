@@ -135,10 +135,12 @@ NavigationResult run_navigation(const NavigationOptions& options) {
   const std::string sim_file = param_string(*sim_c, "sim_file", "");
   sim::SimParams sim_params = sim_file.empty() ? sim::SimParams{} : sim::load_sim_params(resolve(sim_file, graph_file));
   const std::string plant = options.plant ? *options.plant : param_string(*sim_c, "plant", "");
-  if (plant == "ideal" || plant == "realistic") {
-    sim_params.plant = plant == "ideal" ? sim::PlantProfile::kIdeal : sim::PlantProfile::kRealistic;
-  } else if (!plant.empty()) {
-    throw Error(graph_file + ": component '" + sim_c->name + "': plant '" + plant + "' is not ideal or realistic");
+  if (!plant.empty()) {
+    const std::optional<sim::PlantProfile> profile = sim::plant_from_name(plant);
+    if (!profile) {
+      throw Error(graph_file + ": component '" + sim_c->name + "': plant '" + plant + "' is not ideal or realistic");
+    }
+    sim_params.plant = *profile;
   }
   if (options.plant) sim_c->params["plant"] = *options.plant;
   for (const auto& [key, value] : options.sim_params) sim_c->params[key] = value;

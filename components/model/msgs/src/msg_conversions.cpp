@@ -7,9 +7,7 @@
 
 namespace tabv::model {
 
-double yaw_rad_from_msg(const tabv_msgs_Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
+double yaw_rad_from_msg(const tabv_msgs_Quaternion& q) { return yaw_rad_of_quaternion(q.w, q.x, q.y, q.z); }
 
 Mode mode_from_msg(const tabv_msgs_Mode& mode) {
   const std::int32_t v = enum_bits(mode);

@@ -60,6 +60,10 @@ enum class Mode { kTerrestrial, kAerial };
 /// Name of a mode ("terrestrial" / "aerial").
 const char* ToString(Mode mode);
 
+/// Heading psi of an attitude q_WB = (w, x, y, z): the yaw of x_B projected on the ground plane (ZYX
+/// Euler yaw), rad in (-pi, pi].
+double yaw_rad_of_quaternion(double qw, double qx, double qy, double qz);
+
 // State layout of x = [p, q, v, w].
 constexpr int kNx = 13;     ///< state dimension
 constexpr int kNu = 4;      ///< input dimension

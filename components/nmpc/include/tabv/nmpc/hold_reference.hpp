@@ -49,9 +49,5 @@ std::shared_ptr<const model::Trajectory> stop_trajectory(const StateEstimate& es
                                                          const model::FlatnessParams& flatness, double max_decel_mps2,
                                                          double min_duration_s = 0.2);
 
-/// Heading psi of a body attitude q_WB = (w, x, y, z): the yaw of x_B projected onto the ground
-/// plane (ZYX Euler yaw), rad in (-pi, pi].
-double heading_of_quaternion(double qw, double qx, double qy, double qz);
-
 }  // namespace nmpc
 }  // namespace tabv

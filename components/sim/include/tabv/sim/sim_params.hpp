@@ -5,6 +5,7 @@
 /// depth camera (87° x 58°, 160 x 120, 0.2-8 m, 15 Hz), odometry at 200 Hz.
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -396,6 +397,8 @@ struct SimParams {
 
 const char* to_string(Integrator integrator);
 const char* to_string(PlantProfile plant);
+/// The plant profile named `name` ("ideal" or "realistic"); std::nullopt for any other name.
+std::optional<PlantProfile> plant_from_name(const std::string& name);
 
 /// Reads SimParams from a YAML mapping with the field names above as keys (nested maps for
 /// mismatch, realistic, imu, odometry, rotor_speed, depth; integrator "leapfrog", "euler" or "rk4";

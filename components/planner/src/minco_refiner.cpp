@@ -99,6 +99,14 @@ TrajectoryCost::TrajectoryCost(const RefinerOptions& options, const PlannerLimit
   minco_.set_conditions(problem.head, problem.tail, m_);
   grad_c_.resize(6 * m_, 3);
   partial_T_.resize(m_);
+  const std::size_t samples = static_cast<std::size_t>(m_) * static_cast<std::size_t>(options_.samples_per_piece);
+  clear_anchor_.assign(samples, Vec3::Zero());
+  clear_margin_.assign(samples, -1.0);  // < 0: query
+  if (field_ != nullptr && !field_->bounds().isEmpty()) {
+    has_box_ = true;
+    box_lo_ = field_->bounds().min();
+    box_hi_ = field_->bounds().max();
+  }
 }
 
 double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T, Eigen::Matrix3Xd* grad_q,
@@ -161,7 +169,21 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
           gp.z() += options_.weight_state * options_.ground_height_weight_per_m2 * 2.0 * dz;
           j.state += options_.ground_vertical_accel_weight_s4pm2 * a.z() * a.z();
           ga.z() += options_.weight_state * options_.ground_vertical_accel_weight_s4pm2 * 2.0 * a.z();
-        } else {
+        }
+        // Outside the map's horizontal bounds the field has no data (it holds its border value): the
+        // same weight as the flight band. Longer pieces bulge out there where a path follows the border.
+        if (has_box_) {
+          for (int axis = 0; axis < 2; ++axis) {
+            const double out = p[axis] < box_lo_[axis]   ? p[axis] - box_lo_[axis]
+                               : p[axis] > box_hi_[axis] ? p[axis] - box_hi_[axis]
+                                                         : 0.0;
+            if (out != 0.0) {
+              j.state += options_.flight_band_weight_per_m2 * out * out;
+              gp[axis] += options_.weight_state * options_.flight_band_weight_per_m2 * 2.0 * out;
+            }
+          }
+        }
+        if (!terrestrial) {
           // The flight band [ground body height, band top] (the search's height limits, Sec. IV-A).
           const double above = p.z() - z_top_;
           const double below = ground_z_ - p.z();
@@ -173,11 +195,18 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
         }
       }
       if (mask_.collision && field_ != nullptr) {  // eq. 24
-        Vec3 grad_d;
-        const double dist = field_->distance_and_gradient(p, &grad_d);
-        if (dist < ds) {
-          j.collision += ds - dist;
-          gp -= options_.weight_collision * grad_d;
+        // The field changes by at most the L1 distance (DistanceField's contract): a sample within
+        // d(anchor) - d_s of the point last queried for it is clear (no term, no gradient) without a query.
+        const std::size_t s = static_cast<std::size_t>(i * kappa + k);
+        if ((p - clear_anchor_[s]).lpNorm<1>() > clear_margin_[s]) {
+          Vec3 grad_d;
+          const double dist = field_->distance_and_gradient(p, &grad_d);
+          clear_anchor_[s] = p;
+          clear_margin_[s] = dist - ds;
+          if (dist < ds) {
+            j.collision += ds - dist;
+            gp -= options_.weight_collision * grad_d;
+          }
         }
       }
       if (mask_.nonholonomic && terrestrial) {  // eqs. 25-29
@@ -236,35 +265,77 @@ double TrajectoryCost::evaluate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd
 
 namespace {
 
-// x = [q (column-major, 3 (M-1)), tau (M)].
+// The decision vector x = [the free entries of q (column-major), tau (M)]. The height of a
+// waypoint between two terrestrial pieces is not free: it stays at the ground body height, so that a
+// stretch on the ground has p_z = z_g exactly ("height fixed on terrestrial pieces") and its height
+// terms are zero there, instead of the stiff penalty holding it (which slowed L-BFGS down).
+class DecisionVector {
+ public:
+  DecisionVector(const RefinerProblem& problem, double ground_z) : q_(problem.waypoints) {
+    const int m = static_cast<int>(problem.durations.size());
+    for (int k = 0; k + 1 < m; ++k) {
+      const bool ground = problem.modes[static_cast<std::size_t>(k)] == Mode::kTerrestrial &&
+                          problem.modes[static_cast<std::size_t>(k + 1)] == Mode::kTerrestrial;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (axis == 2 && ground) {
+          q_(2, k) = ground_z;
+        } else {
+          free_.push_back(3 * k + axis);
+        }
+      }
+    }
+    T_.resize(m);
+  }
+  int size() const { return static_cast<int>(free_.size()) + static_cast<int>(T_.size()); }
+  int num_free_q() const { return static_cast<int>(free_.size()); }
+  std::vector<double> pack(const Eigen::VectorXd& durations) const {
+    std::vector<double> x(static_cast<std::size_t>(size()));
+    for (std::size_t k = 0; k < free_.size(); ++k) x[k] = q_.data()[free_[k]];
+    for (int i = 0; i < T_.size(); ++i) x[free_.size() + static_cast<std::size_t>(i)] = tau_from_time(durations[i]);
+    return x;
+  }
+  /// q and T of x (q's fixed entries as set at construction).
+  void unpack(const double* x, Eigen::Matrix3Xd* q, Eigen::VectorXd* T) const {
+    *q = q_;
+    for (std::size_t k = 0; k < free_.size(); ++k) q->data()[free_[k]] = x[k];
+    T->resize(T_.size());
+    for (int i = 0; i < T_.size(); ++i) (*T)[i] = time_from_tau(x[free_.size() + static_cast<std::size_t>(i)]);
+  }
+  /// The gradient with respect to x from those with respect to q and T.
+  void gradient(const double* x, const Eigen::Matrix3Xd& gq, const Eigen::VectorXd& gT, double* g) const {
+    for (std::size_t k = 0; k < free_.size(); ++k) g[k] = gq.data()[free_[k]];
+    const std::size_t nq = free_.size();
+    for (int i = 0; i < gT.size(); ++i) {
+      g[nq + static_cast<std::size_t>(i)] = gT[i] * time_gradient_tau(x[nq + static_cast<std::size_t>(i)]);
+    }
+  }
+
+ private:
+  Eigen::Matrix3Xd q_;
+  std::vector<int> free_;
+  Eigen::VectorXd T_;
+};
+
 class CeresObjective final : public ceres::FirstOrderFunction {
  public:
-  CeresObjective(TrajectoryCost* cost, int* evaluations) : cost_(cost), evaluations_(evaluations) {
-    const int m = cost_->num_pieces();
-    q_.resize(3, m - 1);
-    T_.resize(m);
-    gq_.resize(3, m - 1);
-    gT_.resize(m);
-  }
-  int NumParameters() const override { return 3 * (cost_->num_pieces() - 1) + cost_->num_pieces(); }
+  CeresObjective(TrajectoryCost* cost, const DecisionVector* layout, int* evaluations)
+      : cost_(cost), layout_(layout), evaluations_(evaluations) {}
+  int NumParameters() const override { return layout_->size(); }
   bool Evaluate(const double* x, double* value, double* gradient) const override {
-    const int m = cost_->num_pieces();
-    const int nq = 3 * (m - 1);
-    for (int k = 0; k < nq; ++k) q_.data()[k] = x[k];
-    for (int i = 0; i < m; ++i) T_[i] = time_from_tau(x[nq + i]);
+    layout_->unpack(x, &q_, &T_);
     ++*evaluations_;
     if (gradient == nullptr) {
       *value = cost_->evaluate(q_, T_, nullptr, nullptr);
     } else {
       *value = cost_->evaluate(q_, T_, &gq_, &gT_);
-      for (int k = 0; k < nq; ++k) gradient[k] = gq_.data()[k];
-      for (int i = 0; i < m; ++i) gradient[nq + i] = gT_[i] * time_gradient_tau(x[nq + i]);  // chain rule
+      layout_->gradient(x, gq_, gT_, gradient);
     }
     return std::isfinite(*value);
   }
 
  private:
   TrajectoryCost* cost_;
+  const DecisionVector* layout_;
   int* evaluations_;
   mutable Eigen::Matrix3Xd q_;
   mutable Eigen::VectorXd T_;
@@ -319,14 +390,15 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
   }
 
   TrajectoryCost cost(options_, limits_, ground_z_, &field, problem, variant_.mask, variant_.extra.get());
-  const int nq = 3 * (m - 1);
-  std::vector<double> x(static_cast<std::size_t>(nq + m));
-  for (int k = 0; k < nq; ++k) x[static_cast<std::size_t>(k)] = problem.waypoints.data()[k];
-  for (int i = 0; i < m; ++i) x[static_cast<std::size_t>(nq + i)] = tau_from_time(problem.durations[i]);
-  cost.evaluate(problem.waypoints, problem.durations, nullptr, nullptr, &summary->initial);
+  const DecisionVector layout(problem, ground_z_);
+  std::vector<double> x = layout.pack(problem.durations);
+  Eigen::Matrix3Xd q;
+  Eigen::VectorXd T;
+  layout.unpack(x.data(), &q, &T);
+  cost.evaluate(q, T, nullptr, nullptr, &summary->initial);
 
   int evaluations = 0;
-  ceres::GradientProblem gradient_problem(new CeresObjective(&cost, &evaluations));
+  ceres::GradientProblem gradient_problem(new CeresObjective(&cost, &layout, &evaluations));
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
   solver_options.max_lbfgs_rank = options_.lbfgs_rank;
@@ -353,10 +425,7 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
       break;
     }
     CostTerms now;
-    Eigen::Matrix3Xd q(3, m - 1);
-    Eigen::VectorXd T(m);
-    for (int k = 0; k < nq; ++k) q.data()[k] = x[static_cast<std::size_t>(k)];
-    for (int i = 0; i < m; ++i) T[i] = time_from_tau(x[static_cast<std::size_t>(nq + i)]);
+    layout.unpack(x.data(), &q, &T);
     cost.evaluate(q, T, nullptr, nullptr, &now);
     const double penalties = now.state + now.collision + now.nonholonomic + now.extra;
     if (penalties < 1e-3 || now.total > previous * (1.0 - 1e-3)) break;
@@ -378,10 +447,7 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
   summary->message = ceres_summary.message;
   summary->cost_evaluations = evaluations;
 
-  result->waypoints.resize(3, m - 1);
-  result->durations.resize(m);
-  for (int k = 0; k < nq; ++k) result->waypoints.data()[k] = x[static_cast<std::size_t>(k)];
-  for (int i = 0; i < m; ++i) result->durations[i] = time_from_tau(x[static_cast<std::size_t>(nq + i)]);
+  layout.unpack(x.data(), &result->waypoints, &result->durations);
   cost.evaluate(result->waypoints, result->durations, nullptr, nullptr, &summary->final);
   if (!std::isfinite(summary->final.total)) {
     summary->status = RefinerStatus::kFailure;

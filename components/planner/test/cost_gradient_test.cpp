@@ -53,9 +53,16 @@ Fixture MakeFixture() {
   return f;
 }
 
-void CheckGradient(const CostMask& mask, const char* name, double max_flight_height_m = 3.0) {
+void CheckGradient(const CostMask& mask, const char* name, double max_flight_height_m = 3.0,
+                   double map_max_y_m = 10.0) {
   Fixture f = MakeFixture();
   f.limits.max_flight_height_m = max_flight_height_m;
+  if (map_max_y_m != 10.0) {
+    PrimitiveField cut(Eigen::AlignedBox3d(Eigen::Vector3d(-10, -10, -1), Eigen::Vector3d(10, map_max_y_m, 5)));
+    for (const CylinderObstacle& c : f.field.cylinders()) cut.add_cylinder(c);
+    for (const BoxObstacle& b : f.field.boxes()) cut.add_box(b);
+    f.field = cut;
+  }
   TrajectoryCost cost(f.options, f.limits, 0.12, &f.field, f.problem, mask);
   Eigen::Matrix3Xd gq;
   Eigen::VectorXd gT;
@@ -104,6 +111,44 @@ TEST(CostGradientTest, StateTermWithFlightBand) {
             wide.evaluate(f.problem.waypoints, f.problem.durations, nullptr, nullptr) + 1.0)
       << "the band's top must be crossed for the check to mean anything";
   CheckGradient(state_only, "J_s with the flight band", 0.35);
+}
+// The trajectory's y reaches about 1.2 m: with the map's bounds at y = 0.5 m the map-bounds part of
+// J_s is active beyond them.
+TEST(CostGradientTest, StateTermWithMapBounds) {
+  Fixture f = MakeFixture();
+  CostMask state_only = Only(false, true, false, false, false);
+  TrajectoryCost wide(f.options, f.limits, 0.12, &f.field, f.problem, state_only);
+  PrimitiveField cut(Eigen::AlignedBox3d(Eigen::Vector3d(-10, -10, -1), Eigen::Vector3d(10, 0.5, 5)));
+  TrajectoryCost narrow(f.options, f.limits, 0.12, &cut, f.problem, state_only);
+  ASSERT_GT(narrow.evaluate(f.problem.waypoints, f.problem.durations, nullptr, nullptr),
+            wide.evaluate(f.problem.waypoints, f.problem.durations, nullptr, nullptr) + 1.0)
+      << "the map's bounds must be crossed for the check to mean anything";
+  CheckGradient(state_only, "J_s with the map bounds", 3.0, 0.5);
+}
+// J_c skips the query of a sample that stays within its last query's margin (the field's L1
+// contract): after evaluations elsewhere, a cost object gives the same value and gradient as a
+// fresh one.
+TEST(CostGradientTest, CollisionTermSkipsQueriesExactly) {
+  Fixture f = MakeFixture();
+  const CostMask collision_only = Only(false, false, true, false, false);
+  TrajectoryCost used(f.options, f.limits, 0.12, &f.field, f.problem, collision_only);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 0.05);
+  Eigen::Matrix3Xd q = f.problem.waypoints;
+  Eigen::VectorXd T = f.problem.durations;
+  for (int step = 0; step < 20; ++step) {
+    for (int k = 0; k < q.size(); ++k) q.data()[k] += n(rng);
+    for (int i = 0; i < T.size(); ++i) T[i] = std::max(0.3, T[i] + n(rng));
+    Eigen::Matrix3Xd gq_used, gq_fresh;
+    Eigen::VectorXd gT_used, gT_fresh;
+    const double v_used = used.evaluate(q, T, &gq_used, &gT_used);
+    TrajectoryCost fresh(f.options, f.limits, 0.12, &f.field, f.problem, collision_only);
+    const double v_fresh = fresh.evaluate(q, T, &gq_fresh, &gT_fresh);
+    ASSERT_GT(v_fresh, 0.0);
+    EXPECT_DOUBLE_EQ(v_used, v_fresh) << "step " << step;
+    EXPECT_LT((gq_used - gq_fresh).cwiseAbs().maxCoeff(), 1e-12) << "step " << step;
+    EXPECT_LT((gT_used - gT_fresh).cwiseAbs().maxCoeff(), 1e-12) << "step " << step;
+  }
 }
 TEST(CostGradientTest, CollisionTerm) { CheckGradient(Only(false, false, true, false, false), "J_c"); }
 TEST(CostGradientTest, NonholonomicTerm) { CheckGradient(Only(false, false, false, true, false), "J_n"); }

@@ -91,7 +91,8 @@ bool heading_derivatives(const Eigen::Vector3d& v, const Eigen::Vector3d& a, con
                          Eigen::Vector3d* dphi_dot_da = nullptr, Eigen::Vector3d* dphi_ddot_dv = nullptr,
                          Eigen::Vector3d* dphi_ddot_da = nullptr, Eigen::Vector3d* dphi_ddot_dj = nullptr);
 
-/// The objective over (q, T): holds the MINCO workspace. Not thread-safe; one per solve.
+/// The objective over (q, T): holds the MINCO workspace and the collision samples' last queries.
+/// Not thread-safe; one per solve.
 class TrajectoryCost {
  public:
   TrajectoryCost(const RefinerOptions& options, const PlannerLimits& limits, double ground_body_height_m,
@@ -118,6 +119,13 @@ class TrajectoryCost {
   MincoS3 minco_;
   Eigen::MatrixXd grad_c_;
   Eigen::VectorXd partial_T_;
+  /// Per sample (i kappa + j): the point last queried for J_c and its distance less d_s. A sample
+  /// within that margin (L1) of it is clear without a query (DistanceField's contract).
+  std::vector<Eigen::Vector3d> clear_anchor_;
+  std::vector<double> clear_margin_;
+  bool has_box_ = false;  ///< the field's bounds (x, y) are known: leaving them costs in J_s
+  Eigen::Vector3d box_lo_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d box_hi_ = Eigen::Vector3d::Zero();
 };
 
 /// How a refinement ended (mirrors ceres::TerminationType, plus input errors).

@@ -50,7 +50,7 @@ const char* ToString(PlanStatus status) {
 
 std::vector<RefinerProblem> make_refiner_problems(const std::vector<PathPoint>& path, const StartState& start,
                                                   const Goal& goal, double ground_z, double rest_accel,
-                                                  double time_scale) {
+                                                  double time_scale, int primitives_per_piece) {
   std::vector<RefinerProblem> problems;
   const int n = static_cast<int>(path.size());
   if (n < 2) return problems;
@@ -66,13 +66,33 @@ std::vector<RefinerProblem> make_refiner_problems(const std::vector<PathPoint>& 
   cuts.push_back(n - 1);
   for (std::size_t s = 0; s + 1 < cuts.size(); ++s) {
     const int i0 = cuts[s], i1 = cuts[s + 1];
-    const int m = i1 - i0;
+    // Pieces: runs of primitives of one mode and direction, each split into groups of about
+    // primitives_per_piece (as even as the run allows); a group ends at its last primitive's end.
+    std::vector<int> ends;  // path index where each piece ends
+    for (int k = i0 + 1; k <= i1;) {
+      const PathPoint& first = path[static_cast<std::size_t>(k)];
+      int run_end = k;
+      while (run_end + 1 <= i1 && path[static_cast<std::size_t>(run_end + 1)].piece_mode == first.piece_mode &&
+             path[static_cast<std::size_t>(run_end + 1)].direction == first.direction) {
+        ++run_end;
+      }
+      const int run = run_end - k + 1;
+      const int groups = (run + primitives_per_piece - 1) / primitives_per_piece;
+      for (int g = 1; g <= groups; ++g) ends.push_back(k - 1 + (run * g + groups - 1) / groups);
+      k = run_end + 1;
+    }
+    const int m = static_cast<int>(ends.size());
     RefinerProblem pb;
     pb.waypoints.resize(3, m - 1);
     pb.durations.resize(m);
+    int begin = i0;
     for (int k = 0; k < m; ++k) {
-      const PathPoint& pt = path[static_cast<std::size_t>(i0 + k + 1)];
-      pb.durations[k] = pt.duration_s * time_scale;
+      const int end = ends[static_cast<std::size_t>(k)];
+      const PathPoint& pt = path[static_cast<std::size_t>(end)];
+      double duration = 0.0;
+      for (int j = begin + 1; j <= end; ++j) duration += path[static_cast<std::size_t>(j)].duration_s;
+      begin = end;
+      pb.durations[k] = duration * time_scale;
       pb.modes.push_back(pt.piece_mode);
       pb.directions.push_back(pt.direction);
       if (k + 1 < m) {
@@ -206,8 +226,8 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
       if (attempt == 2) options.max_iterations *= 2;
       const MincoRefiner refiner(options, limits_, vehicle_, cost_);
       const double scale = attempt == 2 ? retry_.relaxed_time_scale : 1.0;
-      std::vector<RefinerProblem> problems =
-          make_refiner_problems(result.search.path, start, goal, ground_z_, options.rest_accel_mps2, scale);
+      std::vector<RefinerProblem> problems = make_refiner_problems(
+          result.search.path, start, goal, ground_z_, options.rest_accel_mps2, scale, options.primitives_per_piece);
       bool ok = true;
       for (RefinerProblem& pb : problems) {
         RefinerResult rr;

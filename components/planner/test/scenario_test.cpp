@@ -338,5 +338,47 @@ TEST(RefinerProblemsTest, CuspSplitsIntoStretchesWithRestEnds) {
   for (int eta : problems[1].directions) EXPECT_EQ(eta, -1);
 }
 
+// Merged pieces: runs of one mode are split into about primitives_per_piece primitives each, never
+// across a mode change; the durations add up and each piece ends on its last primitive's end.
+TEST(RefinerProblemsTest, PrimitivesOfOneModeMergeIntoPieces) {
+  // 4 driven primitives, 3 flown (the last a landing), 2 driven.
+  const Mode piece_modes[10] = {Mode::kTerrestrial, Mode::kTerrestrial, Mode::kTerrestrial, Mode::kTerrestrial,
+                                Mode::kTerrestrial, Mode::kAerial,      Mode::kAerial,      Mode::kAerial,
+                                Mode::kTerrestrial, Mode::kTerrestrial};
+  std::vector<PathPoint> path(10);
+  for (int k = 0; k < 10; ++k) {
+    PathPoint& pt = path[static_cast<std::size_t>(k)];
+    pt.p_W = Eigen::Vector3d(0.5 * k, 0.1 * k, (k >= 5 && k <= 6) ? 1.0 : 0.12);
+    pt.piece_mode = piece_modes[k];
+    pt.mode = (k >= 5 && k <= 6) ? Mode::kAerial : Mode::kTerrestrial;
+    pt.duration_s = k == 0 ? 0.0 : 0.4 + 0.01 * k;
+  }
+  const std::vector<RefinerProblem> problems =
+      make_refiner_problems(path, GroundStart(0, 0, 0), GroundGoal(4.5, 0.9, 0), 0.12, 1.0, 1.0, 3);
+  ASSERT_EQ(problems.size(), 1u);
+  const RefinerProblem& pb = problems[0];
+  // Path indices where the pieces end: 2, 4 (the run of 4 as 2 + 2), 7 (the flight), 9.
+  const int ends[4] = {2, 4, 7, 9};
+  ASSERT_EQ(pb.durations.size(), 4);
+  ASSERT_EQ(pb.waypoints.cols(), 3);
+  const Mode modes[4] = {Mode::kTerrestrial, Mode::kTerrestrial, Mode::kAerial, Mode::kTerrestrial};
+  int begin = 0;
+  for (int i = 0; i < 4; ++i) {
+    double duration = 0.0;
+    for (int k = begin + 1; k <= ends[i]; ++k) duration += path[static_cast<std::size_t>(k)].duration_s;
+    begin = ends[i];
+    EXPECT_NEAR(pb.durations[i], duration, 1e-12) << "piece " << i;
+    EXPECT_EQ(pb.modes[static_cast<std::size_t>(i)], modes[i]) << "piece " << i;
+    if (i < 3) {
+      EXPECT_NEAR((pb.waypoints.col(i) - path[static_cast<std::size_t>(ends[i])].p_W).norm(), 0.0, 1e-12)
+          << "piece " << i;
+    }
+  }
+  // One primitive per piece: the path as it is.
+  EXPECT_EQ(
+      make_refiner_problems(path, GroundStart(0, 0, 0), GroundGoal(4.5, 0.9, 0), 0.12, 1.0, 1.0, 1)[0].durations.size(),
+      9);
+}
+
 }  // namespace
 }  // namespace tabv::planner

@@ -101,9 +101,10 @@ class Planner {
 };
 
 /// The refinement problems of a search path: one per stretch between cusps, with the head and tail
-/// conditions of the start, the goal and the stops (time_scale multiplies the durations).
+/// conditions of the start, the goal and the stops (time_scale multiplies the durations). Up to
+/// primitives_per_piece consecutive primitives of one mode and direction make one piece.
 std::vector<RefinerProblem> make_refiner_problems(const std::vector<PathPoint>& path, const StartState& start,
                                                   const Goal& goal, double ground_body_height_m, double rest_accel_mps2,
-                                                  double time_scale);
+                                                  double time_scale, int primitives_per_piece = 1);
 
 }  // namespace tabv::planner

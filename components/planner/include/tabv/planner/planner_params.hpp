@@ -142,13 +142,17 @@ struct RefinerOptions {
   /// the samples, and an exact penalty settles on the bound, so between samples it would be exceeded.
   double limit_margin = 0.85;
   int samples_per_piece = 16;  ///< kappa_i of the penalty sums
+  /// Consecutive search primitives of one mode and direction merged into one MINCO piece (their inner
+  /// end points dropped from q): fewer, longer pieces give a smoother initial guess (the primitives'
+  /// yaw-rate steps are not interpolated) and fewer variables, so L-BFGS converges in fewer iterations.
+  int primitives_per_piece = 3;
   /// Heading-rate terms are off below this horizontal speed and fade in up to twice it (eqs. 25-26
   /// are singular at v = 0).
   double min_heading_speed_mps = 0.05;
   /// Acceleration along the heading at a terrestrial start or goal at rest, so that the heading of
   /// eq. 8 is defined there and equals the goal heading ("align the velocity with the heading").
   double rest_accel_mps2 = 1.0;
-  int max_iterations = 300;
+  int max_iterations = 150;
   double max_solver_time_s = 0.5;
   double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-8;
@@ -169,6 +173,7 @@ struct RefinerOptions {
     v("flight_band_weight_per_m2", flight_band_weight_per_m2,
       {"1/m^2", 0.0, 1.0e9, "aerial height outside the flight band, weight inside J_s"});
     v("samples_per_piece", samples_per_piece, {"", 2, 1000, "kappa: penalty samples per piece"});
+    v("primitives_per_piece", primitives_per_piece, {"", 1, 20, "search primitives merged into one MINCO piece"});
     v("min_heading_speed_mps", min_heading_speed_mps, {"m/s", 0.0, 5.0, "no heading terms below this speed"});
     v("rest_accel_mps2", rest_accel_mps2, {"m/s^2", 0.0, 10.0, "acceleration along the heading at rest ends"});
     v("max_iterations", max_iterations, {"", 1, 1.0e6, "L-BFGS iterations"});

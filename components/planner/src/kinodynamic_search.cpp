@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <queue>
 #include <sstream>
@@ -46,14 +47,20 @@ struct Key {
   }
 };
 struct KeyHash {
+  // The fields folded into one word and mixed (splitmix64's finaliser): the multiply-xor of the
+  // fields alone left long bucket chains in the closed set's table.
   std::size_t operator()(const Key& k) const {
-    std::size_t h = static_cast<std::size_t>(k.x) * 73856093u;
-    h ^= static_cast<std::size_t>(k.y) * 19349663u;
-    h ^= static_cast<std::size_t>(k.z) * 83492791u;
-    h ^= static_cast<std::size_t>(k.yaw) * 2654435761u;
-    h ^= static_cast<std::size_t>(k.speed) * 40503u;
-    h ^= static_cast<std::size_t>(k.mode) * 97u;
-    return h;
+    std::uint64_t h = static_cast<std::uint32_t>(k.x);
+    h = h * 0x9E3779B97F4A7C15ull + static_cast<std::uint32_t>(k.y);
+    h = h * 0x9E3779B97F4A7C15ull + static_cast<std::uint32_t>(k.z);
+    h = h * 0x9E3779B97F4A7C15ull + (static_cast<std::uint32_t>(k.yaw) << 8 ^ static_cast<std::uint32_t>(k.speed) << 1 ^
+                                     static_cast<std::uint32_t>(k.mode));
+    h ^= h >> 30;
+    h *= 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 27;
+    h *= 0x94D049BB133111EBull;
+    h ^= h >> 31;
+    return static_cast<std::size_t>(h);
   }
 };
 
@@ -194,6 +201,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
   std::vector<Node> nodes;
   nodes.reserve(static_cast<std::size_t>(std::min(params_.max_expansions, 4096)) * 8);
   std::unordered_map<Key, int, KeyHash> best;
+  best.reserve(nodes.capacity());
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
 
   auto key_of = [&](const Node& n) {
@@ -234,7 +242,7 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
   const double heuristic_t0 = now_s_();
   {
     const double z_fly = std::min(z_max, hi.z()) - limits_.vehicle_radius_m;
-    const double climb_step = std::max(hr, 0.2);
+    const double climb_step = std::max(hr, limits_.safety_distance_m);
     const double drive_rate = 1.0 / vmax, fly_rate = (1.0 + params_.aerial_cost_per_s) / vmax;
     auto rate_of = [&](std::size_t c) {
       if (!std::isnan(cell_rate[c])) return cell_rate[c];
@@ -366,15 +374,15 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
   auto push = [&](Node&& n, int parent_index, const Key& parent_key) {
     const Key k = key_of(n);
     if (k == parent_key) return;  // no progress out of the parent's cell
-    auto it = best.find(k);
-    if (it != best.end()) {
+    const int index = static_cast<int>(nodes.size());
+    const auto [it, inserted] = best.try_emplace(k, index);
+    if (!inserted) {
       const Node& old = nodes[static_cast<std::size_t>(it->second)];
       if (old.closed || old.g <= n.g) return;
+      it->second = index;
     }
     n.parent = parent_index;
-    const int index = static_cast<int>(nodes.size());
     nodes.push_back(std::move(n));
-    best[k] = index;
     open.push({nodes.back().g + heuristic(nodes.back()), index});
     ++summary.generated_nodes;
   };
@@ -405,7 +413,8 @@ SearchSummary KinodynamicSearch::Search(const StartState& start, const Goal& goa
     open.pop();
     Node current = nodes[static_cast<std::size_t>(top.index)];
     const Key current_key = key_of(current);
-    if (current.closed || best[current_key] != top.index) continue;
+    if (current.closed) continue;
+    if (const auto it = best.find(current_key); it == best.end() || it->second != top.index) continue;
     nodes[static_cast<std::size_t>(top.index)].closed = true;
     if (is_goal(current)) {
       // Path from the root to this node.

@@ -9,6 +9,14 @@
 #include "tabv/planner/minco_refiner.hpp"
 
 namespace tabv::planner {
+namespace {
+
+// Terrestrial samples whose heading rate or acceleration is above this fraction of its bound are
+// refined: kRefineSteps - 1 extra samples on each side, at 1 / kRefineSteps of the period.
+constexpr double kRefineFraction = 0.9;
+constexpr int kRefineSteps = 5;
+
+}  // namespace
 
 VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& field, const PlannerLimits& limits,
                     double ground_body_height_m, const VerifyParams& params) {
@@ -85,6 +93,25 @@ VerifyReport verify(const model::Trajectory& trajectory, const DistanceField& fi
         fail(t, "ground height deviation", dev, params.ground_height_tolerance_m);
       double w = 0.0, wd = 0.0;
       if (heading_derivatives(d[1], d[2], d[3], params.min_heading_speed_mps, &w, &wd)) {
+        // Heading rates change fast in a tight turn: near a bound the peak may lie between two
+        // samples, so such a sample is refined at a fifth of the period on both sides.
+        const double w_bound = tol * limits.max_heading_rate_radps, wd_bound = tol * limits.max_heading_accel_radps2;
+        if (std::abs(w) > kRefineFraction * w_bound || std::abs(wd) > kRefineFraction * wd_bound) {
+          const double step = duration / (n - 1) / kRefineSteps;
+          Eigen::Vector3d e[5];
+          for (int j = -kRefineSteps + 1; j < kRefineSteps; ++j) {
+            const double tj = t + j * step;
+            if (j == 0 || tj < 0.0 || tj > duration) continue;
+            trajectory.flat_derivatives(tj, e);
+            double wj = 0.0, wdj = 0.0;
+            if (trajectory.mode_at(tj) != model::Mode::kTerrestrial ||
+                !heading_derivatives(e[1], e[2], e[3], params.min_heading_speed_mps, &wj, &wdj)) {
+              continue;
+            }
+            if (std::abs(wj) > std::abs(w)) w = wj;
+            if (std::abs(wdj) > std::abs(wd)) wd = wdj;
+          }
+        }
         r.max_heading_rate_radps = std::max(r.max_heading_rate_radps, std::abs(w));
         r.max_heading_accel_radps2 = std::max(r.max_heading_accel_radps2, std::abs(wd));
         if (std::abs(w) > tol * limits.max_heading_rate_radps) {

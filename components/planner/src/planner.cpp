@@ -223,7 +223,12 @@ PlanResult Planner::Plan(const StartState& start, const Goal& goal, const Distan
       result.backend_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     } else {
       RefinerOptions options = refiner_options_;
-      if (attempt == 2) options.max_iterations *= 2;
+      // The relaxed attempt: twice the iterations and one primitive per piece (the search path's
+      // own waypoints: where the merged pieces cut a corner into d_s, this keeps to the path).
+      if (attempt == 2) {
+        options.max_iterations *= 2;
+        options.primitives_per_piece = 1;
+      }
       const MincoRefiner refiner(options, limits_, vehicle_, cost_);
       const double scale = attempt == 2 ? retry_.relaxed_time_scale : 1.0;
       std::vector<RefinerProblem> problems = make_refiner_problems(

@@ -7,7 +7,7 @@
 ///   1. re-time attempt 0: the same waypoints with every duration times retime_scale (one MINCO solve,
 ///      no optimisation). Slower is the usual cure of a bound overshot between penalty samples;
 ///   2. refine the search path again with its durations times relaxed_time_scale (a relaxed
-///      allocation) and twice the iterations;
+///      allocation), twice the iterations and one primitive per piece (the path's own waypoints);
 ///   3. search again with the clearance widened by reseed_clearance_m (another seed path), refine.
 /// If the search of attempt 0 finds no path (open set exhausted) and d_s is above the vehicle radius,
 /// it searches once more keeping only radius + narrow_clearance_margin_m (a vehicle that is already

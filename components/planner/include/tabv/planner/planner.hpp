@@ -7,7 +7,7 @@
 ///   1. re-time attempt 0: the same waypoints with every duration times retime_scale (one MINCO solve,
 ///      no optimisation). Slower is the usual cure of a bound overshot between penalty samples;
 ///   2. refine the search path again with its durations times relaxed_time_scale (a relaxed
-///      allocation) and twice the iterations;
+///      allocation), twice the iterations and one primitive per piece (the path's own waypoints);
 ///   3. search again with the clearance widened by reseed_clearance_m (another seed path), refine.
 /// If the search of attempt 0 finds no path (open set exhausted) and d_s is above the vehicle radius,
 /// it searches once more keeping only radius + narrow_clearance_margin_m (a vehicle that is already
@@ -101,9 +101,10 @@ class Planner {
 };
 
 /// The refinement problems of a search path: one per stretch between cusps, with the head and tail
-/// conditions of the start, the goal and the stops (time_scale multiplies the durations).
+/// conditions of the start, the goal and the stops (time_scale multiplies the durations). Up to
+/// primitives_per_piece consecutive primitives of one mode and direction make one piece.
 std::vector<RefinerProblem> make_refiner_problems(const std::vector<PathPoint>& path, const StartState& start,
                                                   const Goal& goal, double ground_body_height_m, double rest_accel_mps2,
-                                                  double time_scale);
+                                                  double time_scale, int primitives_per_piece = 1);
 
 }  // namespace tabv::planner

@@ -36,7 +36,11 @@ components:
       # Iteration budgets, not wall-time ones, so that a loaded machine plans the same trajectories
       # (the simulator waits for the planner; see wait_planner above).
       search: {max_time_s: 10.0}
-      refiner: {max_solver_time_s: 10.0}
+      # One MINCO piece per search primitive (the planner's default merges 3, which the planning
+      # benchmark measures): with merged pieces the refiner slid the takeoff up to the fence
+      # (fence20, seed 1: 0.68 m before it, where one piece per primitive keeps the search's 3.6 m)
+      # and the brake-and-climb there tipped the realistic plant's wheel onto the fence.
+      refiner: {max_solver_time_s: 10.0, primitives_per_piece: 1}
       # Gentler than the planner's defaults. On the ground the thrust pitches by sin(theta) =
       # m a_l / T (eq. 9; 0.91 kg, about 4.5 N): at 1.5 m/s^2 that is 18 deg, and braking with the
       # tracking error on top tipped the rotor tips (0.23 m out, 0.12 m up) onto the floor
@@ -46,6 +50,8 @@ components:
       # A new trajectory starts this far ahead on the one in force. In lockstep the simulator
       # waits for the planner, so planning takes no sim time and the lookahead need not cover it
       # (the default 0.6 s is for the wall clock); until the new one starts the NMPC tracks the old.
+      # replan.geofence (the area plans stay in) is not set here: tabv run and bench_navigation set
+      # it to the world's bounds, so that the fence across fence20 is flown over, not driven around.
       replan: {lookahead_s: 0.2}
       # The camera sees a pillar's front face; unknown voxels within 0.3 m of an occupied one are
       # obstacles, so that plans keep clear of the unseen sides (with it, 42 of the first 47

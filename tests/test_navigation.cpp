@@ -49,7 +49,8 @@ TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
   std::ofstream csv(std::string(TABV_BINARY_DIR) + "/navigation_path_test.csv");
   csv.precision(17);
   for (const bench::PathSample& p : r.path)
-    csv << p.t_s << "," << p.p_W.x() << "," << p.p_W.y() << "," << p.p_W.z() << "\n";
+    csv << p.t_s << "," << p.p_W.x() << "," << p.p_W.y() << "," << p.p_W.z() << "," << p.aerial << ","
+        << p.tracking_error_m << "," << p.speed_mps << "," << p.tilt_rad << "\n";
   std::printf("navigation: %s\n", bench::to_json(r).dump().c_str());
 }
 

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -146,6 +147,13 @@ class PlannerComponent final : public Component {
     model::InputError bad = model::check_goal(m, input_limits_);
     if (!bad) bad = model::check_stamp(m.header.stamp_ns, ctx_.clock().now_ns(), input_limits_, false);
     if (bad) return reject("goal", &rejected_goal_, *bad);
+    const Geofence& fence = p_.replan.geofence;
+    if (!fence.contains(Eigen::Vector3d(m.p_W.x, m.p_W.y, m.p_W.z))) {
+      char why[200];
+      std::snprintf(why, sizeof why, "replan.geofence: p_W (%g, %g) is outside [%g, %g] x [%g, %g] m", m.p_W.x, m.p_W.y,
+                    fence.min_xy_m->x(), fence.max_xy_m->x(), fence.min_xy_m->y(), fence.max_xy_m->y());
+      return reject("goal", &rejected_goal_, why);
+    }
     pending_goal_ = m;
     pending_goal_->header.frame_id = nullptr;  // the loaned string goes with the sample; not needed
   }

@@ -26,6 +26,24 @@ const char* ToString(ReplanReason reason) {
   return "?";
 }
 
+bool Geofence::contains(const Eigen::Vector3d& p_W) const {
+  if (!enabled()) return true;
+  return p_W.x() >= min_xy_m->x() && p_W.x() <= max_xy_m->x() && p_W.y() >= min_xy_m->y() && p_W.y() <= max_xy_m->y();
+}
+
+bool Geofence::check_consistency(std::string* error) const {
+  if (min_xy_m.has_value() != max_xy_m.has_value()) {
+    if (error != nullptr)
+      *error = std::string(min_xy_m ? "max_xy_m" : "min_xy_m") + ": must be given with the other corner";
+    return false;
+  }
+  if (enabled() && !(min_xy_m->x() < max_xy_m->x() && min_xy_m->y() < max_xy_m->y())) {
+    if (error != nullptr) *error = "max_xy_m: must be above min_xy_m in x and y";
+    return false;
+  }
+  return true;
+}
+
 Replanner::Replanner(const ReplanParams& params, double clearance_m) : params_(params), clearance_m_(clearance_m) {
   std::string error;
   if (!config::is_valid(params_, &error)) throw std::invalid_argument("ReplanParams: " + error);
@@ -116,6 +134,15 @@ Eigen::AlignedBox3d Replanner::window(const Eigen::Vector3d& start_W, const Eige
   const Eigen::Vector3d margin(params_.window_margin_m, params_.window_margin_m, 0.0);
   Eigen::Vector3d lo = box.min() - margin;
   Eigen::Vector3d hi = box.max() + margin;
+  const Geofence& fence = params_.geofence;
+  if (fence.enabled()) {
+    lo.head<2>() = lo.head<2>().cwiseMax(*fence.min_xy_m);
+    hi.head<2>() = hi.head<2>().cwiseMin(*fence.max_xy_m);
+    if (!fence.contains(start_W)) {  // pushed out: room to plan back in
+      lo.head<2>() = lo.head<2>().cwiseMin(start_W.head<2>() - margin.head<2>());
+      hi.head<2>() = hi.head<2>().cwiseMax(start_W.head<2>() + margin.head<2>());
+    }
+  }
   lo.z() = ground_z;
   hi.z() = ground_z + height_m;
   return Eigen::AlignedBox3d(lo, hi);

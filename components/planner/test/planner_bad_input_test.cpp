@@ -32,7 +32,7 @@ clock: sim
 components:
   - name: planner
     library: tabv_planner_component
-    params: {max_map_mb: 0.1}
+    params: {max_map_mb: 0.1, replan: {geofence: {min_xy_m: [-50, -50], max_xy_m: [50, 50]}}}
 )");
   SimClock* clock = g->sim_clock();
   ASSERT_NE(clock, nullptr);
@@ -99,6 +99,7 @@ components:
       {"stamp 1000 s in the future", "header.stamp_ns",
        [&](tabv_msgs_Goal* m) { m->header.stamp_ns += 1'000'000 * kMs; }},
       {"negative stamp", "header.stamp_ns", [](tabv_msgs_Goal* m) { m->header.stamp_ns = -1; }},
+      {"outside the geofence", "replan.geofence", [](tabv_msgs_Goal* m) { m->p_W.y = 50.5; }},
   };
   uint64_t goal_id = 2;
   for (const auto& b : bad_goals) {

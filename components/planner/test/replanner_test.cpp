@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "tabv/model/vehicle_params.hpp"
 #include "tabv/planner/distance_field.hpp"
@@ -90,6 +92,48 @@ TEST(ReplannerTest, NewPlansStartOnTheReferenceAhead) {
   EXPECT_NEAR(s.p_W.y(), 0.0, 1e-12);
   EXPECT_NEAR(s.v_W.x(), 1.0, 1e-12);
   EXPECT_EQ(s.mode, model::Mode::kAerial);
+}
+
+TEST(ReplannerTest, WindowIsClippedToTheGeofence) {
+  ReplanParams params;
+  params.window_margin_m = 4.0;
+  const Eigen::Vector3d start(-8, 0, 0), goal(8, 1, 0);
+  const Eigen::AlignedBox3d open = Replanner(params, kRadius).window(start, goal, 0.0, 3.0);
+  EXPECT_TRUE(open.min().isApprox(Eigen::Vector3d(-12, -4, 0)));
+  EXPECT_TRUE(open.max().isApprox(Eigen::Vector3d(12, 5, 3)));
+  params.geofence.min_xy_m = Eigen::Vector2d(-10, -3);
+  params.geofence.max_xy_m = Eigen::Vector2d(10, 3);
+  const Replanner fenced(params, kRadius);
+  const Eigen::AlignedBox3d box = fenced.window(start, goal, 0.0, 3.0);
+  EXPECT_TRUE(box.min().isApprox(Eigen::Vector3d(-10, -3, 0))) << box.min().transpose();
+  EXPECT_TRUE(box.max().isApprox(Eigen::Vector3d(10, 3, 3))) << box.max().transpose();
+  // A start pushed out of the fence keeps window_margin_m around it, to plan back in.
+  const Eigen::AlignedBox3d out = fenced.window(Eigen::Vector3d(-8, -3.5, 0), goal, 0.0, 3.0);
+  EXPECT_TRUE(out.min().isApprox(Eigen::Vector3d(-12, -7.5, 0))) << out.min().transpose();
+  EXPECT_TRUE(out.max().isApprox(Eigen::Vector3d(10, 3, 3))) << out.max().transpose();
+  EXPECT_TRUE(params.geofence.contains(Eigen::Vector3d(10, -3, 5)));
+  EXPECT_FALSE(params.geofence.contains(Eigen::Vector3d(10.01, 0, 0)));
+  EXPECT_TRUE(Geofence().contains(Eigen::Vector3d(1e6, -1e6, 0)));  // no fence
+}
+
+TEST(ReplannerTest, GeofenceNeedsBothCornersInOrder) {
+  ReplanParams params;
+  params.geofence.min_xy_m = Eigen::Vector2d(-1, -1);
+  try {
+    Replanner(params, kRadius);
+    FAIL() << "one corner accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("geofence.max_xy_m"), std::string::npos) << e.what();
+  }
+  params.geofence.max_xy_m = Eigen::Vector2d(1, -2);
+  try {
+    Replanner(params, kRadius);
+    FAIL() << "max below min accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("must be above min_xy_m"), std::string::npos) << e.what();
+  }
+  params.geofence.max_xy_m = Eigen::Vector2d(1, 1);
+  EXPECT_NO_THROW(Replanner(params, kRadius));
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 // Scenario tests of the whole planner on analytic worlds (issue 12): fence -> fly over and land;
 // low wall -> drive around; goal behind -> turn without lateral motion; reversing when allowed.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
 #include <gtest/gtest.h>
 
 #include "tabv/planner/planner.hpp"
+#include "tabv/planner/replanner.hpp"
 #include "tabv/planner/scenarios.hpp"
 
 namespace tabv::planner {
@@ -95,6 +97,42 @@ TEST(ScenarioTest, FenceIsFlownOverAndTheVehicleLandsAfterIt) {
     }
   }
   EXPECT_LT(r.verify.flight_time_s, 0.75 * traj.duration_s());
+}
+
+// A fence across the fenced area, with room to drive around it only outside the fence: with the
+// geofence the window is clipped (Replanner::window) and the plan flies over, staying inside;
+// without it the plan drives around the fence's end.
+TEST(ScenarioTest, GeofenceAcrossTheWayIsFlownOverNotDrivenAround) {
+  ReplanParams params;
+  params.window_margin_m = 4.0;
+  const Eigen::Vector3d start(0, 0, 0), goal(10, 0, 0);
+  const Planner planner = MakePlanner();
+  auto plan_in = [&](const Eigen::AlignedBox3d& window) {
+    PrimitiveField field(window);
+    field.add_box({Eigen::Vector3d(4.9, -3.0, 0.0), Eigen::Vector3d(5.1, 3.0, 1.0)});
+    return planner.Plan(GroundStart(0, 0, 0), GroundGoal(10, 0, 0), &field);
+  };
+  const double top = PlannerLimits().max_flight_height_m + 1.0;
+  auto max_abs_y = [](const PlanResult& r) {
+    double y = 0.0;
+    Eigen::Vector3d d[5];
+    for (double t = 0.0; t <= r.trajectory->duration_s(); t += 0.01) {
+      r.trajectory->flat_derivatives(t, d);
+      y = std::max(y, std::abs(d[0].y()));
+    }
+    return y;
+  };
+  const PlanResult open = plan_in(Replanner(params, 0.35).window(start, goal, 0.0, top));
+  Print("geofence (none)", open);
+  ASSERT_TRUE(open.ok()) << open.message;
+  EXPECT_GT(max_abs_y(open), 3.0);  // round the fence's end
+  params.geofence.min_xy_m = Eigen::Vector2d(-1, -3);
+  params.geofence.max_xy_m = Eigen::Vector2d(11, 3);
+  const PlanResult fenced = plan_in(Replanner(params, 0.35).window(start, goal, 0.0, top));
+  Print("geofence", fenced);
+  ASSERT_TRUE(fenced.ok()) << fenced.message;
+  EXPECT_GT(fenced.verify.flight_time_s, 0.0);
+  EXPECT_LT(max_abs_y(fenced), 3.0 + 0.05);
 }
 
 TEST(ScenarioTest, LowWallIsDrivenAround) {

@@ -169,6 +169,17 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     result.obstacles = world->obstacles();
     result.bounds_min_xy_m = world->info().bounds.min_xy_m;
     result.bounds_max_xy_m = world->info().bounds.max_xy_m;
+    // The planner's geofence is the world's bounds unless the graph sets one (replan.geofence):
+    // without it the planner drives around a fence that spans the world by leaving the world.
+    if (ComponentSpec* planner_spec = find_component(&spec, "tabv_planner_component")) {
+      YAML::Node fence = planner_spec->params["replan"]["geofence"];
+      if (!fence.IsDefined() || fence.IsNull()) {
+        planner_spec->params["replan"]["geofence"]["min_xy_m"] =
+            std::vector<double>{result.bounds_min_xy_m.x(), result.bounds_min_xy_m.y()};
+        planner_spec->params["replan"]["geofence"]["max_xy_m"] =
+            std::vector<double>{result.bounds_max_xy_m.x(), result.bounds_max_xy_m.y()};
+      }
+    }
   }
   const ComponentSpec* nmpc_c = find_component(&spec, "tabv_nmpc_component");
   const std::string vehicle_file = nmpc_c ? param_string(*nmpc_c, "vehicle_file", "") : "";
@@ -258,6 +269,10 @@ NavigationResult run_navigation(const NavigationOptions& options) {
         }
       }
       if (world) {
+        const Eigen::Vector2d out = (p.head<2>() - result.bounds_max_xy_m)
+                                        .cwiseMax(result.bounds_min_xy_m - p.head<2>())
+                                        .cwiseMax(Eigen::Vector2d::Zero());
+        result.max_outside_bounds_m = std::max(result.max_outside_bounds_m, out.norm());
         const double c = world->signed_distance(p, nullptr);
         if (c < result.min_clearance_m) {
           result.min_clearance_m = c;
@@ -468,6 +483,8 @@ NavigationResult run_navigation(const NavigationOptions& options) {
       result.failure = std::to_string(result.goals_total - result.goals_reached) + " goal(s) not reached";
     } else if (result.collisions > 0) {
       result.failure = std::to_string(result.collisions) + " collision(s)";
+    } else if (result.max_outside_bounds_m > kMaxOutsideBounds_m) {
+      result.failure = "left the world's bounds by " + config::detail::number_text(result.max_outside_bounds_m) + " m";
     }
   }
   result.success = result.failure.empty() && result.goals_total > 0;
@@ -487,6 +504,7 @@ nlohmann::json to_json(const NavigationResult& r) {
   j["min_clearance_time_s"] = r.min_clearance_time_s;
   j["min_reference_clearance_m"] = r.min_reference_clearance_m;
   j["min_reference_clearance_time_s"] = r.min_reference_clearance_time_s;
+  j["max_outside_bounds_m"] = r.max_outside_bounds_m;
   j["lockstep_timeouts"] = r.lockstep_timeouts;
   j["dropped_sensor_samples"] = r.dropped_sensor_samples;
   j["dropped_clouds"] = r.dropped_clouds;

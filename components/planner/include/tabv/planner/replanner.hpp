@@ -8,10 +8,12 @@
 /// radius plus collision_check_margin_m. A new trajectory starts lookahead_s ahead of now from the reference state of
 /// the trajectory in force at that time (position, velocity, acceleration, heading, mode), so the reference the NMPC
 /// tracks stays continuous; without one it starts from the odometry at rest. The planning window (where the ESDF is
-/// built) is the box around start and goal grown by window_margin_m, from the ground to max_flight_height_m.
+/// built) is the box around start and goal grown by window_margin_m, from the ground to max_flight_height_m, and
+/// clipped to the geofence when one is set.
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -21,6 +23,25 @@
 #include "tabv/planner/types.hpp"
 
 namespace tabv::planner {
+
+/// The area plans stay in, in x and y (an operator's fence; the navigation harness sets the world's
+/// bounds). The planning window is clipped to it: the search expands no node outside it and the
+/// refiner's map-bounds term keeps the trajectory in. Both corners or neither (no fence).
+struct Geofence {
+  std::optional<Eigen::Vector2d> min_xy_m;  ///< lower x, y corner
+  std::optional<Eigen::Vector2d> max_xy_m;  ///< upper x, y corner
+
+  bool enabled() const { return min_xy_m.has_value() && max_xy_m.has_value(); }
+  /// Whether (x, y) of p is inside the fence (always, without one).
+  bool contains(const Eigen::Vector3d& p_W) const;
+
+  template <class V>
+  void visit(V& v) {
+    v("min_xy_m", min_xy_m, {"m", {}, {}, "lower x, y corner of the area plans stay in (with max_xy_m)"});
+    v("max_xy_m", max_xy_m, {"m", {}, {}, "upper x, y corner (with min_xy_m)"});
+  }
+  bool check_consistency(std::string* error) const;
+};
 
 struct ReplanParams {
   double replan_period_s = 2.0;            ///< replan this often while a goal is active
@@ -36,6 +57,7 @@ struct ReplanParams {
   double window_margin_m = 4.0;        ///< the planning window around start and goal
   double esdf_resolution_m = 0.1;      ///< voxel size of the planning ESDF
   double goal_reached_m = 0.3;         ///< no replanning within this distance of the goal
+  Geofence geofence;                   ///< the area plans stay in (none by default)
 
   template <class V>
   void visit(V& v) {
@@ -51,6 +73,7 @@ struct ReplanParams {
     v("window_margin_m", window_margin_m, {"m", 0.5, 100.0, "planning window margin around start and goal"});
     v("esdf_resolution_m", esdf_resolution_m, {"m", 0.05, 1.0, "voxel size of the planning ESDF"});
     v("goal_reached_m", goal_reached_m, {"m", 0.0, 10.0, "no replanning this close to the goal"});
+    v("geofence", geofence, {"", {}, {}, "the area plans stay in (x, y); none by default"});
   }
 };
 
@@ -83,7 +106,9 @@ class Replanner {
   StartState start_state(double t_s, const Eigen::Vector3d& p_W, double yaw_rad, model::Mode mode, double* start_time_s,
                          double lookahead_s = -1.0) const;
 
-  /// Box around start and goal grown by window_margin_m, z from ground_z to ground_z + height_m.
+  /// Box around start and goal grown by window_margin_m, z from ground_z to ground_z + height_m,
+  /// clipped in x and y to the geofence. A start outside the fence (pushed out) is kept in the box
+  /// with window_margin_m around it, so that the vehicle can plan its way back in.
   Eigen::AlignedBox3d window(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, double ground_z,
                              double height_m) const;
 

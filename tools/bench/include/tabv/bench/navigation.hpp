@@ -26,6 +26,10 @@
 
 namespace tabv::bench {
 
+/// How far (m) the body centre may go outside the world's x, y bounds before a run fails: about
+/// the vehicle's reach to its rotor tips (a path along the border may bulge this far).
+inline constexpr double kMaxOutsideBounds_m = 0.3;
+
 struct NavigationProgress {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
@@ -124,6 +128,9 @@ struct NavigationResult {
   std::vector<sim::Obstacle> obstacles;  ///< the true world (as the simulator built it)
   Eigen::Vector2d bounds_min_xy_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d bounds_max_xy_m = Eigen::Vector2d::Zero();
+  /// Farthest the body centre went outside those bounds in x, y (0 inside them). Beyond
+  /// kMaxOutsideBounds_m the run fails: it went around the world's obstacles, not through them.
+  double max_outside_bounds_m = 0.0;
   /// The loops' rates against the wall clock (Graph::realtime_report); `measured` only with
   /// NavigationOptions::realtime (`tabv run --realtime` prints it and adds it to --json).
   RealtimeReport realtime;

@@ -41,6 +41,8 @@ TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
   EXPECT_LT(r.distance_m, 32.0);
   EXPECT_GT(r.replans, 0);
   EXPECT_GT(r.energy_J, 0.0);
+  // Over the fence, not round it outside the world (the planner's geofence; measured 0).
+  EXPECT_LT(r.max_outside_bounds_m, 0.1);
   // The report holds the path and the obstacles (rendering is checked in a browser by test_report).
   const std::string html = bench::html_report(r);
   EXPECT_NE(html.find("class=\"path\""), std::string::npos);
@@ -52,6 +54,25 @@ TEST(Navigation, ShortRunOverAFenceReachesTheGoalWithoutCollision) {
     csv << p.t_s << "," << p.p_W.x() << "," << p.p_W.y() << "," << p.p_W.z() << "," << p.aerial << ","
         << p.tracking_error_m << "," << p.speed_mps << "," << p.tilt_rad << "\n";
   std::printf("navigation: %s\n", bench::to_json(r).dump().c_str());
+}
+
+// The planner's geofence comes from the simulator's world file, unless the graph gives one.
+TEST(Navigation, PlannerIsFencedToTheWorldsBoundsUnlessTheGraphSaysOtherwise) {
+  const std::string graph = std::string(TABV_SOURCE_DIR) + "/config/navigation.yaml";
+  GraphSpec spec = load_graph_file(graph);
+  ASSERT_TRUE(bench::fence_planner_to_world(&spec, graph));
+  const ComponentSpec* planner = nullptr;
+  for (const ComponentSpec& c : spec.components) {
+    if (c.library == "tabv_planner_component") planner = &c;
+  }
+  ASSERT_NE(planner, nullptr);
+  const YAML::Node fence = planner->params["replan"]["geofence"];
+  // config/worlds/forest20.yaml: bounds_m {min_xy: [-10, -10], max_xy: [10, 10]}
+  EXPECT_EQ(fence["min_xy_m"].as<std::vector<double>>(), (std::vector<double>{-10.0, -10.0}));
+  EXPECT_EQ(fence["max_xy_m"].as<std::vector<double>>(), (std::vector<double>{10.0, 10.0}));
+  // Given by the graph: kept.
+  EXPECT_FALSE(bench::fence_planner_to_world(&spec, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1)));
+  EXPECT_EQ(fence["min_xy_m"].as<std::vector<double>>(), (std::vector<double>{-10.0, -10.0}));
 }
 
 // Same seed, same run: the lockstep makes the whole graph (camera, mapping, planner, mission, NMPC,

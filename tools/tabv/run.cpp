@@ -141,6 +141,8 @@ int run(const RunArgs& args) {
   GraphSpec spec = load_graph_file(args.graph);
 #ifdef TABV_HAVE_SYSTEM_BENCH
   if (args.only.empty() && has_component(spec, "tabv_mission_component")) return run_navigation_graph(args);
+  // A navigation graph run in parts: its planner gets the same geofence as in the whole graph.
+  if (has_component(spec, "tabv_mission_component")) bench::fence_planner_to_world(&spec, args.graph);
 #endif
   if (!args.report.empty() || !args.world.empty() || !args.goals.empty() || !args.plant.empty()) {
     throw Error("--report, --world, --goals and --plant need a navigation graph (one with tabv_mission_component)");

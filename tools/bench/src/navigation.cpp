@@ -111,6 +111,22 @@ struct ActiveTrajectory {
 
 }  // namespace
 
+bool fence_planner_to_world(GraphSpec* spec, const Eigen::Vector2d& min_xy_m, const Eigen::Vector2d& max_xy_m) {
+  ComponentSpec* planner_c = find_component(spec, "tabv_planner_component");
+  if (planner_c == nullptr) return false;
+  if (config::detail::child(config::detail::child(planner_c->params, "replan"), "geofence").IsDefined()) return false;
+  planner_c->params["replan"]["geofence"]["min_xy_m"] = std::vector<double>{min_xy_m.x(), min_xy_m.y()};
+  planner_c->params["replan"]["geofence"]["max_xy_m"] = std::vector<double>{max_xy_m.x(), max_xy_m.y()};
+  return true;
+}
+
+bool fence_planner_to_world(GraphSpec* spec, const std::string& graph_file) {
+  const ComponentSpec* sim_c = find_component(spec, "tabv_sim_component");
+  if (sim_c == nullptr || param_string(*sim_c, "world_file", "").empty()) return false;
+  const sim::World world = sim::load_world(resolve(param_string(*sim_c, "world_file", ""), graph_file), 0);
+  return fence_planner_to_world(spec, world.info().bounds.min_xy_m, world.info().bounds.max_xy_m);
+}
+
 NavigationResult run_navigation(const NavigationOptions& options) {
   const std::string graph_file =
       options.graph_file.empty() ? std::string(TABV_SOURCE_DIR) + "/config/navigation.yaml" : options.graph_file;
@@ -169,17 +185,7 @@ NavigationResult run_navigation(const NavigationOptions& options) {
     result.obstacles = world->obstacles();
     result.bounds_min_xy_m = world->info().bounds.min_xy_m;
     result.bounds_max_xy_m = world->info().bounds.max_xy_m;
-    // The planner's geofence is the world's bounds unless the graph sets one (replan.geofence):
-    // without it the planner drives around a fence that spans the world by leaving the world.
-    if (ComponentSpec* planner_spec = find_component(&spec, "tabv_planner_component")) {
-      YAML::Node fence = planner_spec->params["replan"]["geofence"];
-      if (!fence.IsDefined() || fence.IsNull()) {
-        planner_spec->params["replan"]["geofence"]["min_xy_m"] =
-            std::vector<double>{result.bounds_min_xy_m.x(), result.bounds_min_xy_m.y()};
-        planner_spec->params["replan"]["geofence"]["max_xy_m"] =
-            std::vector<double>{result.bounds_max_xy_m.x(), result.bounds_max_xy_m.y()};
-      }
-    }
+    fence_planner_to_world(&spec, world->info().bounds.min_xy_m, world->info().bounds.max_xy_m);
   }
   const ComponentSpec* nmpc_c = find_component(&spec, "tabv_nmpc_component");
   const std::string vehicle_file = nmpc_c ? param_string(*nmpc_c, "vehicle_file", "") : "";

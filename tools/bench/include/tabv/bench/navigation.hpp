@@ -136,6 +136,14 @@ struct NavigationResult {
   RealtimeReport realtime;
 };
 
+/// Sets the planner component's replan.geofence (the area plans stay in) to the given x, y bounds
+/// unless the graph gives one; true when it did. Without a fence the planner drives around a fence
+/// that spans the world by leaving the world.
+bool fence_planner_to_world(GraphSpec* spec, const Eigen::Vector2d& min_xy_m, const Eigen::Vector2d& max_xy_m);
+/// The same with the bounds of the simulator component's world_file (relative to graph_file); false
+/// without a simulator, a world file or a planner. Throws tabv::Error for a bad world file.
+bool fence_planner_to_world(GraphSpec* spec, const std::string& graph_file);
+
 /// Runs one navigation. Throws tabv::Error for a bad graph or options.
 NavigationResult run_navigation(const NavigationOptions& options);
 

@@ -1,9 +1,10 @@
 # Helpers shared by every part of the build. Keep them small: they only remove repetition.
 
-# tabv_add_gtest(<target> LABEL <part> SOURCES <src...> [LIBS <lib...>] [TIMEOUT <s>])
-# A gtest executable (in build/tests) whose tests are discovered into ctest, each labelled <part>.
+# tabv_add_gtest(<target> LABEL <part> SOURCES <src...> [LIBS <lib...>] [TIMEOUT <s>] [RUN_SERIAL])
+# A gtest executable (in build/tests) whose tests are discovered into ctest, each labelled <part>;
+# RUN_SERIAL: ctest runs none of them beside another test.
 function(tabv_add_gtest target)
-  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT TABV_BUILD_TESTS)
     return()
   endif()
@@ -18,9 +19,13 @@ function(tabv_add_gtest target)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main tabv::warnings)
   target_compile_definitions(${target} PRIVATE
     TABV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TABV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(serial "")
+  if(ARG_RUN_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${target}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT})
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} ${serial})
 endfunction()
 
 # tabv_add_component(<target> SOURCES component.cpp LIBS <core libs...>)

@@ -37,9 +37,10 @@ components:
       # (the simulator waits for the planner; see wait_planner above).
       search: {max_time_s: 10.0}
       # One MINCO piece per search primitive (the planner's default merges 3, which the planning
-      # benchmark measures): with merged pieces the refiner slid the takeoff up to the fence
-      # (fence20, seed 1: 0.68 m before it, where one piece per primitive keeps the search's 3.6 m)
-      # and the brake-and-climb there tipped the realistic plant's wheel onto the fence.
+      # benchmark measures). With 3, the refiner moved the takeoff of the fence20 test (seed 1) to
+      # 0.68 m before the fence, and the realistic plant's wheel hit the fence in that climb. Over
+      # 50 forest20 seeds (realistic plant, 2026-12-25): 45 goals with 1, 47 with 3, 43 with 3 and
+      # fix_mode_switches.
       refiner: {max_solver_time_s: 10.0, primitives_per_piece: 1}
       # Gentler than the planner's defaults. On the ground the thrust pitches by sin(theta) =
       # m a_l / T (eq. 9; 0.91 kg, about 4.5 N): at 1.5 m/s^2 that is 18 deg, and braking with the

@@ -99,9 +99,11 @@ if(TARGET tabv::system_bench)
   add_dependencies(test_navigation tabv_components)
 endif()
 
-# Faults in a split graph: the planner's process killed mid-mission and started again (issue 16).
+# Faults in a split graph: the planner's or the mapping's process ended mid-mission and started again (issue 16).
 if(TARGET tabv_planner_component AND TARGET tabv_mission_component)
-  tabv_add_gtest(test_faults LABEL navigation TIMEOUT 600
+  # RUN_SERIAL: each runs the whole graph as two processes; beside other tests (ctest -j2) the
+  # simulator ran far ahead of the test that ends a process at a given place.
+  tabv_add_gtest(test_faults LABEL navigation TIMEOUT 600 RUN_SERIAL
     SOURCES test_faults.cpp
     LIBS tabv::runtime tabv::msgs tabv::test_support)
   target_compile_definitions(test_faults PRIVATE TABV_EXE="$<TARGET_FILE:tabv>")

@@ -1,13 +1,15 @@
 // Faults in a split graph (issue 16 item 3): the navigation graph runs as two processes, the planner
-// alone in one. Ending the planner's process mid-mission (SIGTERM) stops the vehicle (the NMPC brakes
-// to rest: stop_trajectory, and stays), the simulator's lockstep stops waiting for the planner, and
-// a new planner process picks the mission up again (the goal and the map are latched).
+// or the mapping alone in one. Ending the planner's process mid-mission (SIGTERM) stops the vehicle
+// (the NMPC brakes to rest: stop_trajectory, and stays), ending the mapping's stops it too (the
+// planner brakes and plans no more until a new map comes); the simulator's lockstep stops waiting
+// for the process that left, and a new process picks the mission up again (goal and map latched).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -97,61 +99,119 @@ std::string fence20_graph() {
   return path;
 }
 
-TEST(Faults, PlannerProcessEndedMidMissionTheVehicleStopsAndResumes) {
-  isolate_dds();
+struct Fault {
+  std::string part;       ///< the process that ends ("planner", "mapping")
+  std::string rest;       ///< the other process's components
+  std::string ack_topic;  ///< the part's ack, which the simulator reports leaving
+  std::string stop_log;   ///< what the component that stops the vehicle logs
+  int signal = SIGTERM;
+  double settle_s = 3.0;  ///< sim time after the end by which the vehicle stands still
+  /// The farthest the vehicle may go after the end, from its highest speed after it (it speeds on
+  /// until the stopping component sees the process go).
+  std::function<double(double speed_mps)> max_stop_m;
+};
+
+// Runs the fence20 navigation as two processes, `f.part` alone in one; ends that process (with
+// f.signal) once the vehicle has driven 2 m, checks that the vehicle stops and stands, then starts
+// the part again and checks that the mission goes on to the goal. Returns both outputs.
+std::string StopAndResume(const Fault& f) {
   const std::string graph = fence20_graph();
   TruthReader truth;
-  auto planner =
-      std::make_unique<Process>(std::vector<std::string>{TABV_EXE, "run", graph, "--only", "planner", "--seed", "1"});
-  Process vehicle({TABV_EXE, "run", graph, "--only", "sim,mission,mapping,nmpc,indi", "--seed", "1"});
-  // Drives off: 2 m from the start (-8, 0).
-  ASSERT_TRUE(truth.wait_until([&] { return truth.all.back().x > -6.0; }, 120s)) << vehicle.output();
-  planner->signal(SIGTERM);
-  ASSERT_TRUE(planner->wait(20s)) << "the planner did not end on SIGTERM";
+  auto alone =
+      std::make_unique<Process>(std::vector<std::string>{TABV_EXE, "run", graph, "--only", f.part, "--seed", "1"});
+  Process vehicle({TABV_EXE, "run", graph, "--only", f.rest, "--seed", "1"});
+  // Drives off: 1 m from the start (-8, 0). On a loaded machine the simulator runs on while this
+  // test waits for the CPU, so the process may end a few metres later, still short of the fence.
+  EXPECT_TRUE(truth.wait_until([&] { return truth.all.back().x > -7.0; }, 120s)) << vehicle.output();
+  alone->signal(f.signal);
+  EXPECT_TRUE(alone->wait(20s)) << f.part << " did not end on signal " << f.signal;
+  if (f.signal == SIGTERM) EXPECT_EQ(alone->exit_code(), 0) << f.part << ":\n" << alone->output();
   const double killed_s = truth.all.back().t_s;
-  // Within 3 s of sim time the vehicle stands still, and it stays there for 3 s more.
-  ASSERT_TRUE(truth.wait_until([&] { return truth.all.back().t_s > killed_s + 6.0; }, 120s))
-      << "the simulator did not go on without the planner:\n"
+  // Within settle_s of sim time the vehicle stands still, and it stays there for 3 s more.
+  EXPECT_TRUE(truth.wait_until([&] { return truth.all.back().t_s > killed_s + f.settle_s + 3.0; }, 120s))
+      << "the simulator did not go on without " << f.part << ":\n"
       << vehicle.output();
   double max_late_speed = 0.0, max_speed = 0.0;
   for (const Truth& s : truth.all) {
     if (s.t_s < killed_s) continue;
     max_speed = std::max(max_speed, s.speed_mps);
-    if (s.t_s > killed_s + 3.0) max_late_speed = std::max(max_late_speed, s.speed_mps);
+    if (s.t_s > killed_s + f.settle_s) max_late_speed = std::max(max_late_speed, s.speed_mps);
   }
-  std::printf("planner killed at %.2f s at x = %.2f m; speed then %.3f m/s, max after 3 s %.4f m/s\n", killed_s,
-              truth.all.back().x, max_speed, max_late_speed);
-  EXPECT_LT(max_late_speed, 0.035);  // measured 0.0085-0.0126 m/s
+  std::printf("%s ended (signal %d) at %.2f s; max speed after it %.3f m/s, after %.0f s %.4f m/s\n", f.part.c_str(),
+              f.signal, killed_s, max_speed, f.settle_s, max_late_speed);
+  EXPECT_LT(max_late_speed, 0.035);  // measured 0.0032-0.0126 m/s
+  // A stop, not the last plan followed on.
   const Truth held = truth.all.back();
-  // A stop, not the dead planner's plan followed on: at most 0.75 v^2 / a (stop_decel_mps2 = 1)
-  // from where it was when the planner left, plus the way until the NMPC saw it go.
   Truth at_kill = truth.all.front();
   for (const Truth& s : truth.all) {
     if (s.t_s <= killed_s) at_kill = s;
   }
   const double stop_m = std::hypot(held.x - at_kill.x, held.y - at_kill.y);
-  std::printf("stopped %.2f m after the planner left (speed %.2f m/s)\n", stop_m, at_kill.speed_mps);
-  EXPECT_LT(stop_m, 0.75 * at_kill.speed_mps * at_kill.speed_mps / 1.0 + 0.5);
-  EXPECT_NE(vehicle.output().find("planner (planner_ack) left the graph"), std::string::npos) << vehicle.output();
-  EXPECT_NE(vehicle.output().find("the trajectory's publisher left: stopping"), std::string::npos);
-  // A new planner process: the mission goes on from where the vehicle stands, to the goal.
-  planner =
-      std::make_unique<Process>(std::vector<std::string>{TABV_EXE, "run", graph, "--only", "planner", "--seed", "1"});
+  std::printf("stopped %.2f m after %s left (speed %.2f m/s then, %.2f m/s at most)\n", stop_m, f.part.c_str(),
+              at_kill.speed_mps, max_speed);
+  EXPECT_LT(stop_m, f.max_stop_m(max_speed));
+  EXPECT_NE(vehicle.output().find(f.part + " (" + f.ack_topic + ") left the graph"), std::string::npos)
+      << vehicle.output();
+  EXPECT_NE(vehicle.output().find(f.stop_log), std::string::npos) << vehicle.output();
+  // The process again: the mission goes on from where the vehicle stands, to the goal.
+  alone = std::make_unique<Process>(std::vector<std::string>{TABV_EXE, "run", graph, "--only", f.part, "--seed", "1"});
   EXPECT_TRUE(vehicle.wait_for_output("mission done: 1 of 1 goals reached", 240s)) << vehicle.output();
   truth.poll();
   EXPECT_GT(truth.all.back().x, held.x + 10.0) << "the vehicle did not go on to the goal";
-  EXPECT_NE(vehicle.output().find("planner (planner_ack) is back"), std::string::npos);
+  EXPECT_NE(vehicle.output().find(f.part + " (" + f.ack_topic + ") is back"), std::string::npos);
+  vehicle.signal(SIGTERM);
+  alone->signal(SIGTERM);
+  EXPECT_TRUE(vehicle.wait(20s));
+  EXPECT_TRUE(alone->wait(20s));
+  std::remove(graph.c_str());
+  return vehicle.output() + alone->output();
+}
+
+TEST(Faults, PlannerProcessEndedMidMissionTheVehicleStopsAndResumes) {
+  isolate_dds();
+  // The NMPC's stop: at most 0.75 v^2 / a (stop_decel_mps2 = 1), plus the way until the NMPC saw the
+  // planner go (measured 0.08-1.04 m).
+  const std::string out = StopAndResume({"planner", "sim,mission,mapping,nmpc,indi", "planner_ack",
+                                         "the trajectory's publisher left: stopping", SIGTERM, 3.0,
+                                         [](double v) { return 0.75 * v * v / 1.0 + 0.5; }});
   // No collision while the vehicle stops and waits. After the new planner's first plan, one run in
   // five tipped the vehicle onto its front rotors as it set off (not understood yet; the README and
   // issue 16 say so): that part is not asserted here, so that CI does not fail on it by chance.
-  const std::string out = vehicle.output();
   const size_t back_at = out.find("planner (planner_ack) is back");
   EXPECT_EQ(out.substr(0, back_at).find("collision:"), std::string::npos) << out;
-  vehicle.signal(SIGTERM);
-  planner->signal(SIGTERM);
-  EXPECT_TRUE(vehicle.wait(20s));
-  EXPECT_TRUE(planner->wait(20s));
-  std::remove(graph.c_str());
+}
+
+// The mapping's process ends: the planner brakes (braking.hpp; the map no longer grows, so what the
+// vehicle has not seen would stay free to its plans) and plans again once a new mapping process
+// sends a map. The brake starts one check ahead on the reference (a quintic of about 0.4 v^2 / a)
+// and, from a slow turn, may be beyond the heading-acceleration limit at its start and longer, so
+// the vehicle stands by 5 s; it stopped 0.48-1.61 m on, from up to 1.19 m/s.
+Fault MappingFault(int signal) {
+  Fault f;
+  f.part = "mapping";
+  f.rest = "sim,mission,planner,nmpc,indi";
+  f.ack_topic = "mapping_ack";
+  f.stop_log = "the occupancy map's publisher left: stopping";
+  f.signal = signal;
+  f.settle_s = 5.0;
+  f.max_stop_m = [](double v) { return v * v / 1.0 + 0.5; };
+  return f;
+}
+
+TEST(Faults, MappingProcessEndedMidMissionTheVehicleStopsAndResumes) {
+  isolate_dds();
+  const std::string out = StopAndResume(MappingFault(SIGTERM));
+  EXPECT_NE(out.find("a new map from the occupancy map's publisher: planning again"), std::string::npos) << out;
+  EXPECT_EQ(out.find("collision:"), std::string::npos) << out;
+}
+
+// SIGKILL: no goodbye, so the process is seen to leave when its DDS lease (3 s, runtime/src/dds.cpp)
+// runs out, before the lockstep's 10 s timeout.
+TEST(Faults, MappingProcessKilledMidMissionTheVehicleStopsAndResumes) {
+  isolate_dds();
+  const std::string out = StopAndResume(MappingFault(SIGKILL));
+  EXPECT_EQ(out.find("lockstep timeout"), std::string::npos) << out;
+  EXPECT_EQ(out.find("collision:"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -216,6 +216,7 @@ class PlannerComponent final : public Component {
       map_ = std::make_shared<mapping::PackedOccupancyMap>(m.octomap_binary._buffer, m.octomap_binary._length, o);
       map_changed_ = true;
       map_stamp_ns_ = m.header.stamp_ns;
+      ++maps_;
     } catch (const std::exception& e) {
       reject("occupancy", &rejected_occupancy_, std::string("octomap_binary: ") + e.what());
     }
@@ -279,6 +280,7 @@ class PlannerComponent final : public Component {
     const Eigen::Vector3d p(m.p_W.x, m.p_W.y, m.p_W.z);
     if (!p.allFinite()) return;
     refresh_field();  // done at the map's arrival unless it came with this check (poll above)
+    if (waiting_for_map_source(t_s, p, model::yaw_rad_from_msg(m.q_WB), model::mode_from_msg(m.mode))) return;
     const ReplanReason reason = replanner_.should_replan(t_s, p, field_.get());
     if (reason == ReplanReason::kNone) {
       if (t_s >= next_status_s_) publish_status(StatusLevel::kInfo, "idle", t_s);
@@ -325,19 +327,9 @@ class PlannerComponent final : public Component {
       // No new plan, and the one in force runs into what the map now shows: stop along the
       // reference (braking.hpp) rather than follow it on; the retries go on from there.
       // The stop starts at the next check, not lookahead_s ahead: planning time is not needed.
-      double stop_time_s = 0.0;
-      const StartState from = replanner_.start_state(t_s, p, yaw, mode, &stop_time_s, 1.0 / p_.check_rate_hz);
-      const bool moving = from.v_W.norm() > 0.05;
-      if (moving && field_ && replanner_.collision_ahead(t_s, *field_)) {
-        const BrakingResult brake = braking_trajectory(from, p_.limits, p_.refiner.rest_accel_mps2, vehicle_);
-        if (brake.trajectory && publish_trajectory(*brake.trajectory, stop_time_s, t_s)) {
-          // Still a failed plan (plan_failed above, same t_s): the retries go on from the stop.
-          replanner_.set_trajectory(brake.trajectory, stop_time_s, t_s);
-          ++brakes_;
-          ctx_.log().warn("braking: trajectory %llu stops in %.1f s (the one in force runs into the map)",
-                          static_cast<unsigned long long>(trajectory_id_), brake.duration_s);
-        }
-      }
+      // Still a failed plan (plan_failed above, same t_s): the retries go on from the stop.
+      if (field_ && replanner_.collision_ahead(t_s, *field_))
+        brake(t_s, p, yaw, mode, "the one in force runs into the map");
       return;
     }
     // Planning takes wall time while the simulator goes on: the start may have passed by now. From
@@ -372,6 +364,52 @@ class PlannerComponent final : public Component {
     } else {
       publish_status(StatusLevel::kInfo, std::string("planned (") + last_reason_ + ")", t_s);
     }
+  }
+
+  // Stops along the reference in force (braking.hpp), starting at the next check (planning time is
+  // not needed), unless the reference is at rest already; the stop becomes the trajectory in force.
+  void brake(double t_s, const Eigen::Vector3d& p, double yaw, model::Mode mode, const char* why) {
+    if (replanner_.trajectory() == nullptr) return;
+    double stop_time_s = 0.0;
+    const StartState from = replanner_.start_state(t_s, p, yaw, mode, &stop_time_s, 1.0 / p_.check_rate_hz);
+    if (from.v_W.norm() <= 0.05) return;
+    const BrakingResult stop = braking_trajectory(from, p_.limits, p_.refiner.rest_accel_mps2, vehicle_);
+    if (!stop.within_limits) {
+      ctx_.log().warn("the stop from %.2f m/s (%s) is beyond a limit (%s): published all the same", from.v_W.norm(),
+                      why, stop.verify.reason.c_str());
+    }
+    if (publish_trajectory(*stop.trajectory, stop_time_s, t_s)) {
+      replanner_.set_trajectory(stop.trajectory, stop_time_s, t_s);
+      ++brakes_;
+      ctx_.log().warn("braking: trajectory %llu stops in %.1f s (%s)", static_cast<unsigned long long>(trajectory_id_),
+                      stop.duration_s, why);
+    }
+  }
+
+  // The map's publisher left (the mapping process ended): the map no longer grows, and what the
+  // vehicle has not seen would stay free space to the plans. Stop (brake) and plan no more until a
+  // map comes from a publisher that is back; true while waiting for it.
+  bool waiting_for_map_source(double t_s, const Eigen::Vector3d& p, double yaw, model::Mode mode) {
+    const bool here = map_sub_.matched() > 0;
+    if (!map_source_lost_) {
+      if (had_map_source_ && !here) {
+        map_source_lost_ = true;
+        maps_at_loss_ = maps_;
+        ctx_.log().warn("the occupancy map's publisher left: stopping, no plans until a new map comes");
+        brake(t_s, p, yaw, mode, "the map's publisher left");
+        publish_status(StatusLevel::kWarn, "map publisher lost: stopped until a new map", t_s);
+      }
+      had_map_source_ = had_map_source_ || here;
+      return map_source_lost_;
+    }
+    if (!here || maps_ == maps_at_loss_) {
+      if (t_s >= next_status_s_) publish_status(StatusLevel::kWarn, "map publisher lost: stopped until a new map", t_s);
+      return true;
+    }
+    map_source_lost_ = false;
+    // The stop has ended by now (a replan at once) or the period replans it.
+    ctx_.log().info("a new map from the occupancy map's publisher: planning again");
+    return false;
   }
 
   void publish_status(StatusLevel level, const std::string& message, double t_s) {
@@ -416,7 +454,11 @@ class PlannerComponent final : public Component {
   std::uint64_t trajectory_id_ = 0;
   int plans_ = 0;
   int failures_ = 0;
-  int brakes_ = 0;  ///< stopping trajectories published after a failed plan
+  int brakes_ = 0;               ///< stopping trajectories published (after a failed plan, or the map's publisher lost)
+  std::uint64_t maps_ = 0;       ///< maps taken
+  bool had_map_source_ = false;  ///< a publisher of `occupancy` was matched once
+  bool map_source_lost_ = false;    ///< it left, and no map has come from one that is back
+  std::uint64_t maps_at_loss_ = 0;  ///< maps_ when it left
   /// Plans made on the map without unknown_near_occupied_m after the search failed with it.
   int unseen_margin_fallbacks_ = 0;
   bool field_unseen_margin_ = false;  ///< field_ has the unseen-side margin

@@ -54,7 +54,11 @@ std::string default_config_xml() {
          "<FragmentSize>62000B</FragmentSize>"
          "</General>"
          "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/></Internal>"
-         "<SharedMemory><Enable>false</Enable></SharedMemory>";
+         "<SharedMemory><Enable>false</Enable></SharedMemory>"
+         // A participant that is not heard from for this long has left. Cyclone's default, 10 s,
+         // is the lockstep's own timeout: a process killed with SIGKILL, or one whose goodbye
+         // (sent once, over UDP) was lost, timed the lockstep out before it was seen to leave.
+         "<Discovery><LeaseDuration>3 s</LeaseDuration></Discovery>";
 }
 
 namespace {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "tabv/planner/distance_field.hpp"
@@ -21,6 +22,14 @@ void Quintic(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0, const Eigen::
   (*c)[3] = (20.0 * (p1 - p0) - (8.0 * v1 + 12.0 * v0) * T - (3.0 * a0 - a1) * T2) / (2.0 * T3);
   (*c)[4] = (30.0 * (p0 - p1) + (14.0 * v1 + 16.0 * v0) * T + (3.0 * a0 - 2.0 * a1) * T2) / (2.0 * T4);
   (*c)[5] = (12.0 * (p1 - p0) - 6.0 * (v1 + v0) * T - (a0 - a1) * T2) / (2.0 * T5);
+}
+
+// The largest ratio of a kinematic figure to its limit (speed, acceleration, heading rate and
+// acceleration): how far beyond the limits a stop goes.
+double WorstLimitRatio(const VerifyReport& r, const PlannerLimits& limits) {
+  return std::max({r.max_speed_mps / limits.max_speed_mps, r.max_accel_mps2 / limits.max_accel_mps2,
+                   r.max_heading_rate_radps / limits.max_heading_rate_radps,
+                   r.max_heading_accel_radps2 / limits.max_heading_accel_radps2});
 }
 
 }  // namespace
@@ -45,8 +54,12 @@ BrakingResult braking_trajectory(const StartState& start, const PlannerLimits& l
   PlannerLimits check_limits = limits;
   check_limits.max_flight_height_m = 1e3;
   const double ground_body_height = ground ? start.p_W.z() : limits.ground_height_m + vehicle.contact_height_m();
-  double T = std::max(0.5, 3.0 * v0.norm() / limits.max_accel_mps2);
-  for (int attempt = 0; attempt < 5; ++attempt, T *= 1.5) {
+  // The quintic's peak deceleration is about 1.9 v0 / T (a0 = 0): 1.5 |v0| / a_max is just over
+  // the limit, so the first duration that keeps it is at most 1.2x the shortest.
+  double T = std::max(0.5, 1.5 * v0.norm() / limits.max_accel_mps2);
+  BrakingResult closest;  // of the ones beyond a limit, the least far beyond
+  double closest_ratio = std::numeric_limits<double>::infinity();
+  for (int attempt = 0; attempt < 10; ++attempt, T *= 1.2) {
     model::TrajectoryPiece piece;
     piece.duration_s = T;
     piece.mode = start.mode;
@@ -60,12 +73,16 @@ BrakingResult braking_trajectory(const StartState& start, const PlannerLimits& l
         std::vector<model::TrajectoryPiece>{piece}, model::YawPolicy::kAlongVelocity, start.heading_rad, vehicle);
     out.verify = verify(*trajectory, free_space, check_limits, ground_body_height, verify_params);
     out.duration_s = T;
-    if (out.verify.ok) {
-      out.trajectory = std::move(trajectory);
-      return out;
+    out.trajectory = std::move(trajectory);
+    out.within_limits = out.verify.ok;
+    if (out.within_limits) return out;
+    const double ratio = WorstLimitRatio(out.verify, limits);
+    if (ratio < closest_ratio) {
+      closest_ratio = ratio;
+      closest = out;
     }
   }
-  return out;
+  return closest;  // beyond a limit, but still a stop
 }
 
 }  // namespace tabv::planner

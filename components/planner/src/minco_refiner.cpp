@@ -269,13 +269,19 @@ namespace {
 // waypoint between two terrestrial pieces is not free: it stays at the ground body height, so that a
 // stretch on the ground has p_z = z_g exactly ("height fixed on terrestrial pieces") and its height
 // terms are zero there, instead of the stiff penalty holding it (which slowed L-BFGS down).
+//
+// With fix_mode_switches (off by default, RefinerOptions), a takeoff or landing point (between
+// pieces of two modes) is not free either: it stays where the search put it, whose primitives
+// climbed from there clear of the obstacles.
 class DecisionVector {
  public:
-  DecisionVector(const RefinerProblem& problem, double ground_z) : q_(problem.waypoints) {
+  DecisionVector(const RefinerProblem& problem, double ground_z, bool fix_mode_switches) : q_(problem.waypoints) {
     const int m = static_cast<int>(problem.durations.size());
     for (int k = 0; k + 1 < m; ++k) {
-      const bool ground = problem.modes[static_cast<std::size_t>(k)] == Mode::kTerrestrial &&
-                          problem.modes[static_cast<std::size_t>(k + 1)] == Mode::kTerrestrial;
+      const Mode before = problem.modes[static_cast<std::size_t>(k)];
+      const Mode after = problem.modes[static_cast<std::size_t>(k + 1)];
+      const bool ground = before == Mode::kTerrestrial && after == Mode::kTerrestrial;
+      if (fix_mode_switches && before != after) continue;  // all three axes as the search left them
       for (int axis = 0; axis < 3; ++axis) {
         if (axis == 2 && ground) {
           q_(2, k) = ground_z;
@@ -390,7 +396,7 @@ void MincoRefiner::Refine(const RefinerProblem& problem, const DistanceField& fi
   }
 
   TrajectoryCost cost(options_, limits_, ground_z_, &field, problem, variant_.mask, variant_.extra.get());
-  const DecisionVector layout(problem, ground_z_);
+  const DecisionVector layout(problem, ground_z_, options_.fix_mode_switches);
   std::vector<double> x = layout.pack(problem.durations);
   Eigen::Matrix3Xd q;
   Eigen::VectorXd T;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace tabv::planner {
 namespace {
@@ -26,8 +27,10 @@ BrakeRun Brake(Mode mode, const Eigen::Vector3d& v, const Eigen::Vector3d& a, do
   return r;
 }
 
-void ExpectStops(const BrakeRun& r) {
+// Boundary values and no motion backwards; within the limits unless `beyond_limits`.
+void ExpectStops(const BrakeRun& r, bool beyond_limits = false) {
   ASSERT_TRUE(r.result.trajectory) << r.result.verify.reason;
+  EXPECT_EQ(r.result.within_limits, !beyond_limits) << r.result.verify.reason;
   const model::Trajectory& traj = *r.result.trajectory;
   const double T = traj.duration_s();
   Eigen::Vector3d d[5];
@@ -56,6 +59,7 @@ void ExpectStops(const BrakeRun& r) {
   // The acceleration is continuous: a start that still speeds up gains a little before braking
   // (measured 0.05 m/s from a0 = 1 m/s^2), bounded by a ramp-down of a0 over 0.25 s.
   EXPECT_LE(max_speed, r.start.v_W.norm() + 0.125 * r.start.a_W.norm() + 1e-9);
+  if (beyond_limits) return;
   EXPECT_LE(max_speed, 1.05 * limits.max_speed_mps);
   EXPECT_LE(max_accel, 1.05 * limits.max_accel_mps2);
 }
@@ -68,10 +72,23 @@ TEST(BrakingTest, TerrestrialAtFullSpeed) {
   // limit, stops at v T / 2, farther.
   const double stop_distance_m = 0.5 * r.start.v_W.norm() * r.result.duration_s;
   EXPECT_GT(stop_distance_m, 1.5 * 1.5 / (2.0 * PlannerLimits().max_accel_mps2));
+  std::printf("stop from 1.5 m/s: %.2f m in %.2f s\n", stop_distance_m, r.result.duration_s);
+  EXPECT_LT(stop_distance_m, 1.1);  // measured 0.84 m (1.69 m when T started at 3 v / a_max)
 }
 
 TEST(BrakingTest, TerrestrialWhileAccelerating) {
   ExpectStops(Brake(Mode::kTerrestrial, Eigen::Vector3d(1.0, 0, 0), Eigen::Vector3d(1.0, 0, 0), 0.0));
+}
+
+// Turning slowly on the ground: the heading rate a_lat / v = 3.1 rad/s of the start itself is beyond
+// the limit (1.5 rad/s), so no duration keeps it; a stop is returned all the same, flagged, and
+// its heading rate is at least the start's (it cannot be less at t = 0).
+TEST(BrakingTest, StartBeyondALimitStillGivesAStop) {
+  const BrakeRun r = Brake(Mode::kTerrestrial, Eigen::Vector3d(0.26, 0, 0), Eigen::Vector3d(0, 0.8, 0), 0.0);
+  ExpectStops(r, true);
+  EXPECT_FALSE(r.result.verify.reason.empty());
+  EXPECT_GE(r.result.verify.max_heading_rate_radps, 0.8 / 0.26 - 1e-6);
+  EXPECT_LE(r.result.duration_s, 0.5 * std::pow(1.2, 9) + 1e-9);  // one of the durations tried
 }
 
 TEST(BrakingTest, Aerial) {

@@ -2,6 +2,7 @@
 // low wall -> drive around; goal behind -> turn without lateral motion; reversing when allowed.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -17,10 +18,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // No time budgets in tests (a loaded machine must not change the outcome): expansions bound the search,
 // iterations the refinement.
-Planner MakePlanner(const PlannerLimits& limits = PlannerLimits()) {
+Planner MakePlanner(const PlannerLimits& limits = PlannerLimits(), RefinerOptions refiner = RefinerOptions()) {
   SearchParams search;
   search.max_time_s = 600.0;
-  RefinerOptions refiner;
   refiner.max_solver_time_s = 600.0;
   return Planner(limits, search, refiner, VerifyParams(), RetryParams(), model::VehicleParams());
 }
@@ -133,6 +133,50 @@ TEST(ScenarioTest, GeofenceAcrossTheWayIsFlownOverNotDrivenAround) {
   ASSERT_TRUE(fenced.ok()) << fenced.message;
   EXPECT_GT(fenced.verify.flight_time_s, 0.0);
   EXPECT_LT(max_abs_y(fenced), 3.0 + 0.05);
+}
+
+// The takeoff point of the refined trajectory (the start of its first aerial piece) and of the
+// search path (the last point before its first aerial primitive).
+Eigen::Vector3d RefinedTakeoff(const PlanResult& r) {
+  double t = 0.0;
+  for (const auto& piece : r.trajectory->pieces()) {
+    if (piece.mode == Mode::kAerial) break;
+    t += piece.duration_s;
+  }
+  Eigen::Vector3d d[5];
+  r.trajectory->flat_derivatives(t, d);
+  return d[0];
+}
+Eigen::Vector3d SearchTakeoff(const PlanResult& r) {
+  for (std::size_t k = 1; k < r.search.path.size(); ++k) {
+    if (r.search.path[k].piece_mode == Mode::kAerial) return r.search.path[k - 1].p_W;
+  }
+  return Eigen::Vector3d::Constant(std::nan(""));
+}
+
+// RefinerOptions::fix_mode_switches (off by default): the takeoff stays at the search's point. Free
+// (the default), the refiner
+// moves it (here about 1 m earlier; in the fence20 navigation, seed 1, it moved to 0.68 m before
+// the fence, and the realistic plant's wheel hit the fence in that climb).
+TEST(ScenarioTest, TakeoffStaysWhereTheSearchPutIt) {
+  const PrimitiveField world = fence_world();
+  PlannerLimits limits;  // config/navigation.yaml's
+  limits.max_speed_mps = 1.5;
+  limits.max_accel_mps2 = 1.0;
+  limits.safety_distance_m = 0.6;
+  RefinerOptions fixed_switches;
+  fixed_switches.fix_mode_switches = true;
+  const PlanResult fixed = MakePlanner(limits, fixed_switches).Plan(GroundStart(0, 0, 0), GroundGoal(10, 0, 0), &world);
+  ASSERT_TRUE(fixed.ok()) << fixed.message;
+  const Eigen::Vector3d search = SearchTakeoff(fixed);
+  EXPECT_LT((RefinedTakeoff(fixed) - search).head<2>().norm(), 1e-9) << search.transpose();
+  RefinerOptions free_switches;
+  free_switches.fix_mode_switches = false;
+  const PlanResult free = MakePlanner(limits, free_switches).Plan(GroundStart(0, 0, 0), GroundGoal(10, 0, 0), &world);
+  ASSERT_TRUE(free.ok()) << free.message;
+  std::printf("takeoff x: search %.3f, fixed %.3f, free %.3f m (fence at 4.9)\n", search.x(), RefinedTakeoff(fixed).x(),
+              RefinedTakeoff(free).x());
+  EXPECT_GT((RefinedTakeoff(free) - SearchTakeoff(free)).head<2>().norm(), 0.1);  // measured 1.0 m
 }
 
 TEST(ScenarioTest, LowWallIsDrivenAround) {

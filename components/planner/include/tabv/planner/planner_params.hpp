@@ -146,6 +146,11 @@ struct RefinerOptions {
   /// end points dropped from q): fewer, longer pieces give a smoother initial guess (the primitives'
   /// yaw-rate steps are not interpolated) and fewer variables, so L-BFGS converges in fewer iterations.
   int primitives_per_piece = 3;
+  /// Takeoff and landing points (between pieces of two modes) stay where the search put them
+  /// instead of being L-BFGS variables. Off by default: on 50 navigation seeds (forest20, realistic
+  /// plant) it reached 43 goals against 47 with free points; free, the refiner moved a takeoff of
+  /// the fence20 navigation (seed 1) to 0.68 m before the fence, where the wheel hit it.
+  bool fix_mode_switches = false;
   /// Heading-rate terms are off below this horizontal speed and fade in up to twice it (eqs. 25-26
   /// are singular at v = 0).
   double min_heading_speed_mps = 0.05;
@@ -174,6 +179,8 @@ struct RefinerOptions {
       {"1/m^2", 0.0, 1.0e9, "aerial height outside the flight band, weight inside J_s"});
     v("samples_per_piece", samples_per_piece, {"", 2, 1000, "kappa: penalty samples per piece"});
     v("primitives_per_piece", primitives_per_piece, {"", 1, 20, "search primitives merged into one MINCO piece"});
+    v("fix_mode_switches", fix_mode_switches,
+      {"", {}, {}, "takeoff and landing points stay where the search put them"});
     v("min_heading_speed_mps", min_heading_speed_mps, {"m/s", 0.0, 5.0, "no heading terms below this speed"});
     v("rest_accel_mps2", rest_accel_mps2, {"m/s^2", 0.0, 10.0, "acceleration along the heading at rest ends"});
     v("max_iterations", max_iterations, {"", 1, 1.0e6, "L-BFGS iterations"});

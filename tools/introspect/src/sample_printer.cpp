@@ -161,6 +161,27 @@ class Builder {
     throw Error(path + ": the type information does not describe a sequence or array here");
   }
 
+  /// The declared dimensions of an array type ([2][3] -> {2, 3}); {length} when the type
+  /// information does not give them (the serializer's instructions keep only the product).
+  std::vector<std::size_t> array_dims(const TypeId& tid, std::size_t length, const std::string& path) const {
+    const TypeId& t = strip_alias(tid, path);
+    std::vector<std::size_t> d;
+    if (t._d == DDS_XTypes_TI_PLAIN_ARRAY_SMALL) {
+      const DDS_XTypes_SBoundSeq& b = t._u.array_sdefn.array_bound_seq;
+      for (uint32_t i = 0; i < b._length; ++i) d.push_back(b._buffer[i]);
+    } else if (t._d == DDS_XTypes_TI_PLAIN_ARRAY_LARGE) {
+      const DDS_XTypes_LBoundSeq& b = t._u.array_ldefn.array_bound_seq;
+      for (uint32_t i = 0; i < b._length; ++i) d.push_back(b._buffer[i]);
+    } else if (const TypeObj* o = find(t); o != nullptr && o->_d == DDS_XTypes_TK_ARRAY) {
+      const DDS_XTypes_LBoundSeq& b = o->_u.array_type.header.common.bound_seq;
+      for (uint32_t i = 0; i < b._length; ++i) d.push_back(b._buffer[i]);
+    }
+    std::size_t product = d.empty() ? 0 : 1;
+    for (std::size_t n : d) product *= n;
+    if (product != length) d = {length};  // not what the instructions say: trust those
+    return d;
+  }
+
   NodePtr build_struct(const uint32_t* ops, const TypeId& tid, const std::string& path) {
     if (++depth_ > 64) {
       throw Error(path + ": type nesting deeper than 64 levels (recursive types are not supported)");
@@ -278,6 +299,7 @@ class Builder {
       case DDS_OP_VAL_ARR: {
         NodePtr n = make_node(Kind::kArray, 0);
         n->length = op[2];
+        n->dims = array_dims(tid, n->length, path);
         n->element = element(op, true, op + 3, element_of(tid, path), path + "[]");
         n->size = n->length * n->element->size;
         n->is_inline = n->element->is_inline;
@@ -982,7 +1004,7 @@ class IdlWriter {
       std::string dims;
       const Node* t = m.type.get();
       while (t->kind == Kind::kArray) {
-        dims += "[" + std::to_string(t->length) + "]";
+        for (std::size_t d : t->dims) dims += "[" + std::to_string(d) + "]";
         t = t->element.get();
       }
       text += type_text(*t) + " " + m.name + dims + ";\n";

@@ -56,6 +56,7 @@ struct SamplePrinter::Node {
   std::vector<Member> members;          // kStruct
   std::shared_ptr<const Node> element;  // kSequence, kArray
   std::size_t length = 0;               // kArray: number of elements (multi-dimensional: flattened)
+  std::vector<std::size_t> dims;        // kArray: its dimensions as declared ([2][3] -> {2, 3}); product = length
 };
 
 /// The IDL name of a primitive or string kind ("int16", "double", "string"); "" for the others.

@@ -1033,7 +1033,7 @@ TEST_F(CommandsTest, InterfaceShowPrintsTheIdl) {
   const Result e = run({"interface", "show", "printer_test::Everything", "--wait", "5"});
   EXPECT_EQ(e.code, 0) << e.err;
   for (const char* part :
-       {"@mutable\nstruct printer_test::Loose {\n", "  @optional double y;\n", "  double grid[6];\n",
+       {"@mutable\nstruct printer_test::Loose {\n", "  @optional double y;\n", "  double grid[2][3];\n",
         "  sequence<sequence<int32>> nested;\n", "  string<5> bs;\n", "enum printer_test::Colour {\n",
         "  @optional printer_test::Inner maybe_inner;\n", "struct printer_test::Everything {\n"}) {
     EXPECT_NE(e.out.find(part), std::string::npos) << part << "\n" << e.out;

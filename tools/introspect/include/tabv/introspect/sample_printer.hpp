@@ -19,8 +19,8 @@
 ///     coeffs: ...
 /// Supported: final, appendable and mutable structs (with inheritance and optional members),
 /// primitives, strings (bounded or not), enums, bitmasks, sequences and arrays of any of these.
-/// Multi-dimensional arrays print flattened. char and int8 print as numbers (Cyclone 0.10's type
-/// information does not tell them apart). Unions and recursive types are not supported (the
+/// Multi-dimensional arrays print flattened (row-major; `idl()` shows their dimensions). char and int8 print as numbers
+/// (Cyclone 0.10's type information does not tell them apart). Unions and recursive types are not supported (the
 /// constructor throws).
 #include <dds/dds.h>
 
@@ -87,7 +87,8 @@ class SamplePrinter {
 
   /// The type as IDL text: the structs and enums it uses, each once, before the type itself
   /// (modules written out in the names, "struct tabv::msgs::Header { ... };"). Multi-dimensional
-  /// arrays show flattened, char and int8 as int8 (the type information does not tell them apart).
+  /// arrays show their declared dimensions ("double grid[2][3];"), char and int8 as int8 (the type
+  /// information does not tell them apart).
   std::string idl() const;
 
   struct Node;  // the type tree, defined in src/type_tree.hpp

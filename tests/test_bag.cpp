@@ -209,6 +209,8 @@ TEST_F(Bag, RecordWithFoxgloveWritesThePublishedPoseAsFoxglovesSchemas) {
                                                            {"/ping", "tabv::msgs::Ping"},
                                                            {"/foxglove/fox_odom", "foxglove.PoseInFrame"},
                                                            {"/foxglove/tf", "foxglove.FrameTransform"}}));
+  // Foxglove's own schemas accept every message (@foxglove/schemas with ajv).
+  expect_valid_foxglove(file, {"/foxglove/fox_odom", "/foxglove/tf"});
   const std::vector<json> raw = check_file(f, "/fox_odom");
   const std::vector<json> pose = check_file(f, "/foxglove/fox_odom");
   const std::vector<json> tf = check_file(f, "/foxglove/tf");

@@ -55,14 +55,24 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
 fi
 cmake --build "$BUILD" -j"$JOBS"
 
-# The independent MCAP reader the bag tests use, into the build folder (never committed). Without
-# the registry the tests that need it are skipped with a message saying so.
-MCAP_CORE_VERSION=2.2.2
-if [ ! -f "$BUILD/npm/node_modules/@mcap/core/package.json" ] ||
-   ! grep -q "\"version\": \"$MCAP_CORE_VERSION\"" "$BUILD/npm/node_modules/@mcap/core/package.json"; then
+# The test side's npm packages, into the build folder (never committed): the independent MCAP
+# reader of the bag tests (@mcap/core) and, to check the Foxglove channels against Foxglove's own
+# JSON Schemas, @foxglove/schemas with the validator ajv. Without the registry the tests that need
+# them are skipped with a message saying so.
+NPM_PACKAGES=("@mcap/core@2.2.2" "@foxglove/schemas@2.1.0" "ajv@8.20.0")
+npm_missing=()
+for spec in "${NPM_PACKAGES[@]}"; do
+  name="${spec%@*}"
+  version="${spec##*@}"
+  if [ ! -f "$BUILD/npm/node_modules/$name/package.json" ] ||
+     ! grep -q "\"version\": \"$version\"" "$BUILD/npm/node_modules/$name/package.json"; then
+    npm_missing+=("$spec")
+  fi
+done
+if ((${#npm_missing[@]})); then
   mkdir -p "$BUILD/npm"
-  if ! npm install --prefix "$BUILD/npm" --no-audit --no-fund --loglevel=error "@mcap/core@$MCAP_CORE_VERSION"; then
-    echo "setup: npm could not install @mcap/core: the MCAP reader checks of test_bag will be skipped" >&2
+  if ! npm install --prefix "$BUILD/npm" --no-audit --no-fund --loglevel=error "${npm_missing[@]}"; then
+    echo "setup: npm could not install ${npm_missing[*]}: the MCAP reader and Foxglove schema checks of the bag tests will be skipped" >&2
   fi
 fi
 

@@ -1,10 +1,12 @@
 #pragma once
 // The independent MCAP reader of the bag tests: tests/bag/read_mcap.js with the @mcap/core npm
-// package (tools/setup.sh installs it into build/npm), and the checks every tabv recording must pass.
+// package (tools/setup.sh installs it into build/npm), the checks every tabv recording must pass,
+// and tests/bag/check_foxglove.js, which validates Foxglove channels against @foxglove/schemas.
 // Needs TABV_NODE_EXE, TABV_SOURCE_DIR and TABV_BINARY_DIR defined by the test's CMake.
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -45,6 +47,52 @@ inline nlohmann::json read_with_mcap_core(const std::string& file) {
   } catch (const std::exception& e) {
     ADD_FAILURE() << "the reader's output is no JSON: " << e.what() << "\n" << r.out;
     return {};
+  }
+}
+
+/// Whether Foxglove's JSON Schemas and the validator are installed too; else *why says what is
+/// missing (the test skips with it).
+inline bool foxglove_schemas_available(std::string* why) {
+  if (!mcap_core_available(why)) return false;
+  for (const char* package : {"@foxglove/schemas", "ajv"}) {
+    if (!std::filesystem::exists(kMcapCoreModules + "/" + package + "/package.json")) {
+      *why = std::string(package) + " is not installed in " + kMcapCoreModules +
+             " (tools/setup.sh installs it with npm; was the npm registry unreachable?)";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Every foxglove.* channel of the file validated against Foxglove's own JSON Schema
+/// (tests/bag/check_foxglove.js; call foxglove_schemas_available() first): per topic, "schema",
+/// "messages", "invalid" and "first_error".
+inline nlohmann::json validate_foxglove_channels(const std::string& file) {
+  using namespace std::chrono_literals;
+  ProcessResult r =
+      run_process({TABV_NODE_EXE, TABV_SOURCE_DIR "/tests/bag/check_foxglove.js", kMcapCoreModules, file}, 120s);
+  EXPECT_EQ(r.code, 0) << r.out;
+  if (r.code != 0) return {};
+  try {
+    return nlohmann::json::parse(r.out);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "the checker's output is no JSON: " << e.what() << "\n" << r.out;
+    return {};
+  }
+}
+
+/// Expects every one of `topics` among the file's Foxglove channels, with messages, none invalid.
+inline void expect_valid_foxglove(const std::string& file, const std::vector<std::string>& topics) {
+  std::string why;
+  if (!foxglove_schemas_available(&why)) {
+    std::printf("skipping the check against Foxglove's schemas: %s\n", why.c_str());
+    return;
+  }
+  const nlohmann::json v = validate_foxglove_channels(file);
+  for (const std::string& topic : topics) {
+    ASSERT_TRUE(v.contains(topic)) << topic << " is no Foxglove channel: " << v;
+    EXPECT_GT(v.at(topic).at("messages").get<int>(), 0) << topic;
+    EXPECT_EQ(v.at(topic).at("invalid").get<int>(), 0) << topic << ": " << v.at(topic).at("first_error");
   }
 }
 

@@ -255,6 +255,9 @@ TEST_F(Foxglove, ConvertedFilePassesTheIndependentReaderAndEqualsTheReferences) 
                                                             {"/odom", "tabv::msgs::Odometry"},
                                                             {"/ping", "tabv::msgs::Ping"}};
   for (const auto& [topic, schema] : expected_schemas) EXPECT_EQ(schema_name_of(f, topic), schema) << topic;
+  // Foxglove's own schemas accept every message (@foxglove/schemas with ajv).
+  test::expect_valid_foxglove(
+      out, {"/foxglove/odom", "/foxglove/sim/ground_truth", "/foxglove/tf", "/foxglove/cloud", "/foxglove/trajectory"});
   for (const json& s : f.at("schemas")) {
     const std::string name = s.at("name");
     if (name.rfind("foxglove.", 0) == 0) {
@@ -439,6 +442,7 @@ TEST_F(Foxglove, OccupancyCubesAreTheVoxelsOctoMapHolds) {
   const json f = test::read_with_mcap_core(out);
   ASSERT_FALSE(f.is_null());
   EXPECT_EQ(schema_name_of(f, "/foxglove/occupancy"), "foxglove.SceneUpdate");
+  test::expect_valid_foxglove(out, {"/foxglove/occupancy"});
   const std::vector<json> scenes = messages_of(f, "/foxglove/occupancy");
   ASSERT_EQ(scenes.size(), 2u);
   const json& e = scenes[0].at("entities").at(0);

@@ -8,6 +8,7 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
+const { readableFile } = require("./readable_file");
 
 async function main() {
   const [modules, file] = process.argv.slice(2);
@@ -16,16 +17,7 @@ async function main() {
   const Ajv = require(path.resolve(modules, "ajv"));
   // Not strict: Foxglove's schemas carry annotations (contentEncoding, $comment) ajv does not know.
   const ajv = new Ajv({ strict: false, allErrors: false });
-  const fd = fs.openSync(file, "r");
-  const size = BigInt(fs.fstatSync(fd).size);
-  const readable = {
-    size: async () => size,
-    read: async (offset, length) => {
-      const buf = Buffer.alloc(Number(length));
-      fs.readSync(fd, buf, 0, Number(length), Number(offset));
-      return new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength);
-    },
-  };
+  const { fd, readable } = readableFile(file);
   const reader = await McapIndexedReader.Initialize({ readable });
   const validators = new Map();  // channel id -> { topic, schema, validate }
   const out = {};
@@ -48,6 +40,7 @@ async function main() {
       if (o.first_error === null) o.first_error = ajv.errorsText(v.validate.errors);
     }
   }
+  fs.closeSync(fd);
   process.stdout.write(JSON.stringify(out) + "\n");
 }
 

@@ -34,21 +34,25 @@ inline bool mcap_core_available(std::string* why) {
   return true;
 }
 
-/// The file as the independent reader sees it (call mcap_core_available() first): magic, header,
-/// schemas (their data parsed), channels, statistics, chunk indexes and every message's text.
-inline nlohmann::json read_with_mcap_core(const std::string& file) {
+/// The JSON that `node tests/bag/SCRIPT build/npm/node_modules FILE` prints (null, and a failure,
+/// if it fails or prints no JSON).
+inline nlohmann::json run_bag_script(const char* script, const std::string& file) {
   using namespace std::chrono_literals;
   ProcessResult r =
-      run_process({TABV_NODE_EXE, TABV_SOURCE_DIR "/tests/bag/read_mcap.js", kMcapCoreModules, file}, 60s);
-  EXPECT_EQ(r.code, 0) << r.out;
+      run_process({TABV_NODE_EXE, std::string(TABV_SOURCE_DIR "/tests/bag/") + script, kMcapCoreModules, file}, 120s);
+  EXPECT_EQ(r.code, 0) << script << ": " << r.out;
   if (r.code != 0) return {};
   try {
     return nlohmann::json::parse(r.out);
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "the reader's output is no JSON: " << e.what() << "\n" << r.out;
+    ADD_FAILURE() << script << "'s output is no JSON: " << e.what() << "\n" << r.out;
     return {};
   }
 }
+
+/// The file as the independent reader sees it (call mcap_core_available() first): magic, header,
+/// schemas (their data parsed), channels, statistics, chunk indexes and every message's text.
+inline nlohmann::json read_with_mcap_core(const std::string& file) { return run_bag_script("read_mcap.js", file); }
 
 /// Whether Foxglove's JSON Schemas and the validator are installed too; else *why says what is
 /// missing (the test skips with it).
@@ -68,17 +72,7 @@ inline bool foxglove_schemas_available(std::string* why) {
 /// (tests/bag/check_foxglove.js; call foxglove_schemas_available() first): per topic, "schema",
 /// "messages", "invalid" and "first_error".
 inline nlohmann::json validate_foxglove_channels(const std::string& file) {
-  using namespace std::chrono_literals;
-  ProcessResult r =
-      run_process({TABV_NODE_EXE, TABV_SOURCE_DIR "/tests/bag/check_foxglove.js", kMcapCoreModules, file}, 120s);
-  EXPECT_EQ(r.code, 0) << r.out;
-  if (r.code != 0) return {};
-  try {
-    return nlohmann::json::parse(r.out);
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "the checker's output is no JSON: " << e.what() << "\n" << r.out;
-    return {};
-  }
+  return run_bag_script("check_foxglove.js", file);
 }
 
 /// Expects every one of `topics` among the file's Foxglove channels, with messages, none invalid.

@@ -7,20 +7,12 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
+const { readableFile } = require("./readable_file");
 
 async function main() {
   const [modules, file] = process.argv.slice(2);
   const { McapIndexedReader } = require(path.resolve(modules, "@mcap/core"));
-  const fd = fs.openSync(file, "r");
-  const size = BigInt(fs.fstatSync(fd).size);
-  const readable = {
-    size: async () => size,
-    read: async (offset, length) => {
-      const buf = Buffer.alloc(Number(length));
-      fs.readSync(fd, buf, 0, Number(length), Number(offset));
-      return new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength);
-    },
-  };
+  const { fd, size, readable } = readableFile(file);
   const head = Buffer.alloc(8);
   fs.readSync(fd, head, 0, 8, 0);
   const tail = Buffer.alloc(8);

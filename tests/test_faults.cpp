@@ -112,9 +112,9 @@ struct Fault {
 };
 
 // Runs the fence20 navigation as two processes, `f.part` alone in one; ends that process (with
-// f.signal) once the vehicle has driven 2 m, checks that the vehicle stops and stands, then starts
-// the part again and checks that the mission goes on to the goal. Returns both outputs.
-std::string StopAndResume(const Fault& f) {
+// f.signal) once the vehicle has driven 1 m, checks that the vehicle stops and stands, then starts
+// the part again and checks that the mission goes on to the goal. *out: both outputs.
+void StopAndResume(const Fault& f, std::string* out) {
   const std::string graph = fence20_graph();
   TruthReader truth;
   auto alone =
@@ -122,13 +122,14 @@ std::string StopAndResume(const Fault& f) {
   Process vehicle({TABV_EXE, "run", graph, "--only", f.rest, "--seed", "1"});
   // Drives off: 1 m from the start (-8, 0). On a loaded machine the simulator runs on while this
   // test waits for the CPU, so the process may end a few metres later, still short of the fence.
-  EXPECT_TRUE(truth.wait_until([&] { return truth.all.back().x > -7.0; }, 120s)) << vehicle.output();
-  alone->signal(f.signal);
-  EXPECT_TRUE(alone->wait(20s)) << f.part << " did not end on signal " << f.signal;
-  if (f.signal == SIGTERM) EXPECT_EQ(alone->exit_code(), 0) << f.part << ":\n" << alone->output();
+  ASSERT_TRUE(truth.wait_until([&] { return truth.all.back().x > -7.0; }, 120s)) << vehicle.output();
+  truth.poll();  // the state when the process is ended
   const double killed_s = truth.all.back().t_s;
+  alone->signal(f.signal);
+  ASSERT_TRUE(alone->wait(20s)) << f.part << " did not end on signal " << f.signal;
+  if (f.signal == SIGTERM) EXPECT_EQ(alone->exit_code(), 0) << f.part << ":\n" << alone->output();
   // Within settle_s of sim time the vehicle stands still, and it stays there for 3 s more.
-  EXPECT_TRUE(truth.wait_until([&] { return truth.all.back().t_s > killed_s + f.settle_s + 3.0; }, 120s))
+  ASSERT_TRUE(truth.wait_until([&] { return truth.all.back().t_s > killed_s + f.settle_s + 3.0; }, 120s))
       << "the simulator did not go on without " << f.part << ":\n"
       << vehicle.output();
   double max_late_speed = 0.0, max_speed = 0.0;
@@ -164,16 +165,18 @@ std::string StopAndResume(const Fault& f) {
   EXPECT_TRUE(vehicle.wait(20s));
   EXPECT_TRUE(alone->wait(20s));
   std::remove(graph.c_str());
-  return vehicle.output() + alone->output();
+  *out = vehicle.output() + alone->output();
 }
 
 TEST(Faults, PlannerProcessEndedMidMissionTheVehicleStopsAndResumes) {
   isolate_dds();
   // The NMPC's stop: at most 0.75 v^2 / a (stop_decel_mps2 = 1), plus the way until the NMPC saw the
   // planner go (measured 0.08-1.04 m).
-  const std::string out = StopAndResume({"planner", "sim,mission,mapping,nmpc,indi", "planner_ack",
-                                         "the trajectory's publisher left: stopping", SIGTERM, 3.0,
-                                         [](double v) { return 0.75 * v * v / 1.0 + 0.5; }});
+  std::string out;
+  StopAndResume({"planner", "sim,mission,mapping,nmpc,indi", "planner_ack", "the trajectory's publisher left: stopping",
+                 SIGTERM, 3.0, [](double v) { return 0.75 * v * v / 1.0 + 0.5; }},
+                &out);
+  if (HasFatalFailure()) return;
   // No collision while the vehicle stops and waits. After the new planner's first plan, one run in
   // five tipped the vehicle onto its front rotors as it set off (not understood yet; the README and
   // issue 16 say so): that part is not asserted here, so that CI does not fail on it by chance.
@@ -183,9 +186,9 @@ TEST(Faults, PlannerProcessEndedMidMissionTheVehicleStopsAndResumes) {
 
 // The mapping's process ends: the planner brakes (braking.hpp; the map no longer grows, so what the
 // vehicle has not seen would stay free to its plans) and plans again once a new mapping process
-// sends a map. The brake starts one check ahead on the reference (a quintic of about 0.4 v^2 / a)
-// and, from a slow turn, may be beyond the heading-acceleration limit at its start and longer, so
-// the vehicle stands by 5 s; it stopped 0.48-1.61 m on, from up to 1.19 m/s.
+// sends a map. The brake (braking.hpp) starts one check ahead on the reference, 0.75 v^2 / a_max
+// long (longer from a slow turn beyond the heading-acceleration limit), so the vehicle stands by
+// 5 s; it stopped 0.5-1.6 m on, from up to 1.2 m/s.
 Fault MappingFault(int signal) {
   Fault f;
   f.part = "mapping";
@@ -200,7 +203,9 @@ Fault MappingFault(int signal) {
 
 TEST(Faults, MappingProcessEndedMidMissionTheVehicleStopsAndResumes) {
   isolate_dds();
-  const std::string out = StopAndResume(MappingFault(SIGTERM));
+  std::string out;
+  StopAndResume(MappingFault(SIGTERM), &out);
+  if (HasFatalFailure()) return;
   EXPECT_NE(out.find("a new map from the occupancy map's publisher: planning again"), std::string::npos) << out;
   EXPECT_EQ(out.find("collision:"), std::string::npos) << out;
 }
@@ -209,7 +214,9 @@ TEST(Faults, MappingProcessEndedMidMissionTheVehicleStopsAndResumes) {
 // runs out, before the lockstep's 10 s timeout.
 TEST(Faults, MappingProcessKilledMidMissionTheVehicleStopsAndResumes) {
   isolate_dds();
-  const std::string out = StopAndResume(MappingFault(SIGKILL));
+  std::string out;
+  StopAndResume(MappingFault(SIGKILL), &out);
+  if (HasFatalFailure()) return;
   EXPECT_EQ(out.find("lockstep timeout"), std::string::npos) << out;
   EXPECT_EQ(out.find("collision:"), std::string::npos) << out;
 }

@@ -75,7 +75,8 @@ inline nlohmann::json validate_foxglove_channels(const std::string& file) {
   return run_bag_script("check_foxglove.js", file);
 }
 
-/// Expects every one of `topics` among the file's Foxglove channels, with messages, none invalid.
+/// Expects every one of `topics` among the file's Foxglove channels, with messages, and no invalid
+/// message on any Foxglove channel.
 inline void expect_valid_foxglove(const std::string& file, const std::vector<std::string>& topics) {
   std::string why;
   if (!foxglove_schemas_available(&why)) {
@@ -86,7 +87,9 @@ inline void expect_valid_foxglove(const std::string& file, const std::vector<std
   for (const std::string& topic : topics) {
     ASSERT_TRUE(v.contains(topic)) << topic << " is no Foxglove channel: " << v;
     EXPECT_GT(v.at(topic).at("messages").get<int>(), 0) << topic;
-    EXPECT_EQ(v.at(topic).at("invalid").get<int>(), 0) << topic << ": " << v.at(topic).at("first_error");
+  }
+  for (const auto& [topic, channel] : v.items()) {  // every Foxglove channel, listed or not
+    EXPECT_EQ(channel.at("invalid").get<int>(), 0) << topic << ": " << channel.at("first_error");
   }
 }
 

@@ -25,7 +25,9 @@ void Quintic(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0, const Eigen::
 }
 
 // The largest ratio of a kinematic figure to its limit (speed, acceleration, heading rate and
-// acceleration): how far beyond the limits a stop goes.
+// acceleration): how far beyond the limits a stop goes. The other checks of verify() (thrust,
+// normal force, height) are not ranked: a stop does not change them much, and one failing only
+// them ranks by its kinematics like any other.
 double WorstLimitRatio(const VerifyReport& r, const PlannerLimits& limits) {
   return std::max({r.max_speed_mps / limits.max_speed_mps, r.max_accel_mps2 / limits.max_accel_mps2,
                    r.max_heading_rate_radps / limits.max_heading_rate_radps,
@@ -54,8 +56,9 @@ BrakingResult braking_trajectory(const StartState& start, const PlannerLimits& l
   PlannerLimits check_limits = limits;
   check_limits.max_flight_height_m = 1e3;
   const double ground_body_height = ground ? start.p_W.z() : limits.ground_height_m + vehicle.contact_height_m();
-  // The quintic's peak deceleration is about 1.9 v0 / T (a0 = 0): 1.5 |v0| / a_max is just over
-  // the limit, so the first duration that keeps it is at most 1.2x the shortest.
+  // The quintic's peak deceleration is 1.5 |v0| / T at T / 2 (a0 = a1 = 0): T = 1.5 |v0| / a_max is
+  // the shortest that keeps a_max; a start acceleration or the terrestrial rest acceleration may
+  // need a longer one (1.2x per attempt).
   double T = std::max(0.5, 1.5 * v0.norm() / limits.max_accel_mps2);
   BrakingResult closest;  // of the ones beyond a limit, the least far beyond
   double closest_ratio = std::numeric_limits<double>::infinity();
@@ -75,9 +78,13 @@ BrakingResult braking_trajectory(const StartState& start, const PlannerLimits& l
     out.duration_s = T;
     out.trajectory = std::move(trajectory);
     out.within_limits = out.verify.ok;
-    if (out.within_limits) return out;
+    if (out.within_limits) {
+      out.worst_limit_ratio = WorstLimitRatio(out.verify, limits);
+      return out;
+    }
     const double ratio = WorstLimitRatio(out.verify, limits);
-    if (ratio < closest_ratio) {
+    out.worst_limit_ratio = ratio;
+    if (!closest.trajectory || ratio < closest_ratio) {  // the first one whatever its ratio (NaN)
       closest_ratio = ratio;
       closest = out;
     }

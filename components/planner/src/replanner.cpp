@@ -1,5 +1,6 @@
 #include "tabv/planner/replanner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -138,9 +139,11 @@ Eigen::AlignedBox3d Replanner::window(const Eigen::Vector3d& start_W, const Eige
   if (fence.enabled()) {
     lo.head<2>() = lo.head<2>().cwiseMax(*fence.min_xy_m);
     hi.head<2>() = hi.head<2>().cwiseMin(*fence.max_xy_m);
-    if (!fence.contains(start_W)) {  // pushed out: room to plan back in
-      lo.head<2>() = lo.head<2>().cwiseMin(start_W.head<2>() - margin.head<2>());
-      hi.head<2>() = hi.head<2>().cwiseMax(start_W.head<2>() + margin.head<2>());
+    for (int axis = 0; axis < 2; ++axis) {  // pushed out along an axis: room to plan back in
+      if (start_W[axis] < (*fence.min_xy_m)[axis] || start_W[axis] > (*fence.max_xy_m)[axis]) {
+        lo[axis] = std::min(lo[axis], start_W[axis] - margin[axis]);
+        hi[axis] = std::max(hi[axis], start_W[axis] + margin[axis]);
+      }
     }
   }
   lo.z() = ground_z;

@@ -88,6 +88,12 @@ TEST(BrakingTest, StartBeyondALimitStillGivesAStop) {
   ExpectStops(r, true);
   EXPECT_FALSE(r.result.verify.reason.empty());
   EXPECT_GE(r.result.verify.max_heading_rate_radps, 0.8 / 0.26 - 1e-6);
+  // No stop can have a heading rate below the start's own, 2.05x the limit. The returned one's
+  // worst ratio is 3.58 (its heading acceleration); which duration is least beyond the limits is
+  // not checked independently here.
+  const double inherited = 0.8 / 0.26 / PlannerLimits().max_heading_rate_radps;
+  EXPECT_GE(r.result.worst_limit_ratio, inherited - 1e-6);
+  EXPECT_LT(r.result.worst_limit_ratio, 2.0 * 3.58);
   EXPECT_LE(r.result.duration_s, 0.5 * std::pow(1.2, 9) + 1e-9);  // one of the durations tried
 }
 

@@ -107,9 +107,10 @@ TEST(ReplannerTest, WindowIsClippedToTheGeofence) {
   const Eigen::AlignedBox3d box = fenced.window(start, goal, 0.0, 3.0);
   EXPECT_TRUE(box.min().isApprox(Eigen::Vector3d(-10, -3, 0))) << box.min().transpose();
   EXPECT_TRUE(box.max().isApprox(Eigen::Vector3d(10, 3, 3))) << box.max().transpose();
-  // A start pushed out of the fence keeps window_margin_m around it, to plan back in.
+  // A start pushed out of the fence in y keeps window_margin_m around it in y, to plan back in;
+  // x stays clipped.
   const Eigen::AlignedBox3d out = fenced.window(Eigen::Vector3d(-8, -3.5, 0), goal, 0.0, 3.0);
-  EXPECT_TRUE(out.min().isApprox(Eigen::Vector3d(-12, -7.5, 0))) << out.min().transpose();
+  EXPECT_TRUE(out.min().isApprox(Eigen::Vector3d(-10, -7.5, 0))) << out.min().transpose();
   EXPECT_TRUE(out.max().isApprox(Eigen::Vector3d(10, 3, 3))) << out.max().transpose();
   EXPECT_TRUE(params.geofence.contains(Eigen::Vector3d(10, -3, 5)));
   EXPECT_FALSE(params.geofence.contains(Eigen::Vector3d(10.01, 0, 0)));

@@ -158,7 +158,7 @@ Eigen::Vector3d SearchTakeoff(const PlanResult& r) {
 // (the default), the refiner
 // moves it (here about 1 m earlier; in the fence20 navigation, seed 1, it moved to 0.68 m before
 // the fence, and the realistic plant's wheel hit the fence in that climb).
-TEST(ScenarioTest, TakeoffStaysWhereTheSearchPutIt) {
+TEST(ScenarioTest, FixModeSwitchesKeepsTheSearchsTakeoff) {
   const PrimitiveField world = fence_world();
   PlannerLimits limits;  // config/navigation.yaml's
   limits.max_speed_mps = 1.5;

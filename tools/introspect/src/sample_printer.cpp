@@ -1021,7 +1021,9 @@ class IdlWriter {
         return "sequence<" + type_text(*n.element) + ">";
       case Kind::kArray: {
         // An array inside a sequence: IDL needs a typedef; show its shape instead.
-        return type_text(*n.element) + "[" + std::to_string(n.length) + "]";
+        std::string dims;
+        for (std::size_t d : n.dims) dims += "[" + std::to_string(d) + "]";
+        return type_text(*n.element) + dims;
       }
       case Kind::kStruct:
       case Kind::kEnum:

@@ -107,7 +107,7 @@ class CommandsTest : public ::testing::Test {
     tabv::dds::ensure_domain(g_domain);
     // Keep one participant for the whole process: Cyclone 0.10 drops the disposal of a remote
     // participant that arrives while the process has no participant at all (between two tool
-    // runs), so a stopped remote publisher would linger until its lease (10 s) expires.
+    // runs), so a stopped remote publisher would linger until its lease (3 s in tabv's default configuration) expires.
     g_observer = dds_create_participant(g_domain, nullptr, nullptr);
     ASSERT_GT(g_observer, 0) << dds_strretcode(g_observer);
   }

@@ -21,6 +21,8 @@ struct BrakingResult {
   /// limit is least: a stop beyond a limit is still safer than the trajectory it replaces.
   bool within_limits = false;
   VerifyReport verify;  ///< of the returned one
+  /// Its largest ratio of speed, acceleration, heading rate or heading acceleration to the limit.
+  double worst_limit_ratio = 0.0;
   double duration_s = 0.0;
 };
 

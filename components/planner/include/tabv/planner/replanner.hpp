@@ -107,8 +107,8 @@ class Replanner {
                          double lookahead_s = -1.0) const;
 
   /// Box around start and goal grown by window_margin_m, z from ground_z to ground_z + height_m,
-  /// clipped in x and y to the geofence. A start outside the fence (pushed out) is kept in the box
-  /// with window_margin_m around it, so that the vehicle can plan its way back in.
+  /// clipped in x and y to the geofence. Along an axis where the start is outside the fence (pushed
+  /// out) the box keeps window_margin_m around the start, so that the vehicle can plan its way back in.
   Eigen::AlignedBox3d window(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, double ground_z,
                              double height_m) const;
 

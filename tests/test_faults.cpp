@@ -127,7 +127,9 @@ void StopAndResume(const Fault& f, std::string* out) {
   const double killed_s = truth.all.back().t_s;
   alone->signal(f.signal);
   ASSERT_TRUE(alone->wait(20s)) << f.part << " did not end on signal " << f.signal;
-  if (f.signal == SIGTERM) EXPECT_EQ(alone->exit_code(), 0) << f.part << ":\n" << alone->output();
+  if (f.signal == SIGTERM) {
+    EXPECT_EQ(alone->exit_code(), 0) << f.part << ":\n" << alone->output();
+  }
   // Within settle_s of sim time the vehicle stands still, and it stays there for 3 s more.
   ASSERT_TRUE(truth.wait_until([&] { return truth.all.back().t_s > killed_s + f.settle_s + 3.0; }, 120s))
       << "the simulator did not go on without " << f.part << ":\n"

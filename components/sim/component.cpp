@@ -615,7 +615,7 @@ class SimComponent final : public Component {
   int64_t waiting_since_ns_ = 0;
   bool in_run_ = false;  ///< inside run() (see there)
   Acker mapping_acker_{"mapping (mapping_ack)"}, planner_acker_{"planner (planner_ack)"},
-      mission_acker_{"mission (mission_ack)"};  ///< see gone()
+      mission_acker_{"mission (mission_ack)"};  ///< see track()
   int64_t wall_start_ns_ = -1;
   int64_t next_status_ns_ = 0;
   int64_t timeouts_ = 0;

@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <utility>
 
 #include "base64.hpp"
+#include "json_floating.hpp"
 
 namespace tabv::introspect::foxglove {
 
@@ -211,13 +213,7 @@ std::string join(const std::string& path, const char* key) { return path.empty()
 /// A number as sample_json writes it: a JSON number, or "NaN", "Infinity", "-Infinity"; `where`
 /// names the member in the error.
 double number_value(const Json& v, const std::string& where) {
-  if (v.is_number()) return v.get<double>();
-  if (v.is_string()) {
-    const std::string& s = v.get_ref<const std::string&>();
-    if (s == "NaN") return std::numeric_limits<double>::quiet_NaN();
-    if (s == "Infinity") return std::numeric_limits<double>::infinity();
-    if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
-  }
+  if (const std::optional<double> x = json_floating(v)) return *x;
   throw InputError("member '" + where + "': expected a number, not " + v.dump());
 }
 

@@ -7,8 +7,10 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "base64.hpp"
+#include "json_floating.hpp"
 #include "tabv/runtime/error.hpp"
 #include "type_tree.hpp"
 
@@ -474,13 +476,7 @@ class Reader {
   }
 
   static double floating(const nlohmann::json& j, const std::string& path) {
-    if (j.is_number()) return j.get<double>();
-    if (j.is_string()) {
-      const std::string& s = j.get_ref<const std::string&>();
-      if (s == "NaN") return std::numeric_limits<double>::quiet_NaN();
-      if (s == "Infinity") return std::numeric_limits<double>::infinity();
-      if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
-    }
+    if (const std::optional<double> v = json_floating(j)) return *v;
     fail(path, "a number (or \"NaN\", \"Infinity\", \"-Infinity\")");
   }
 };

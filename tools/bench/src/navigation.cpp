@@ -123,8 +123,9 @@ bool fence_planner_to_world(GraphSpec* spec, const Eigen::Vector2d& min_xy_m, co
 bool fence_planner_to_world(GraphSpec* spec, const std::string& graph_file) {
   const ComponentSpec* sim_c = find_component(spec, "tabv_sim_component");
   if (sim_c == nullptr || param_string(*sim_c, "world_file", "").empty()) return false;
-  const sim::World world = sim::load_world(resolve(param_string(*sim_c, "world_file", ""), graph_file), 0);
-  return fence_planner_to_world(spec, world.info().bounds.min_xy_m, world.info().bounds.max_xy_m);
+  // The file's bounds only: no forest generated.
+  const sim::WorldInfo info = sim::parse_world_file(resolve(param_string(*sim_c, "world_file", ""), graph_file)).info;
+  return fence_planner_to_world(spec, info.bounds.min_xy_m, info.bounds.max_xy_m);
 }
 
 NavigationResult run_navigation(const NavigationOptions& options) {
